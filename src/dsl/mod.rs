@@ -1,0 +1,6 @@
+//! The case language: grammar, syntax tree, units, diagnostics and formatter.
+
+pub mod ast;
+pub mod diagnostic;
+pub mod parse;
+// pub mod units;

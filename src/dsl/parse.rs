@@ -1,0 +1,585 @@
+//! Text to syntax tree: the pest grammar `grammar/hst.pest`, a tree builder, and the placing of
+//! comments onto the items they belong to.
+
+use pest::Parser as _;
+use pest::iterators::Pair;
+use pest_derive::Parser;
+
+use super::ast::*;
+use super::diagnostic::{Diagnostic, Kind};
+
+#[derive(Parser)]
+#[grammar = "../grammar/hst.pest"]
+struct HstParser;
+
+/// Parses a case file into its syntax tree, or the syntax error.
+pub fn parse(source: &str) -> Result<File, Diagnostic> {
+    let mut pairs = HstParser::parse(Rule::file, source).map_err(|e| syntax_error(source, e))?;
+    let file_pair = pairs.next().ok_or_else(|| {
+        Diagnostic::new(Kind::Syntax, "empty parse", 0..0, "here")
+    })?;
+    let mut items = Vec::new();
+    for p in file_pair.into_inner() {
+        match p.as_rule() {
+            Rule::header => items.push(item_from(header(p))),
+            Rule::assignment | Rule::block => items.push(item(p)?),
+            _ => {}
+        }
+    }
+    let mut file = File { items, end_comments: Vec::new() };
+    attach_comments(source, &mut file);
+    Ok(file)
+}
+
+fn item_from((kind, span): (ItemKind, Span)) -> Item {
+    Item {
+        kind,
+        span,
+        comments_before: Vec::new(),
+        blank_before: false,
+        trailing_comment: None,
+    }
+}
+
+fn span_of(p: &Pair<Rule>) -> Span {
+    let s = p.as_span();
+    s.start()..s.end()
+}
+
+fn header(p: Pair<Rule>) -> (ItemKind, Span) {
+    let span = span_of(&p);
+    let s = p.into_inner().find(|q| q.as_rule() == Rule::string);
+    let lit = s.map(string_lit).unwrap_or(StringLit { text: String::new(), span: span.clone() });
+    (ItemKind::Header(lit), span)
+}
+
+fn item(p: Pair<Rule>) -> Result<Item, Diagnostic> {
+    let span = span_of(&p);
+    let kind = match p.as_rule() {
+        Rule::assignment => {
+            let mut inner = p.into_inner();
+            let key = ident(next(&mut inner, &span)?);
+            let value = value(next(&mut inner, &span)?)?;
+            ItemKind::Assign(Assignment { key, value })
+        }
+        _ => {
+            let mut kind = None;
+            let mut name = None;
+            let mut items = Vec::new();
+            let mut open_span = span.start..span.start;
+            let text = p.as_str();
+            let base = span.start;
+            for q in p.into_inner() {
+                match q.as_rule() {
+                    Rule::ident if kind.is_none() => kind = Some(ident(q)),
+                    Rule::ident => name = Some(ident(q)),
+                    Rule::assignment | Rule::block => items.push(item(q)?),
+                    _ => {}
+                }
+            }
+            // The brace follows the kind and name; find it after the last of them.
+            let after = name.as_ref().or(kind.as_ref()).map_or(base, |i| i.span.end);
+            if let Some(off) = text[after - base..].find('{') {
+                open_span = after + off..after + off + 1;
+            }
+            let kind = kind.unwrap_or(Ident { name: String::new(), span: span.clone() });
+            ItemKind::Block(Block {
+                kind,
+                name,
+                items,
+                open_comment: None,
+                end_comments: Vec::new(),
+                open_span,
+            })
+        }
+    };
+    Ok(item_from((kind, span)))
+}
+
+fn next<'a>(it: &mut pest::iterators::Pairs<'a, Rule>, span: &Span) -> Result<Pair<'a, Rule>, Diagnostic> {
+    it.next()
+        .ok_or_else(|| Diagnostic::new(Kind::Syntax, "incomplete item", span.clone(), "here"))
+}
+
+fn ident(p: Pair<Rule>) -> Ident {
+    Ident { name: p.as_str().to_string(), span: span_of(&p) }
+}
+
+fn string_lit(p: Pair<Rule>) -> StringLit {
+    let span = span_of(&p);
+    let raw = p.into_inner().next().map_or("", |q| q.as_str());
+    let mut text = String::with_capacity(raw.len());
+    let mut chars = raw.chars();
+    while let Some(c) = chars.next() {
+        if c == '\\' {
+            if let Some(n) = chars.next() {
+                text.push(n);
+            }
+        } else {
+            text.push(c);
+        }
+    }
+    StringLit { text, span }
+}
+
+fn value(p: Pair<Rule>) -> Result<Value, Diagnostic> {
+    let span = span_of(&p);
+    let kind = match p.as_rule() {
+        Rule::quantity => ValueKind::Quantity(quantity(p)?),
+        Rule::string => ValueKind::String(string_lit(p)),
+        Rule::reference => {
+            let base = span.start;
+            let mut parts = Vec::new();
+            let mut off = 0;
+            for part in p.as_str().split('.') {
+                parts.push(Ident { name: part.to_string(), span: base + off..base + off + part.len() });
+                off += part.len() + 1;
+            }
+            ValueKind::Reference(parts)
+        }
+        Rule::list => {
+            let mut values = Vec::new();
+            for q in p.into_inner() {
+                values.push(value(q)?);
+            }
+            ValueKind::List(values)
+        }
+        Rule::range => {
+            let mut qs = Vec::new();
+            for q in p.into_inner() {
+                if q.as_rule() == Rule::quantity {
+                    qs.push(quantity(q)?);
+                }
+            }
+            let mut it = qs.into_iter();
+            let (Some(start), Some(end)) = (it.next(), it.next()) else {
+                return Err(Diagnostic::new(Kind::Syntax, "incomplete range", span, "here"));
+            };
+            ValueKind::Range(Range { start, end, step: it.next() })
+        }
+        _ => return Err(Diagnostic::new(Kind::Syntax, "unexpected value", span, "here")),
+    };
+    Ok(Value { kind, span })
+}
+
+fn quantity(p: Pair<Rule>) -> Result<Quantity, Diagnostic> {
+    let span = span_of(&p);
+    let mut number = None;
+    let mut unit = None;
+    for q in p.into_inner() {
+        match q.as_rule() {
+            Rule::number => number = Some(parse_number(q)?),
+            Rule::unit => unit = Some(UnitText { text: q.as_str().to_string(), span: span_of(&q) }),
+            _ => {}
+        }
+    }
+    let number = number.ok_or_else(|| Diagnostic::new(Kind::Syntax, "missing number", span.clone(), "here"))?;
+    Ok(Quantity { number, unit, span })
+}
+
+fn parse_number(p: Pair<Rule>) -> Result<Number, Diagnostic> {
+    let span = span_of(&p);
+    let inner = p.into_inner().next();
+    match inner {
+        Some(q) if q.as_rule() == Rule::literal => {
+            let text = q.as_str().to_string();
+            let value = text.parse::<f64>().unwrap_or(f64::NAN);
+            Ok(Number { text, value, span })
+        }
+        Some(q) if q.as_rule() == Rule::expression => {
+            let sum = q.into_inner().next();
+            let (text, value) = match sum {
+                Some(s) => eval_sum(s),
+                None => (String::new(), f64::NAN),
+            };
+            Ok(Number { text: format!("({text})"), value, span })
+        }
+        _ => Err(Diagnostic::new(Kind::Syntax, "malformed number", span, "here")),
+    }
+}
+
+/// Evaluates a sum and gives its canonical text (`2 * pi * 1e-8`).
+fn eval_sum(p: Pair<Rule>) -> (String, f64) {
+    let mut text = String::new();
+    let mut acc = 0.0;
+    let mut op = "+";
+    for q in p.into_inner() {
+        match q.as_rule() {
+            Rule::add_op => op = if q.as_str() == "-" { "-" } else { "+" },
+            _ => {
+                let (t, v) = eval_product(q);
+                if text.is_empty() {
+                    text = t;
+                    acc = v;
+                } else {
+                    text = format!("{text} {op} {t}");
+                    acc = if op == "-" { acc - v } else { acc + v };
+                }
+            }
+        }
+    }
+    (text, acc)
+}
+
+fn eval_product(p: Pair<Rule>) -> (String, f64) {
+    let mut text = String::new();
+    let mut acc = 1.0;
+    let mut op = "*";
+    for q in p.into_inner() {
+        match q.as_rule() {
+            Rule::mul_op => op = if q.as_str() == "/" { "/" } else { "*" },
+            _ => {
+                let (t, v) = eval_factor(q);
+                if text.is_empty() {
+                    text = t;
+                    acc = v;
+                } else {
+                    text = format!("{text} {op} {t}");
+                    acc = if op == "/" { acc / v } else { acc * v };
+                }
+            }
+        }
+    }
+    (text, acc)
+}
+
+fn eval_factor(p: Pair<Rule>) -> (String, f64) {
+    let Some(q) = p.into_inner().next() else {
+        return (String::new(), f64::NAN);
+    };
+    match q.as_rule() {
+        Rule::unsigned => (q.as_str().to_string(), q.as_str().parse().unwrap_or(f64::NAN)),
+        Rule::pi => ("pi".to_string(), std::f64::consts::PI),
+        Rule::neg => {
+            let (t, v) = q.into_inner().next().map_or((String::new(), f64::NAN), eval_factor);
+            (format!("-{t}"), -v)
+        }
+        Rule::sum => {
+            let (t, v) = eval_sum(q);
+            (format!("({t})"), v)
+        }
+        _ => (String::new(), f64::NAN),
+    }
+}
+
+/// What a person calls a grammar rule in "expected …" messages.
+fn describe_rule(rule: Rule) -> Option<&'static str> {
+    Some(match rule {
+        Rule::EOI => "end of file",
+        Rule::header => "`case \"title\"`",
+        Rule::assignment | Rule::ident => "a name (a key or a block kind)",
+        Rule::block => "a block",
+        Rule::range => "a range",
+        Rule::list => "a list `[…]`",
+        Rule::quantity | Rule::number | Rule::literal | Rule::expression => "a number",
+        Rule::string => "a string",
+        Rule::reference => "a name",
+        Rule::unit | Rule::unit_term => "a unit",
+        Rule::step_kw => "`step`",
+        Rule::sum | Rule::product | Rule::factor | Rule::unsigned | Rule::pi | Rule::neg => "a number or `pi`",
+        Rule::add_op | Rule::mul_op => "an operator",
+        _ => return None,
+    })
+}
+
+fn syntax_error(source: &str, e: pest::error::Error<Rule>) -> Diagnostic {
+    use pest::error::{ErrorVariant, InputLocation};
+    let start = match e.location {
+        InputLocation::Pos(p) => p,
+        InputLocation::Span((s, _)) => s,
+    };
+    let start = start.min(source.len());
+    // Underline the token at the error (up to the next space), or one character.
+    let rest = &source[start..];
+    let len = rest
+        .char_indices()
+        .find(|(_, c)| c.is_whitespace())
+        .map_or(rest.len(), |(i, _)| i)
+        .max(rest.chars().next().map_or(0, char::len_utf8));
+    let len = len.min(40);
+    let found = if rest.is_empty() {
+        "end of file".to_string()
+    } else {
+        format!("`{}`", &rest[..len])
+    };
+    let mut expected: Vec<&'static str> = match &e.variant {
+        ErrorVariant::ParsingError { positives, .. } => {
+            positives.iter().filter_map(|r| describe_rule(*r)).collect()
+        }
+        ErrorVariant::CustomError { .. } => Vec::new(),
+    };
+    expected.sort_unstable();
+    expected.dedup();
+    let expected_text = match expected.len() {
+        0 => "valid syntax".to_string(),
+        1 => expected[0].to_string(),
+        _ => {
+            let (last, init) = expected.split_last().unwrap_or((&"", &[]));
+            format!("{} or {}", init.join(", "), last)
+        }
+    };
+    let help = syntax_hint(source, start, rest);
+    Diagnostic::new(
+        Kind::Syntax,
+        format!("syntax error: expected {expected_text}, found {found}"),
+        start..start + len,
+        format!("expected {expected_text}"),
+    )
+    .with_help_opt(help)
+}
+
+fn syntax_hint(source: &str, start: usize, rest: &str) -> Option<String> {
+    let prev = source[..start].trim_end();
+    if rest.starts_with(':') {
+        return Some("keys are set with `=`, e.g. `span = 12 m`".into());
+    }
+    if prev.ends_with('=') {
+        return Some(
+            "a value is a number with an optional unit (`12 m`), a string (`\"…\"`), a name, a list `[a, b]` or a range `a .. b step c`"
+                .into(),
+        );
+    }
+    if rest.starts_with('}') || rest.is_empty() {
+        return Some("check that every `{` has its `}` and every key has `= value`".into());
+    }
+    if rest.starts_with(',') || rest.starts_with(';') {
+        return Some("items are separated by spaces or new lines, not by `,` or `;` (commas only separate list elements)".into());
+    }
+    if rest.starts_with('"') {
+        return Some("a string is a value: write `key = \"…\"`".into());
+    }
+    None
+}
+
+/// A comment found in the source: its span (from `#`) and its text after the `#`.
+struct Comment {
+    start: usize,
+    text: String,
+}
+
+/// Finds comments, skipping `#` inside strings.
+fn scan_comments(source: &str) -> Vec<Comment> {
+    let mut out = Vec::new();
+    let bytes = source.as_bytes();
+    let mut i = 0;
+    let mut in_string = false;
+    while i < bytes.len() {
+        let b = bytes[i];
+        if in_string {
+            match b {
+                b'\\' => i += 1,
+                b'"' | b'\n' => in_string = false,
+                _ => {}
+            }
+        } else if b == b'"' {
+            in_string = true;
+        } else if b == b'#' {
+            let end = source[i..].find('\n').map_or(source.len(), |n| i + n);
+            let text = source[i + 1..end].trim_end().to_string();
+            out.push(Comment { start: i, text });
+            i = end;
+            continue;
+        }
+        i += 1;
+    }
+    out
+}
+
+fn same_line(source: &str, a: usize, b: usize) -> bool {
+    let (lo, hi) = if a <= b { (a, b) } else { (b, a) };
+    !source[lo..hi.min(source.len())].contains('\n')
+}
+
+fn has_blank_line(text: &str) -> bool {
+    let mut lines = text.split('\n');
+    lines.next();
+    let mut rest: Vec<&str> = lines.collect();
+    rest.pop();
+    rest.iter().any(|l| l.trim().is_empty())
+}
+
+/// Places each comment on the item it belongs to: a comment on the line where an item ends is
+/// its trailing comment; a comment on the line of a block's `{` is the block's open comment; any
+/// other comment goes above the next item of the same block, or to the block's end comments.
+/// Comments inside a value (a list over several lines) go above its item.
+fn attach_comments(source: &str, file: &mut File) {
+    let comments = scan_comments(source);
+    let mut it = comments.into_iter().peekable();
+    let mut end = Vec::new();
+    attach_in(source, &mut file.items, &mut end, None, 0, source.len(), &mut it);
+    file.end_comments = end;
+}
+
+fn attach_in(
+    source: &str,
+    items: &mut [Item],
+    end_comments: &mut Vec<String>,
+    mut open_comment: Option<&mut Option<String>>,
+    container_start: usize,
+    container_end: usize,
+    comments: &mut std::iter::Peekable<std::vec::IntoIter<Comment>>,
+) {
+    let mut prev_end = container_start;
+    let mut pending: Vec<String> = Vec::new();
+    let mut pending_start: Option<usize> = None;
+    for item in items.iter_mut() {
+        while let Some(c) = comments.peek() {
+            if c.start >= item.span.start {
+                break;
+            }
+            let Some(c) = comments.next() else { break };
+            if let Some(slot) = open_comment.as_deref_mut() {
+                if slot.is_none() && pending.is_empty() && same_line(source, container_start, c.start) {
+                    *slot = Some(c.text);
+                    prev_end = c.start;
+                    continue;
+                }
+            }
+            if pending.is_empty() {
+                pending_start = Some(c.start);
+            }
+            pending.push(c.text);
+        }
+        let lead_start = pending_start.unwrap_or(item.span.start);
+        item.blank_before = has_blank_line(&source[prev_end.min(lead_start)..lead_start]);
+        item.comments_before = std::mem::take(&mut pending);
+        pending_start = None;
+        if let ItemKind::Block(b) = &mut item.kind {
+            let inner_start = b.open_span.end;
+            let inner_end = item.span.end.saturating_sub(1);
+            attach_in(
+                source,
+                &mut b.items,
+                &mut b.end_comments,
+                Some(&mut b.open_comment),
+                inner_start,
+                inner_end,
+                comments,
+            );
+        } else {
+            // Comments inside a multi-line value stay with the item, above it.
+            while let Some(c) = comments.peek() {
+                if c.start >= item.span.end {
+                    break;
+                }
+                if let Some(c) = comments.next() {
+                    item.comments_before.push(c.text);
+                }
+            }
+        }
+        if let Some(c) = comments.peek() {
+            if c.start < container_end && same_line(source, item.span.end, c.start) {
+                if let Some(c) = comments.next() {
+                    item.trailing_comment = Some(c.text);
+                }
+            }
+        }
+        prev_end = item.span.end;
+    }
+    // Comments after the last item, up to the end of this container.
+    while let Some(c) = comments.peek() {
+        if c.start >= container_end {
+            break;
+        }
+        if let Some(c) = comments.next() {
+            if let Some(slot) = open_comment.as_deref_mut() {
+                if items.is_empty() && slot.is_none() && same_line(source, container_start, c.start) {
+                    *slot = Some(c.text);
+                    continue;
+                }
+            }
+            end_comments.push(c.text);
+        }
+    }
+    end_comments.splice(0..0, pending);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn assigns(f: &File) -> Vec<(String, String)> {
+        f.items
+            .iter()
+            .filter_map(|i| match &i.kind {
+                ItemKind::Assign(a) => Some((a.key.name.clone(), format!("{:?}", a.value.kind))),
+                _ => None,
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_number_without_unit_does_not_swallow_the_next_key() {
+        let f = parse("nu = 0.2  rho = 2500 kg/m3").unwrap();
+        let a = assigns(&f);
+        assert_eq!(a.len(), 2);
+        assert!(a[0].1.contains("unit: None"), "{}", a[0].1);
+        assert!(a[1].1.contains("kg/m3"));
+    }
+
+    #[test]
+    fn a_number_without_unit_does_not_swallow_the_next_block() {
+        let f = parse("count = 5 material concrete { E = 31 GPa }\nx = 2 bridge { }").unwrap();
+        assert_eq!(f.items.len(), 4);
+    }
+
+    #[test]
+    fn units_never_start_a_new_line() {
+        let f = parse("count = 5\nm = 3").unwrap();
+        assert_eq!(f.items.len(), 2);
+    }
+
+    #[test]
+    fn ranges_with_and_without_units() {
+        let f = parse("a = 20 m/s .. 120 m/s step 1 m/s\nb = 1 .. 10 step 2\nc = 0.5 m .. 50 m").unwrap();
+        for i in &f.items {
+            let ItemKind::Assign(a) = &i.kind else { panic!() };
+            assert!(matches!(a.value.kind, ValueKind::Range(_)), "{:?}", a.value.kind);
+        }
+    }
+
+    #[test]
+    fn expressions_evaluate() {
+        let f = parse("s = (2 * pi * 1e-8) m3\nt = (1 - (2 + 3) / 5)\nu = (-2*-3)").unwrap();
+        let vals: Vec<f64> = f
+            .items
+            .iter()
+            .map(|i| match &i.kind {
+                ItemKind::Assign(Assignment { value: Value { kind: ValueKind::Quantity(q), .. }, .. }) => q.number.value,
+                _ => f64::NAN,
+            })
+            .collect();
+        assert!((vals[0] - 2.0 * std::f64::consts::PI * 1e-8).abs() < 1e-20);
+        assert_eq!(vals[1], 0.0);
+        assert_eq!(vals[2], 6.0);
+    }
+
+    #[test]
+    fn comments_are_attached() {
+        let src = "# top\ncase \"x\"\n\nbridge {  # open\n  # above span\n  span = 12 m  # trailing\n  # end\n}  # after\n# last\n";
+        let f = parse(src).unwrap();
+        assert_eq!(f.items[0].comments_before, vec![" top"]);
+        let b = &f.items[1];
+        assert!(b.blank_before);
+        assert_eq!(b.trailing_comment.as_deref(), Some(" after"));
+        let ItemKind::Block(blk) = &b.kind else { panic!() };
+        assert_eq!(blk.open_comment.as_deref(), Some(" open"));
+        assert_eq!(blk.items[0].comments_before, vec![" above span"]);
+        assert_eq!(blk.items[0].trailing_comment.as_deref(), Some(" trailing"));
+        assert_eq!(blk.end_comments, vec![" end"]);
+        assert_eq!(f.end_comments, vec![" last"]);
+    }
+
+    #[test]
+    fn hash_in_string_is_not_a_comment() {
+        let f = parse("case \"a # b\"\n").unwrap();
+        assert!(f.end_comments.is_empty());
+    }
+
+    #[test]
+    fn syntax_error_names_what_was_expected() {
+        let e = parse("bridge {\n  span: 12 m\n}").unwrap_err();
+        assert_eq!(e.kind, Kind::Syntax);
+        assert!(e.help.unwrap().contains("`=`"));
+    }
+}
