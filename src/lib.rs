@@ -1,1 +1,3 @@
+pub mod case;
+pub mod cli;
 pub mod dsl;

@@ -3,4 +3,5 @@
 pub mod ast;
 pub mod diagnostic;
 pub mod parse;
-// pub mod units;
+pub mod units;
+pub mod format;

@@ -1,0 +1,432 @@
+//! The typed case: everything a case file says, resolved to SI `f64`, checked, with nothing of
+//! the text left. Downstream modules (models, analyses) see only these types.
+//!
+//! [`resolve`] turns a syntax tree into a [`Case`] or the full list of diagnostics.
+
+pub mod derived;
+pub mod docs;
+pub mod library;
+pub mod resolve;
+pub mod schema;
+pub mod show;
+
+pub use resolve::{Provenance, Resolved, Source, load, resolve};
+
+/// An isotropic elastic material.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Material {
+    pub name: String,
+    /// Young's modulus, Pa.
+    pub e: f64,
+    /// Poisson's ratio.
+    pub nu: f64,
+    /// Density, kg/m³.
+    pub rho: f64,
+}
+
+/// A whole case.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Case {
+    pub title: String,
+    pub materials: Vec<Material>,
+    pub bridge: Bridge,
+    pub track: Track,
+    pub soil: Option<Soil>,
+    pub train: Option<TrainSpec>,
+    pub unevenness: Option<Unevenness>,
+    /// Output points defined in the file (built-in points are added when used).
+    pub points: Vec<Point>,
+    pub analyses: Vec<Analysis>,
+}
+
+/// A simply supported slab-on-beams deck (paper §4.1).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Bridge {
+    /// Distance between bearing lines, m.
+    pub span: f64,
+    /// Deck beyond each bearing line, m.
+    pub overhang: f64,
+    pub slab: Slab,
+    pub beams: Beams,
+    pub bearing: Bearing,
+    pub abutment: Abutment,
+    pub damping: Damping,
+    pub mesh: BridgeMesh,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Slab {
+    /// m
+    pub thickness: f64,
+    /// m
+    pub width: f64,
+    pub material: Material,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Beams {
+    pub count: usize,
+    /// m
+    pub width: f64,
+    /// Depth below the slab, m.
+    pub depth: f64,
+    /// Centre-to-centre, m.
+    pub spacing: f64,
+    pub material: Material,
+}
+
+/// One bearing (there is one under each beam end).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Bearing {
+    /// N/m
+    pub k: f64,
+    /// N·s/m
+    pub c: f64,
+    /// m
+    pub thickness: f64,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Abutment {
+    pub material: Material,
+    /// m
+    pub wall_height: f64,
+    /// m, along the track
+    pub wall_thickness: f64,
+    /// m, along the track
+    pub footing_length: f64,
+    /// m
+    pub footing_thickness: f64,
+    /// m, across the track
+    pub width: f64,
+}
+
+/// Rayleigh damping from ζ at two deck modes (paper Eqs. 3-5).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Damping {
+    /// Damping ratio (fraction, 0.02 for 2 %).
+    pub zeta: f64,
+    /// The two 1-based deck mode numbers i < j.
+    pub modes: [usize; 2],
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct BridgeMesh {
+    /// Element length along the span, m.
+    pub element_size: f64,
+    /// Element size across the deck, m.
+    pub across: f64,
+    pub slab_layers: usize,
+    pub beam_layers: usize,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Track {
+    /// Track modelled beyond each deck end, m.
+    pub approach: f64,
+    /// Gauge, m.
+    pub gauge: f64,
+    pub rail: Rail,
+    pub pad: Pad,
+    pub sleeper: Sleeper,
+    pub ballast: Ballast,
+}
+
+impl Track {
+    /// Distance between the two rail axes (gauge + head width), m.
+    pub fn rail_spacing(&self) -> f64 {
+        self.gauge + self.rail.head_width
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Rail {
+    pub profile: String,
+    /// Bending stiffness of one rail, N·m².
+    pub ei: f64,
+    /// Mass per length of one rail, kg/m.
+    pub mass: f64,
+    /// Width of the rail head, m.
+    pub head_width: f64,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pad {
+    /// N/m
+    pub k: f64,
+    /// N·s/m
+    pub c: f64,
+    /// m
+    pub thickness: f64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SleeperModel {
+    Rigid,
+    Beam,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sleeper {
+    /// m
+    pub length: f64,
+    /// m
+    pub width: f64,
+    /// m
+    pub height: f64,
+    /// kg
+    pub mass: f64,
+    /// m
+    pub spacing: f64,
+    pub model: SleeperModel,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ballast {
+    pub material: Material,
+    /// m
+    pub width: f64,
+    /// m
+    pub height: f64,
+}
+
+/// A homogeneous elastic half-space.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Soil {
+    /// Shear-wave speed, m/s.
+    pub cs: f64,
+    /// Compression-wave speed, m/s.
+    pub cp: f64,
+    /// Poisson's ratio (from cs and cp).
+    pub nu: f64,
+    /// Density, kg/m³.
+    pub rho: f64,
+    /// Attenuation coefficient α of paper Eq. 1, 1/s.
+    pub damping: f64,
+    /// BEM stability parameter β = C_p Δt / l.
+    pub beta: f64,
+    /// Size of the boundary elements, m.
+    pub element_size: f64,
+    /// Free surface meshed around each footprint, m.
+    pub extent: f64,
+}
+
+impl Soil {
+    /// Shear modulus G = ρ C_s², Pa.
+    pub fn shear_modulus(&self) -> f64 {
+        self.rho * self.cs * self.cs
+    }
+}
+
+/// Which train runs.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TrainSpec {
+    /// `train = library.NAME`
+    Library(String),
+    /// A `train { … }` block with bogie and car types.
+    Vehicles(CustomTrain),
+    /// A `train { … }` block with axle positions and loads.
+    PointForces {
+        name: String,
+        /// m, from the first axle
+        positions: Vec<f64>,
+        /// N
+        loads: Vec<f64>,
+    },
+}
+
+/// A bogie type (paper Eqs. 7-9).
+#[derive(Clone, Debug, PartialEq)]
+pub struct BogieType {
+    pub name: String,
+    /// Frame mass M_b, kg.
+    pub mass: f64,
+    /// Frame pitch inertia J_b, kg·m².
+    pub pitch_inertia: f64,
+    /// One wheelset M_w, kg.
+    pub wheelset_mass: f64,
+    /// Axle distance 2 l_w, m.
+    pub wheelbase: f64,
+    /// N/m, N·s/m
+    pub k1: f64,
+    pub c1: f64,
+    pub k2: f64,
+    pub c2: f64,
+}
+
+/// What a car end rests on.
+#[derive(Clone, Debug, PartialEq)]
+pub enum CarEnd {
+    /// Its own bogie, or (at an articulation) the bogie it shares with the neighbour.
+    Bogie(BogieType),
+    /// The articulated bogie described by the neighbouring car.
+    Shared,
+}
+
+/// A car of a custom train, in consist order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Car {
+    /// The car type's name.
+    pub name: String,
+    /// Body mass M_c, kg.
+    pub mass: f64,
+    /// Body pitch inertia J_c, kg·m².
+    pub pitch_inertia: f64,
+    /// m
+    pub length: f64,
+    /// 2 l_c, m.
+    pub bogie_distance: f64,
+    pub front: CarEnd,
+    pub rear: CarEnd,
+    /// From the front end to the front bogie centre, m (None: the default rule).
+    pub front_overhang: Option<f64>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct CustomTrain {
+    pub name: String,
+    pub cars: Vec<Car>,
+}
+
+/// Unevenness PSD models (one-sided, in wavenumber k in rad/m, S in m³).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Psd {
+    /// S(k) = S0 (k/k0)^−w (paper Eq. 18).
+    PowerLaw { s0: f64, k0: f64, w: f64 },
+    /// ISO 8608 class A … H.
+    Iso8608 { class: char },
+    GermanLow,
+    GermanHigh,
+    /// US FRA track class 1 … 6.
+    Fra { class: u8 },
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Amplitudes {
+    Deterministic,
+    Random,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Unevenness {
+    pub psd: Psd,
+    /// Wavenumber band [k_min, k_max], rad/m.
+    pub band: [f64; 2],
+    pub harmonics: usize,
+    pub seed: u64,
+    pub amplitudes: Amplitudes,
+}
+
+/// The surface an output point lies on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Surface {
+    Deck,
+    LeftRail,
+    RightRail,
+    BearingTop,
+}
+
+/// An output point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Point {
+    pub name: String,
+    /// Along the track from the first bearing line, m.
+    pub x: f64,
+    /// Across from the centreline, positive to the left, m.
+    pub y: f64,
+    pub surface: Surface,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SoilSetting {
+    Off,
+    On,
+    Both,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum VehicleModel {
+    Force,
+    Mass,
+    Multibody,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Contact {
+    Linear,
+    Hertz,
+}
+
+/// Options shared by passages and sweeps.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PassageOptions {
+    pub model: VehicleModel,
+    pub soil: SoilSetting,
+    pub unevenness: bool,
+    pub contact: Contact,
+    /// s
+    pub dt: f64,
+    /// s
+    pub free_vibration: f64,
+    pub points: Vec<Point>,
+}
+
+/// One analysis to run.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Analysis {
+    Modes {
+        label: String,
+        count: usize,
+        /// Hz
+        max_frequency: Option<f64>,
+        soil: SoilSetting,
+    },
+    Receptance {
+        label: String,
+        /// N, on each rail
+        load: f64,
+        /// s
+        pulse: f64,
+        /// s
+        duration: f64,
+        /// s
+        dt: f64,
+        soil: SoilSetting,
+        points: Vec<Point>,
+    },
+    Passage {
+        label: String,
+        /// m/s
+        speeds: Vec<f64>,
+        options: PassageOptions,
+    },
+    Sweep {
+        label: String,
+        /// m/s: start, end, step
+        speeds: [f64; 3],
+        options: PassageOptions,
+        /// Deck acceleration limit, m/s².
+        limit: f64,
+    },
+}
+
+impl Analysis {
+    pub fn label(&self) -> &str {
+        match self {
+            Analysis::Modes { label, .. }
+            | Analysis::Receptance { label, .. }
+            | Analysis::Passage { label, .. }
+            | Analysis::Sweep { label, .. } => label,
+        }
+    }
+}
+
+/// The speeds of a sweep: start, start + step, … up to end (inclusive within half a step).
+pub fn sweep_speeds(range: [f64; 3]) -> Vec<f64> {
+    let [start, end, step] = range;
+    if !(step > 0.0) || !(end >= start) {
+        return Vec::new();
+    }
+    let n = ((end - start) / step + 1e-9).floor() as usize;
+    (0..=n).map(|i| start + i as f64 * step).collect()
+}

@@ -1,0 +1,674 @@
+//! The schema of the case language: every block, every key, its meaning, unit, default and
+//! allowed range. The resolver reads values through it, the validator reports unknown keys
+//! against it, and `hst doc` prints it as the language reference (`docs/language.md`).
+
+use crate::dsl::units::Dim;
+
+/// Whether a block takes a name after its kind.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NameRule {
+    /// `bridge { … }`
+    None,
+    /// `material concrete { … }`
+    Required,
+}
+
+/// A block kind and what it may contain.
+#[derive(Debug)]
+pub struct BlockSchema {
+    /// The word before the brace (for analyses, `analysis`).
+    pub kind: &'static str,
+    /// For `analysis modes { … }` and the like: the word that selects this variant.
+    pub variant: Option<&'static str>,
+    pub doc: &'static str,
+    pub name: NameRule,
+    /// The block must appear in its parent.
+    pub required: bool,
+    /// The block may appear more than once (then it is named, or a variant).
+    pub repeat: bool,
+    pub fields: &'static [Field],
+    pub blocks: &'static [&'static BlockSchema],
+}
+
+impl BlockSchema {
+    /// The field with this key.
+    pub fn field(&self, key: &str) -> Option<&'static Field> {
+        self.fields.iter().find(|f| f.key == key)
+    }
+
+    /// The child block schemas of this kind (several for `analysis`).
+    pub fn children<'k>(&self, kind: &'k str) -> impl Iterator<Item = &'static BlockSchema> + 'k {
+        self.blocks.iter().copied().filter(move |b| b.kind == kind)
+    }
+
+    /// The title used in documentation: `bridge`, `analysis sweep`, `material NAME`.
+    pub fn title(&self) -> String {
+        match (self.variant, self.name) {
+            (Some(v), _) => format!("{} {}", self.kind, v),
+            (None, NameRule::Required) => format!("{} NAME", self.kind),
+            (None, NameRule::None) => self.kind.to_string(),
+        }
+    }
+}
+
+/// What kind of thing a reference names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RefKind {
+    Material,
+    Point,
+    Bogie,
+    Car,
+}
+
+impl RefKind {
+    pub fn describe(self) -> &'static str {
+        match self {
+            RefKind::Material => "material",
+            RefKind::Point => "output point",
+            RefKind::Bogie => "bogie",
+            RefKind::Car => "car",
+        }
+    }
+}
+
+/// Which built-in library a `library.NAME` value is taken from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LibKind {
+    Train,
+    Rail,
+}
+
+/// The type of a key's value.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Ty {
+    /// A number with a unit of this dimension (a plain number if dimensionless; `%` allowed).
+    Quantity(Dim),
+    /// A whole number.
+    Integer,
+    /// `on` / `off` (also `true` / `false`, `yes` / `no`).
+    Bool,
+    /// One word of a fixed set.
+    Choice(&'static [&'static str]),
+    /// The name of an item defined in the file.
+    Ref(RefKind),
+    /// A bogie type's name or the word `shared` (a car end on an articulated bogie).
+    BogieOrShared,
+    /// `library.NAME`.
+    Library(LibKind),
+    /// A string.
+    Text,
+    /// A list of quantities of this dimension.
+    QuantityList(Dim),
+    /// A list of whole numbers.
+    IntegerList,
+    /// A list of names.
+    RefList(RefKind),
+    /// `start .. end step increment` of this dimension.
+    SteppedRange(Dim),
+    /// `start .. end` of this dimension (no step).
+    Interval(Dim),
+}
+
+/// The default of a key.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Fallback {
+    /// The key must be given.
+    Required,
+    /// The key may be left out; nothing is assumed.
+    Optional,
+    /// A value in SI units.
+    Si(f64),
+    /// A word (for choices, booleans, references and library names).
+    Word(&'static str),
+    /// A list of whole numbers.
+    Integers(&'static [i64]),
+    /// An interval in SI units.
+    Between(f64, f64),
+    /// Computed from other values; the text says how.
+    Derived(&'static str),
+}
+
+/// The physical range a value must lie in.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Check {
+    Any,
+    /// > 0
+    Positive,
+    /// ≥ 0
+    NonNegative,
+    /// −1 < ν < 0.5
+    Poisson,
+    /// 0 ≤ ζ < 1
+    DampingRatio,
+    /// A whole number ≥ the bound.
+    AtLeast(i64),
+}
+
+/// One key of a block.
+#[derive(Debug)]
+pub struct Field {
+    pub key: &'static str,
+    pub doc: &'static str,
+    pub ty: Ty,
+    pub default: Fallback,
+    pub check: Check,
+}
+
+const fn f(key: &'static str, ty: Ty, default: Fallback, check: Check, doc: &'static str) -> Field {
+    Field { key, doc, ty, default, check }
+}
+
+const fn block(
+    kind: &'static str,
+    name: NameRule,
+    required: bool,
+    repeat: bool,
+    doc: &'static str,
+    fields: &'static [Field],
+    blocks: &'static [&'static BlockSchema],
+) -> BlockSchema {
+    BlockSchema { kind, variant: None, doc, name, required, repeat, fields, blocks }
+}
+
+use Check::*;
+use Fallback::*;
+use Ty::*;
+
+const ON_OFF_BOTH: &[&str] = &["off", "on", "both"];
+/// The vehicle model levels of a passage.
+pub const VEHICLE_MODELS: &[&str] = &["force", "mass", "multibody"];
+
+/// Top level of a case file.
+pub static FILE: BlockSchema = block(
+    "file",
+    NameRule::None,
+    true,
+    false,
+    "A case file: an optional `case \"title\"` line, then the blocks below in any order.",
+    &[f(
+        "train",
+        Library(LibKind::Train),
+        Optional,
+        Any,
+        "A train from the library, `library.paper_hst` or `library.hslm_a1` … `library.hslm_a10`; or write a `train { … }` block instead. Required by `passage` and `sweep` analyses.",
+    )],
+    &[&MATERIAL, &BRIDGE, &TRACK, &SOIL, &TRAIN, &UNEVENNESS, &POINT, &MODES, &RECEPTANCE, &PASSAGE, &SWEEP],
+);
+
+pub static MATERIAL: BlockSchema = block(
+    "material",
+    NameRule::Required,
+    false,
+    true,
+    "An isotropic linear elastic material, referred to by its name (`material = NAME`).",
+    &[
+        f("E", Quantity(Dim::PRESSURE), Required, Positive, "Young's modulus."),
+        f("nu", Quantity(Dim::NONE), Required, Poisson, "Poisson's ratio, −1 < ν < 0.5."),
+        f("rho", Quantity(Dim::DENSITY), Required, Positive, "Density."),
+    ],
+    &[],
+);
+
+pub static BRIDGE: BlockSchema = block(
+    "bridge",
+    NameRule::None,
+    true,
+    false,
+    "A simply supported deck: a slab on beams, on bearings, on two abutments (paper §4.1).",
+    &[
+        f("span", Quantity(Dim::LENGTH), Required, Positive, "Distance between the bearing lines."),
+        f(
+            "overhang",
+            Quantity(Dim::LENGTH),
+            Si(0.0),
+            NonNegative,
+            "Length of deck beyond each bearing line.",
+        ),
+    ],
+    &[&SLAB, &BEAMS, &BEARING, &ABUTMENT, &DAMPING, &BRIDGE_MESH],
+);
+
+pub static SLAB: BlockSchema = block(
+    "slab",
+    NameRule::None,
+    true,
+    false,
+    "The deck slab, resting on the beams.",
+    &[
+        f("thickness", Quantity(Dim::LENGTH), Required, Positive, "Slab thickness."),
+        f(
+            "width",
+            Quantity(Dim::LENGTH),
+            Derived("beam count × beam spacing"),
+            Positive,
+            "Slab width across the track.",
+        ),
+        f("material", Ref(RefKind::Material), Required, Any, "The slab's material."),
+    ],
+    &[],
+);
+
+pub static BEAMS: BlockSchema = block(
+    "beams",
+    NameRule::None,
+    true,
+    false,
+    "Longitudinal rectangular beams under the slab, equally spaced and centred on the track.",
+    &[
+        f("count", Integer, Required, AtLeast(1), "Number of beams."),
+        f("width", Quantity(Dim::LENGTH), Required, Positive, "Beam width."),
+        f("depth", Quantity(Dim::LENGTH), Required, Positive, "Beam depth below the slab."),
+        f("spacing", Quantity(Dim::LENGTH), Required, Positive, "Centre-to-centre distance between beams."),
+        f("material", Ref(RefKind::Material), Required, Any, "The beams' material."),
+    ],
+    &[],
+);
+
+pub static BEARING: BlockSchema = block(
+    "bearing",
+    NameRule::None,
+    true,
+    false,
+    "One laminated rubber bearing under each beam end, a vertical spring-dashpot.",
+    &[
+        f("k", Quantity(Dim::STIFFNESS), Required, Positive, "Vertical stiffness of one bearing."),
+        f("c", Quantity(Dim::DAMPING), Si(0.0), NonNegative, "Vertical damping of one bearing."),
+        f("thickness", Quantity(Dim::LENGTH), Si(0.02), Positive, "Bearing thickness."),
+    ],
+    &[],
+);
+
+pub static ABUTMENT: BlockSchema = block(
+    "abutment",
+    NameRule::None,
+    true,
+    false,
+    "The two concrete abutments (identical), each a wall on a footing on the soil surface. The paper's Fig. 4b is not available: the defaults are an assumption.",
+    &[
+        f("material", Ref(RefKind::Material), Required, Any, "The abutments' material."),
+        f("wall_height", Quantity(Dim::LENGTH), Si(2.0), Positive, "Height of the wall from the top of the footing to the bearings."),
+        f("wall_thickness", Quantity(Dim::LENGTH), Si(1.0), Positive, "Thickness of the wall along the track."),
+        f("footing_length", Quantity(Dim::LENGTH), Si(3.0), Positive, "Length of the footing along the track."),
+        f("footing_thickness", Quantity(Dim::LENGTH), Si(1.0), Positive, "Thickness of the footing."),
+        f(
+            "width",
+            Quantity(Dim::LENGTH),
+            Derived("slab width + 1 m"),
+            Positive,
+            "Width of wall and footing across the track.",
+        ),
+    ],
+    &[],
+);
+
+pub static DAMPING: BlockSchema = block(
+    "damping",
+    NameRule::None,
+    true,
+    false,
+    "Rayleigh damping C = α0 M + α1 K with the ratio ζ at two deck modes (paper Eqs. 3-5).",
+    &[
+        f("zeta", Quantity(Dim::NONE), Required, DampingRatio, "Damping ratio at both modes, 0 ≤ ζ < 1 (`2 %` or `0.02`)."),
+        f(
+            "modes",
+            IntegerList,
+            Integers(&[1, 4]),
+            AtLeast(1),
+            "The two deck modes i, j (1-based, in order of frequency) at which ζ is set.",
+        ),
+    ],
+    &[],
+);
+
+pub static BRIDGE_MESH: BlockSchema = block(
+    "mesh",
+    NameRule::None,
+    false,
+    false,
+    "Finite-element mesh density of deck, abutments and track.",
+    &[
+        f("element_size", Quantity(Dim::LENGTH), Si(0.5), Positive, "Element length along the span."),
+        f(
+            "across",
+            Quantity(Dim::LENGTH),
+            Derived("element_size"),
+            Positive,
+            "Element size across the deck.",
+        ),
+        f("slab_layers", Integer, Si(1.0), AtLeast(1), "Elements through the slab thickness."),
+        f("beam_layers", Integer, Si(2.0), AtLeast(1), "Elements through the beam depth."),
+    ],
+    &[],
+);
+
+pub static TRACK: BlockSchema = block(
+    "track",
+    NameRule::None,
+    true,
+    false,
+    "A ballasted track on the deck and on the approaches: two rails on pads on sleepers on ballast.",
+    &[
+        f(
+            "approach",
+            Quantity(Dim::LENGTH),
+            Si(15.0),
+            NonNegative,
+            "Length of track modelled beyond each end of the deck.",
+        ),
+        f(
+            "gauge",
+            Quantity(Dim::LENGTH),
+            Si(1.435),
+            Positive,
+            "Track gauge between the rail heads' inner edges (standard gauge by default).",
+        ),
+    ],
+    &[&RAIL, &PAD, &SLEEPER, &BALLAST],
+);
+
+pub static RAIL: BlockSchema = block(
+    "rail",
+    NameRule::None,
+    false,
+    false,
+    "The rails, Euler-Bernoulli beams. Values not given come from the profile.",
+    &[
+        f("profile", Library(LibKind::Rail), Word("library.uic60"), Any, "Rail profile: `library.uic60` or `library.uic54`."),
+        f("EI", Quantity(Dim::BENDING_STIFFNESS), Derived("the profile's"), Positive, "Vertical bending stiffness of one rail."),
+        f("mass", Quantity(Dim::MASS_PER_LENGTH), Derived("the profile's"), Positive, "Mass per length of one rail."),
+    ],
+    &[],
+);
+
+pub static PAD: BlockSchema = block(
+    "pad",
+    NameRule::None,
+    true,
+    false,
+    "Rail pads, one spring-dashpot between each rail and each sleeper.",
+    &[
+        f("k", Quantity(Dim::STIFFNESS), Required, Positive, "Stiffness of one pad."),
+        f("c", Quantity(Dim::DAMPING), Si(0.0), NonNegative, "Damping of one pad."),
+        f("thickness", Quantity(Dim::LENGTH), Si(0.01), Positive, "Pad thickness."),
+    ],
+    &[],
+);
+
+pub static SLEEPER: BlockSchema = block(
+    "sleeper",
+    NameRule::None,
+    true,
+    false,
+    "Monoblock sleepers, equally spaced.",
+    &[
+        f("length", Quantity(Dim::LENGTH), Required, Positive, "Sleeper length across the track."),
+        f("width", Quantity(Dim::LENGTH), Required, Positive, "Sleeper width along the track."),
+        f("height", Quantity(Dim::LENGTH), Required, Positive, "Sleeper height under the rail."),
+        f("mass", Quantity(Dim::MASS), Required, Positive, "Mass of one sleeper."),
+        f("spacing", Quantity(Dim::LENGTH), Required, Positive, "Distance between sleepers."),
+        f("model", Choice(&["rigid", "beam"]), Word("rigid"), Any, "A sleeper is a rigid body or a beam."),
+    ],
+    &[],
+);
+
+pub static BALLAST: BlockSchema = block(
+    "ballast",
+    NameRule::None,
+    true,
+    false,
+    "The ballast layer, a prism of solid elements under the sleepers.",
+    &[
+        f("material", Ref(RefKind::Material), Required, Any, "The ballast's material."),
+        f("width", Quantity(Dim::LENGTH), Required, Positive, "Width of the ballast layer."),
+        f("height", Quantity(Dim::LENGTH), Required, Positive, "Height of the ballast layer."),
+    ],
+    &[],
+);
+
+pub static SOIL: BlockSchema = block(
+    "soil",
+    NameRule::None,
+    false,
+    false,
+    "A homogeneous elastic half-space under the abutments, by boundary elements (paper Eq. 1). Give `cp` or `nu`, not both.",
+    &[
+        f("cs", Quantity(Dim::VELOCITY), Required, Positive, "Shear-wave speed C_s."),
+        f("cp", Quantity(Dim::VELOCITY), Derived("from cs and nu"), Positive, "Compression-wave speed C_p, > C_s·√2."),
+        f("nu", Quantity(Dim::NONE), Derived("from cs and cp"), Poisson, "Poisson's ratio, 0 < ν < 0.5."),
+        f("rho", Quantity(Dim::DENSITY), Required, Positive, "Density."),
+        f(
+            "damping",
+            Quantity(Dim::FREQUENCY),
+            Si(0.0),
+            NonNegative,
+            "Attenuation coefficient α of Eq. 1 (Barkan): history terms are damped by exp(−2πα·t).",
+        ),
+        f(
+            "beta",
+            Quantity(Dim::NONE),
+            Si(0.5),
+            Positive,
+            "Time-step stability parameter β = C_p Δt / l of the boundary elements (l: element size).",
+        ),
+    ],
+    &[&SOIL_MESH],
+);
+
+pub static SOIL_MESH: BlockSchema = block(
+    "mesh",
+    NameRule::None,
+    false,
+    false,
+    "Boundary-element mesh of the soil surface: the footprints and the free surface around them.",
+    &[
+        f("element_size", Quantity(Dim::LENGTH), Si(1.0), Positive, "Size of the 9-node boundary elements."),
+        f("extent", Quantity(Dim::LENGTH), Si(6.0), NonNegative, "Width of free surface meshed around each footprint."),
+    ],
+    &[],
+);
+
+pub static TRAIN: BlockSchema = block(
+    "train",
+    NameRule::None,
+    false,
+    false,
+    "A train defined in full: bogie and car types and the order of the cars (`consist`); or, for a moving-force train, the axle positions and loads. Use either `train = library.NAME` or this block.",
+    &[
+        f("name", Text, Word("custom train"), Any, "Name shown in outputs."),
+        f("consist", RefList(RefKind::Car), Optional, Any, "The cars from front to rear, by car type."),
+        f(
+            "axle_positions",
+            QuantityList(Dim::LENGTH),
+            Optional,
+            NonNegative,
+            "Moving-force train: axle positions from the first axle.",
+        ),
+        f("axle_loads", QuantityList(Dim::FORCE), Optional, Positive, "Moving-force train: axle loads."),
+    ],
+    &[&BOGIE, &CAR],
+);
+
+pub static BOGIE: BlockSchema = block(
+    "bogie",
+    NameRule::Required,
+    false,
+    true,
+    "A bogie type (paper Eqs. 7-9): frame, two wheelsets, primary and secondary suspension.",
+    &[
+        f("mass", Quantity(Dim::MASS), Required, Positive, "Bogie frame mass M_b."),
+        f("pitch_inertia", Quantity(Dim::INERTIA), Required, Positive, "Bogie pitch inertia J_b."),
+        f("wheelset_mass", Quantity(Dim::MASS), Required, Positive, "Mass of one wheelset M_w."),
+        f("wheelbase", Quantity(Dim::LENGTH), Required, Positive, "Distance between the two axles, 2 l_w."),
+        f("k1", Quantity(Dim::STIFFNESS), Required, Positive, "Primary suspension stiffness per wheelset."),
+        f("c1", Quantity(Dim::DAMPING), Si(0.0), NonNegative, "Primary suspension damping per wheelset."),
+        f("k2", Quantity(Dim::STIFFNESS), Required, Positive, "Secondary suspension stiffness."),
+        f("c2", Quantity(Dim::DAMPING), Si(0.0), NonNegative, "Secondary suspension damping."),
+    ],
+    &[],
+);
+
+pub static CAR: BlockSchema = block(
+    "car",
+    NameRule::Required,
+    false,
+    true,
+    "A car type (paper Eq. 14): a body with bounce and pitch on two bogie points 2 l_c apart. An end marked `shared` rests on the articulated (Jacobs) bogie named by the neighbouring car.",
+    &[
+        f("mass", Quantity(Dim::MASS), Required, Positive, "Car-body mass M_c."),
+        f("pitch_inertia", Quantity(Dim::INERTIA), Required, Positive, "Car-body pitch inertia J_c."),
+        f("length", Quantity(Dim::LENGTH), Required, Positive, "Length over couplers (or articulations)."),
+        f("bogie_distance", Quantity(Dim::LENGTH), Required, Positive, "Distance between the bogie centres, 2 l_c."),
+        f("front", BogieOrShared, Required, Any, "The front bogie type, or `shared`."),
+        f("rear", BogieOrShared, Required, Any, "The rear bogie type, or `shared`."),
+        f(
+            "front_overhang",
+            Quantity(Dim::LENGTH),
+            Derived("0 at an articulated end; else length − bogie_distance − rear overhang, split evenly when both ends are own bogies"),
+            NonNegative,
+            "Distance from the front end to the front bogie centre.",
+        ),
+    ],
+    &[],
+);
+
+/// Unevenness models.
+pub const PSD_MODELS: &[&str] = &["power_law", "iso8608", "german_low", "german_high", "fra"];
+
+pub static UNEVENNESS: BlockSchema = block(
+    "unevenness",
+    NameRule::None,
+    false,
+    false,
+    "Random rail unevenness by the spectral representation (paper Eqs. 17-18). One-sided PSD in wavenumber (rad/m).",
+    &[
+        f(
+            "psd",
+            Choice(PSD_MODELS),
+            Word("power_law"),
+            Any,
+            "PSD model: `power_law` S(k) = S0 (k/k0)^−w (paper Eq. 18); `iso8608` (class A-H); `german_low`, `german_high`; `fra` (class 1-6).",
+        ),
+        f("S0", Quantity(Dim::PSD_WAVENUMBER), Si(6.283185307179586e-8), Positive, "power_law: S(k0), 2π×10⁻⁸ m³ in the paper."),
+        f("k0", Quantity(Dim::WAVENUMBER), Si(1.0), Positive, "power_law: reference wavenumber."),
+        f("w", Quantity(Dim::NONE), Si(3.5), Positive, "power_law: exponent."),
+        f("class", Text, Optional, Any, "iso8608: class `A` … `H`; fra: class `1` … `6`."),
+        f(
+            "wavelengths",
+            Interval(Dim::LENGTH),
+            Between(0.5, 50.0),
+            Positive,
+            "Band of wavelengths generated (the paper gives none; 0.5 m to 50 m assumed). Or give `band`.",
+        ),
+        f("band", Interval(Dim::WAVENUMBER), Derived("2π / wavelengths"), Positive, "Band of wavenumbers generated."),
+        f("harmonics", Integer, Si(1000.0), AtLeast(1), "Number of harmonics n in Eq. 17."),
+        f("seed", Integer, Si(1.0), AtLeast(0), "Seed of the random phases (and amplitudes)."),
+        f(
+            "amplitudes",
+            Choice(&["deterministic", "random"]),
+            Word("deterministic"),
+            Any,
+            "`deterministic` √(2 S Δk) (Eq. 17) or `random` (Gaussian Fourier coefficients).",
+        ),
+    ],
+    &[],
+);
+
+pub static POINT: BlockSchema = block(
+    "point",
+    NameRule::Required,
+    false,
+    true,
+    "A named output point on the deck top or a rail, in addition to the built-in points.",
+    &[
+        f("x", Quantity(Dim::LENGTH), Required, Any, "Distance along the track from the first bearing line."),
+        f("y", Quantity(Dim::LENGTH), Si(0.0), Any, "Distance across from the track centreline (positive to the left)."),
+        f("on", Choice(&["deck", "left_rail", "right_rail"]), Word("deck"), Any, "The surface the point lies on."),
+    ],
+    &[],
+);
+
+const POINTS_DOC: &str = "Output points: built-in (`deck.midspan`, …) or defined with `point`.";
+
+const fn analysis(variant: &'static str, doc: &'static str, fields: &'static [Field]) -> BlockSchema {
+    BlockSchema {
+        kind: "analysis",
+        variant: Some(variant),
+        doc,
+        name: NameRule::Required,
+        required: false,
+        repeat: true,
+        fields,
+        blocks: &[],
+    }
+}
+
+pub static MODES: BlockSchema = analysis(
+    "modes",
+    "Natural frequencies and mode shapes of the track-bridge model, classified by shape.",
+    &[
+        f("label", Text, Derived("the analysis kind"), Any, "Name of the output folder."),
+        f("count", Integer, Si(10.0), AtLeast(1), "Number of modes."),
+        f("max_frequency", Quantity(Dim::FREQUENCY), Optional, Positive, "Highest frequency of interest."),
+        f("soil", Choice(ON_OFF_BOTH), Word("off"), Any, "Fixed base (`off`), on the half-space (`on`), or `both`."),
+    ],
+);
+
+pub static RECEPTANCE: BlockSchema = analysis(
+    "receptance",
+    "Response to a short impulse on both rails at midspan (paper Fig. 7): time history, spectrum, identified frequency and damping.",
+    &[
+        f("label", Text, Derived("the analysis kind"), Any, "Name of the output folder."),
+        f("load", Quantity(Dim::FORCE), Si(-1.0), Any, "Force on each rail during the pulse (negative downwards)."),
+        f("pulse", Quantity(Dim::TIME), Si(0.045), Positive, "Duration of the rectangular pulse."),
+        f("duration", Quantity(Dim::TIME), Si(1.0), Positive, "Length of the computed history."),
+        f("dt", Quantity(Dim::TIME), Si(0.001), Positive, "Time step."),
+        f("soil", Choice(ON_OFF_BOTH), Word("off"), Any, "Fixed base (`off`), on the half-space (`on`), or `both`."),
+        f("points", RefList(RefKind::Point), Derived("[deck.midspan]"), Any, POINTS_DOC),
+    ],
+);
+
+pub static PASSAGE: BlockSchema = analysis(
+    "passage",
+    "The train crossing the bridge at each listed speed: deck, rail and vehicle responses and wheel-rail forces.",
+    &[
+        f("label", Text, Derived("the analysis kind"), Any, "Name of the output folder."),
+        f("speeds", QuantityList(Dim::VELOCITY), Required, Positive, "Train speeds."),
+        f("model", Choice(VEHICLE_MODELS), Word("multibody"), Any, "Vehicle model: moving `force`s, moving `mass`es, or `multibody`."),
+        f("soil", Choice(ON_OFF_BOTH), Word("off"), Any, "Fixed base (`off`), on the half-space (`on`), or `both`."),
+        f("unevenness", Bool, Word("off"), Any, "Add the `unevenness` profile to the contact (Eq. 16)."),
+        f("contact", Choice(&["linear", "hertz"]), Word("linear"), Any, "Linear contact spring (Eq. 15) or nonlinear Hertz law with loss of contact."),
+        f("dt", Quantity(Dim::TIME), Si(0.001), Positive, "Time step."),
+        f("free_vibration", Quantity(Dim::TIME), Si(1.0), NonNegative, "Time computed after the last axle leaves the bridge."),
+        f("points", RefList(RefKind::Point), Derived("[deck.midspan]"), Any, POINTS_DOC),
+    ],
+);
+
+pub static SWEEP: BlockSchema = analysis(
+    "sweep",
+    "Peak responses against train speed (paper Fig. 12), with the resonance speeds V = f·d/i.",
+    &[
+        f("label", Text, Derived("the analysis kind"), Any, "Name of the output folder."),
+        f("speeds", SteppedRange(Dim::VELOCITY), Required, Positive, "Speeds `start .. end step increment`."),
+        f("model", Choice(VEHICLE_MODELS), Word("multibody"), Any, "Vehicle model: moving `force`s, moving `mass`es, or `multibody`."),
+        f("soil", Choice(ON_OFF_BOTH), Word("off"), Any, "Fixed base (`off`), on the half-space (`on`), or `both`."),
+        f("unevenness", Bool, Word("off"), Any, "Add the `unevenness` profile to the contact (Eq. 16)."),
+        f("contact", Choice(&["linear", "hertz"]), Word("linear"), Any, "Linear contact spring (Eq. 15) or nonlinear Hertz law with loss of contact."),
+        f("dt", Quantity(Dim::TIME), Si(0.001), Positive, "Time step."),
+        f("free_vibration", Quantity(Dim::TIME), Si(1.0), NonNegative, "Time computed after the last axle leaves the bridge."),
+        f("points", RefList(RefKind::Point), Derived("[deck.midspan]"), Any, POINTS_DOC),
+        f("limit", Quantity(Dim::ACCELERATION), Si(3.5), Positive, "Deck acceleration limit drawn and checked (3.5 m/s² ballasted track, EN 1990 A2.4.4.2.1)."),
+    ],
+);
+
+/// Every block schema, depth first from the top, for documentation and tests.
+pub fn all_blocks() -> Vec<&'static BlockSchema> {
+    fn walk(b: &'static BlockSchema, out: &mut Vec<&'static BlockSchema>) {
+        out.push(b);
+        for c in b.blocks {
+            walk(c, out);
+        }
+    }
+    let mut out = Vec::new();
+    walk(&FILE, &mut out);
+    out
+}
