@@ -2,7 +2,7 @@
 //!
 //! Rules, chosen to read well and diff well:
 //! - two spaces of indentation per block level, one item per line;
-//! - a block whose body is at most four assignments, with no comments inside, that fits in
+//! - a block whose body is at most five assignments, with no comments inside, that fits in
 //!   [`WIDTH`] columns is written on one line: `material concrete { E = 31 GPa  nu = 0.2 }`;
 //! - numbers and units are kept as written (`560e6 N/m` stays), spacing is normalised
 //!   (`12 m`, `a .. b step c`, `[1, 4]`); a list too long for one line gets one element a line;
@@ -15,7 +15,7 @@ use super::ast::*;
 
 /// Longest line the formatter aims for.
 pub const WIDTH: usize = 96;
-const MAX_INLINE_ITEMS: usize = 4;
+const MAX_INLINE_ITEMS: usize = 5;
 
 /// The canonical text of a file.
 pub fn format_file(file: &File) -> String {
