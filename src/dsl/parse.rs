@@ -296,7 +296,10 @@ fn syntax_error(source: &str, e: pest::error::Error<Rule>) -> Diagnostic {
         .find(|(_, c)| c.is_whitespace())
         .map_or(rest.len(), |(i, _)| i)
         .max(rest.chars().next().map_or(0, char::len_utf8));
-    let len = len.min(40);
+    let mut len = len.min(40);
+    while !rest.is_char_boundary(len) {
+        len -= 1;
+    }
     let found = if rest.is_empty() {
         "end of file".to_string()
     } else {
