@@ -117,7 +117,11 @@ pub fn main() -> ExitCode {
     };
     let mut stdout = std::io::stdout().lock();
     let mut stderr = std::io::stderr().lock();
-    let mut io = Io { stdout: &mut stdout, stderr: &mut stderr, style };
+    let mut io = Io {
+        stdout: &mut stdout,
+        stderr: &mut stderr,
+        style,
+    };
     let code = run_command(&cli.command, &mut io);
     ExitCode::from(code as u8)
 }
@@ -129,12 +133,7 @@ fn run_command(command: &Command, io: &mut Io) -> Exit {
             for f in files {
                 let e = match load_file(f, io) {
                     Ok(r) => {
-                        let _ = writeln!(
-                            io.stdout,
-                            "{}: ok ({} analyses)",
-                            f.display(),
-                            r.case.analyses.len()
-                        );
+                        let _ = writeln!(io.stdout, "{}: ok ({} analyses)", f.display(), r.case.analyses.len());
                         Exit::Ok
                     }
                     Err(e) => e,
@@ -190,7 +189,11 @@ fn load_file(path: &Path, io: &mut Io) -> Result<Resolved, Exit> {
     let source = read_source(path, io)?;
     case::load(&source).map_err(|diags| {
         let name = path.display().to_string();
-        let _ = write!(io.stderr, "{}", render_all(&diags, &name, &source, io.style, DIAGNOSTIC_WIDTH));
+        let _ = write!(
+            io.stderr,
+            "{}",
+            render_all(&diags, &name, &source, io.style, DIAGNOSTIC_WIDTH)
+        );
         Exit::Invalid
     })
 }
@@ -204,7 +207,11 @@ fn fmt_file(path: &Path, check: bool, io: &mut Io) -> Exit {
     let file = match parse(&source) {
         Ok(f) => f,
         Err(d) => {
-            let _ = write!(io.stderr, "{}", render_all(&[d], &name, &source, io.style, DIAGNOSTIC_WIDTH));
+            let _ = write!(
+                io.stderr,
+                "{}",
+                render_all(&[d], &name, &source, io.style, DIAGNOSTIC_WIDTH)
+            );
             return Exit::Invalid;
         }
     };
@@ -231,7 +238,10 @@ fn fmt_file(path: &Path, check: bool, io: &mut Io) -> Exit {
 /// Writes to a temporary file beside `path` and renames it, so an interrupted write never
 /// leaves a half file.
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let file_name = path.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
+    let file_name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().to_string())
+        .unwrap_or_default();
     let tmp = path.with_file_name(format!(".{file_name}.hst-tmp-{}", std::process::id()));
     let result = (|| {
         let mut f = std::fs::File::create(&tmp)?;
@@ -255,6 +265,10 @@ pub fn run_args(args: &[&str], stdout: &mut dyn Write, stderr: &mut dyn Write) -
             return if e.use_stderr() { Exit::Usage } else { Exit::Ok };
         }
     };
-    let mut io = Io { stdout, stderr, style: Style::Plain };
+    let mut io = Io {
+        stdout,
+        stderr,
+        style: Style::Plain,
+    };
     run_command(&cli.command, &mut io)
 }

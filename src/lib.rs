@@ -1,3 +1,9 @@
+//! hst: vibration of railway bridges under high-speed trains (multibody train, finite-element
+//! track and bridge, boundary-element soil). See ARCHITECTURE.md for the pipeline.
+
+// Negated comparisons are deliberate: `!(x > 0.0)` is true for NaN, which must be rejected too.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod case;
 pub mod cli;
 pub mod dsl;

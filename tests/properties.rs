@@ -269,8 +269,38 @@ enum Edit {
 
 fn edit() -> impl Strategy<Value = Edit> {
     let token = prop::sample::select(vec![
-        "{", "}", "=", "[", "]", ",", "..", "step", "\"", "#", "(", ")", "*", "/", "-", "1e999", "0", "-1", "m", "N/m",
-        "library.", "analysis", "material x {", "bridge {", "\n", " ", "%", "^", "ä", "µ", "pi", ".",
+        "{",
+        "}",
+        "=",
+        "[",
+        "]",
+        ",",
+        "..",
+        "step",
+        "\"",
+        "#",
+        "(",
+        ")",
+        "*",
+        "/",
+        "-",
+        "1e999",
+        "0",
+        "-1",
+        "m",
+        "N/m",
+        "library.",
+        "analysis",
+        "material x {",
+        "bridge {",
+        "\n",
+        " ",
+        "%",
+        "^",
+        "ä",
+        "µ",
+        "pi",
+        ".",
     ])
     .prop_map(str::to_string);
     prop_oneof![
@@ -395,6 +425,11 @@ proptest! {
 fn bundled_cases_are_canonical_and_valid() {
     for (path, text) in bundled_cases() {
         assert!(case::load(&text).is_ok(), "{} does not resolve", path.display());
-        assert_eq!(fmt(&text), text, "{} is not in canonical layout (run hst fmt)", path.display());
+        assert_eq!(
+            fmt(&text),
+            text,
+            "{} is not in canonical layout (run hst fmt)",
+            path.display()
+        );
     }
 }

@@ -45,11 +45,7 @@ pub fn rayleigh_speed(cs: f64, cp: f64) -> f64 {
     if !(cs > 0.0 && cs.is_finite()) || cp.is_nan() {
         return f64::NAN;
     }
-    let kappa = if cp.is_infinite() {
-        0.0
-    } else {
-        (cs / cp).powi(2)
-    };
+    let kappa = if cp.is_infinite() { 0.0 } else { (cs / cp).powi(2) };
     if kappa >= 0.75 {
         return f64::NAN;
     }
@@ -184,11 +180,7 @@ mod tests {
         // Rayleigh (1885): for ν = 1/4 (λ = μ) the root is ξ² = 2 − 2/√3.
         let xi = rayleigh_speed(1.0, 3f64.sqrt());
         close(xi, (2.0 - 2.0 / 3f64.sqrt()).sqrt(), 1e-12);
-        close(
-            rayleigh_speed(250.0, 250.0 * 3f64.sqrt()) / 250.0,
-            xi,
-            1e-14,
-        );
+        close(rayleigh_speed(250.0, 250.0 * 3f64.sqrt()) / 250.0, xi, 1e-14);
     }
 
     #[test]
@@ -229,11 +221,7 @@ mod tests {
     #[test]
     fn rayleigh_incompressible_limit() {
         close(rayleigh_speed(1.0, f64::INFINITY), 0.9553, 1e-4);
-        close(
-            rayleigh_speed(1.0, p_speed_from_poisson(1.0, 0.4999999)),
-            0.9553,
-            1e-4,
-        );
+        close(rayleigh_speed(1.0, p_speed_from_poisson(1.0, 0.4999999)), 0.9553, 1e-4);
         close(rayleigh_speed(1.0, f64::INFINITY), 0.955_313, 1e-6);
     }
 

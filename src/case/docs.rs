@@ -56,7 +56,11 @@ fn check_text(c: Check) -> &'static str {
 
 fn block_section(out: &mut String, b: &BlockSchema, path: &str) {
     let title = b.title();
-    let place = if path.is_empty() { String::new() } else { format!(" (in `{path}`)") };
+    let place = if path.is_empty() {
+        String::new()
+    } else {
+        format!(" (in `{path}`)")
+    };
     out.push_str(&format!("### `{title}`{place}\n\n{}\n\n", b.doc));
     let mut facts = Vec::new();
     if b.required {
@@ -103,7 +107,13 @@ pub fn language_reference() -> String {
     );
     fn walk(out: &mut String, b: &'static BlockSchema, path: &str) {
         block_section(out, b, path);
-        let here = if b.kind == "file" { String::new() } else if path.is_empty() { b.kind.to_string() } else { format!("{path}.{}", b.kind) };
+        let here = if b.kind == "file" {
+            String::new()
+        } else if path.is_empty() {
+            b.kind.to_string()
+        } else {
+            format!("{path}.{}", b.kind)
+        };
         for c in b.blocks {
             walk(out, c, &here);
         }
@@ -129,7 +139,9 @@ pub fn language_reference() -> String {
     for (name, _, doc) in library::POINTS {
         out.push_str(&format!("| `{name}` | {doc} |\n"));
     }
-    out.push_str("\n## Units\n\nSymbols (an SI prefix may precede those marked *prefix*):\n\n| symbol | meaning |\n|---|---|\n");
+    out.push_str(
+        "\n## Units\n\nSymbols (an SI prefix may precede those marked *prefix*):\n\n| symbol | meaning |\n|---|---|\n",
+    );
     for (s, m) in units::symbols() {
         out.push_str(&format!("| `{s}` | {m} |\n"));
     }

@@ -5,17 +5,50 @@
 
 /// Names of the library trains (`train = library.NAME`).
 pub const TRAINS: &[(&str, &str)] = &[
-    ("paper_hst", "The paper's articulated Thalys-type HST, 2 traction + 8 passenger cars, 26 axles (Table 1, inertias corrected)"),
-    ("hslm_a1", "EN 1991-2 HSLM-A1: 18 coaches of 18 m, bogie axles 2.0 m apart, P = 170 kN"),
-    ("hslm_a2", "EN 1991-2 HSLM-A2: 17 coaches of 19 m, bogie axles 3.5 m apart, P = 200 kN"),
-    ("hslm_a3", "EN 1991-2 HSLM-A3: 16 coaches of 20 m, bogie axles 2.0 m apart, P = 180 kN"),
-    ("hslm_a4", "EN 1991-2 HSLM-A4: 15 coaches of 21 m, bogie axles 3.0 m apart, P = 190 kN"),
-    ("hslm_a5", "EN 1991-2 HSLM-A5: 14 coaches of 22 m, bogie axles 2.0 m apart, P = 170 kN"),
-    ("hslm_a6", "EN 1991-2 HSLM-A6: 13 coaches of 23 m, bogie axles 2.0 m apart, P = 180 kN"),
-    ("hslm_a7", "EN 1991-2 HSLM-A7: 13 coaches of 24 m, bogie axles 2.0 m apart, P = 190 kN"),
-    ("hslm_a8", "EN 1991-2 HSLM-A8: 12 coaches of 25 m, bogie axles 2.5 m apart, P = 190 kN"),
-    ("hslm_a9", "EN 1991-2 HSLM-A9: 11 coaches of 26 m, bogie axles 2.0 m apart, P = 210 kN"),
-    ("hslm_a10", "EN 1991-2 HSLM-A10: 11 coaches of 27 m, bogie axles 2.0 m apart, P = 210 kN"),
+    (
+        "paper_hst",
+        "The paper's articulated Thalys-type HST, 2 traction + 8 passenger cars, 26 axles (Table 1, inertias corrected)",
+    ),
+    (
+        "hslm_a1",
+        "EN 1991-2 HSLM-A1: 18 coaches of 18 m, bogie axles 2.0 m apart, P = 170 kN",
+    ),
+    (
+        "hslm_a2",
+        "EN 1991-2 HSLM-A2: 17 coaches of 19 m, bogie axles 3.5 m apart, P = 200 kN",
+    ),
+    (
+        "hslm_a3",
+        "EN 1991-2 HSLM-A3: 16 coaches of 20 m, bogie axles 2.0 m apart, P = 180 kN",
+    ),
+    (
+        "hslm_a4",
+        "EN 1991-2 HSLM-A4: 15 coaches of 21 m, bogie axles 3.0 m apart, P = 190 kN",
+    ),
+    (
+        "hslm_a5",
+        "EN 1991-2 HSLM-A5: 14 coaches of 22 m, bogie axles 2.0 m apart, P = 170 kN",
+    ),
+    (
+        "hslm_a6",
+        "EN 1991-2 HSLM-A6: 13 coaches of 23 m, bogie axles 2.0 m apart, P = 180 kN",
+    ),
+    (
+        "hslm_a7",
+        "EN 1991-2 HSLM-A7: 13 coaches of 24 m, bogie axles 2.0 m apart, P = 190 kN",
+    ),
+    (
+        "hslm_a8",
+        "EN 1991-2 HSLM-A8: 12 coaches of 25 m, bogie axles 2.5 m apart, P = 190 kN",
+    ),
+    (
+        "hslm_a9",
+        "EN 1991-2 HSLM-A9: 11 coaches of 26 m, bogie axles 2.0 m apart, P = 210 kN",
+    ),
+    (
+        "hslm_a10",
+        "EN 1991-2 HSLM-A10: 11 coaches of 27 m, bogie axles 2.0 m apart, P = 210 kN",
+    ),
 ];
 
 /// A rail profile.
@@ -69,13 +102,49 @@ pub enum BuiltinPlace {
 
 /// Built-in output points (`points = [deck.midspan, …]`).
 pub const POINTS: &[(&str, BuiltinPlace, &str)] = &[
-    ("deck.midspan", BuiltinPlace::DeckCentre(2), "deck top, midspan, on the centreline"),
-    ("deck.quarter_span", BuiltinPlace::DeckCentre(1), "deck top, a quarter of the span from the first bearing line, on the centreline"),
-    ("deck.three_quarter_span", BuiltinPlace::DeckCentre(3), "deck top, three quarters of the span, on the centreline"),
-    ("deck.midspan.left_rail", BuiltinPlace::DeckUnderRail(1), "deck top, midspan, under the left rail"),
-    ("deck.midspan.right_rail", BuiltinPlace::DeckUnderRail(-1), "deck top, midspan, under the right rail"),
-    ("rail.left.midspan", BuiltinPlace::RailMidspan(1), "left rail at midspan"),
-    ("rail.right.midspan", BuiltinPlace::RailMidspan(-1), "right rail at midspan"),
-    ("bearing.first.top", BuiltinPlace::BearingTop(0), "top of the bearings at the first bearing line, centreline"),
-    ("bearing.second.top", BuiltinPlace::BearingTop(1), "top of the bearings at the second bearing line, centreline"),
+    (
+        "deck.midspan",
+        BuiltinPlace::DeckCentre(2),
+        "deck top, midspan, on the centreline",
+    ),
+    (
+        "deck.quarter_span",
+        BuiltinPlace::DeckCentre(1),
+        "deck top, a quarter of the span from the first bearing line, on the centreline",
+    ),
+    (
+        "deck.three_quarter_span",
+        BuiltinPlace::DeckCentre(3),
+        "deck top, three quarters of the span, on the centreline",
+    ),
+    (
+        "deck.midspan.left_rail",
+        BuiltinPlace::DeckUnderRail(1),
+        "deck top, midspan, under the left rail",
+    ),
+    (
+        "deck.midspan.right_rail",
+        BuiltinPlace::DeckUnderRail(-1),
+        "deck top, midspan, under the right rail",
+    ),
+    (
+        "rail.left.midspan",
+        BuiltinPlace::RailMidspan(1),
+        "left rail at midspan",
+    ),
+    (
+        "rail.right.midspan",
+        BuiltinPlace::RailMidspan(-1),
+        "right rail at midspan",
+    ),
+    (
+        "bearing.first.top",
+        BuiltinPlace::BearingTop(0),
+        "top of the bearings at the first bearing line, centreline",
+    ),
+    (
+        "bearing.second.top",
+        BuiltinPlace::BearingTop(1),
+        "top of the bearings at the second bearing line, centreline",
+    ),
 ];

@@ -292,13 +292,21 @@ pub struct CustomTrain {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Psd {
     /// S(k) = S0 (k/k0)^−w (paper Eq. 18).
-    PowerLaw { s0: f64, k0: f64, w: f64 },
+    PowerLaw {
+        s0: f64,
+        k0: f64,
+        w: f64,
+    },
     /// ISO 8608 class A … H.
-    Iso8608 { class: char },
+    Iso8608 {
+        class: char,
+    },
     GermanLow,
     GermanHigh,
     /// US FRA track class 1 … 6.
-    Fra { class: u8 },
+    Fra {
+        class: u8,
+    },
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -91,7 +91,14 @@ struct Reader<'a> {
     anchor: Span,
 }
 
-const BOOL_WORDS: &[(&str, bool)] = &[("on", true), ("off", false), ("true", true), ("false", false), ("yes", true), ("no", false)];
+const BOOL_WORDS: &[(&str, bool)] = &[
+    ("on", true),
+    ("off", false),
+    ("true", true),
+    ("false", false),
+    ("yes", true),
+    ("no", false),
+];
 
 fn field_doc_hint(field: &Field) -> String {
     match field.ty {
@@ -107,12 +114,21 @@ impl<'a> Reader<'a> {
         let field_keys: Vec<&str> = schema.fields.iter().map(|f| f.key).collect();
         let mut block_kinds: Vec<&str> = schema.blocks.iter().map(|b| b.kind).collect();
         block_kinds.dedup();
-        let place = if path.is_empty() { "at the top level".to_string() } else { format!("in `{path}`") };
+        let place = if path.is_empty() {
+            "at the top level".to_string()
+        } else {
+            format!("in `{path}`")
+        };
         for item in items {
             match &item.kind {
                 ItemKind::Header(s) => {
                     if !path.is_empty() {
-                        ctx.error(Diagnostic::new(Kind::Syntax, "`case` belongs at the top of the file", s.span.clone(), "here"));
+                        ctx.error(Diagnostic::new(
+                            Kind::Syntax,
+                            "`case` belongs at the top of the file",
+                            s.span.clone(),
+                            "here",
+                        ));
                     }
                 }
                 ItemKind::Assign(a) => {
@@ -126,16 +142,26 @@ impl<'a> Reader<'a> {
                             suggestion_help(key, &field_keys)
                         };
                         ctx.error(
-                            Diagnostic::new(Kind::UnknownKey, format!("unknown key `{key}` {place}"), a.key.span.clone(), "unknown key")
-                                .with_help(help),
+                            Diagnostic::new(
+                                Kind::UnknownKey,
+                                format!("unknown key `{key}` {place}"),
+                                a.key.span.clone(),
+                                "unknown key",
+                            )
+                            .with_help(help),
                         );
                         continue;
                     }
                     if let Some(first) = assigns.get(key) {
                         ctx.error(
-                            Diagnostic::new(Kind::DuplicateKey, format!("`{key}` is given twice {place}"), a.key.span.clone(), "second value")
-                                .with_label(first.key.span.clone(), "first value")
-                                .with_help("remove one of them"),
+                            Diagnostic::new(
+                                Kind::DuplicateKey,
+                                format!("`{key}` is given twice {place}"),
+                                a.key.span.clone(),
+                                "second value",
+                            )
+                            .with_label(first.key.span.clone(), "first value")
+                            .with_help("remove one of them"),
                         );
                         continue;
                     }
@@ -153,8 +179,13 @@ impl<'a> Reader<'a> {
                             suggestion_help(kind, &block_kinds)
                         };
                         ctx.error(
-                            Diagnostic::new(Kind::UnknownBlock, format!("unknown block `{kind}` {place}"), b.kind.span.clone(), "unknown block")
-                                .with_help(help),
+                            Diagnostic::new(
+                                Kind::UnknownBlock,
+                                format!("unknown block `{kind}` {place}"),
+                                b.kind.span.clone(),
+                                "unknown block",
+                            )
+                            .with_help(help),
                         );
                         continue;
                     }
@@ -165,15 +196,28 @@ impl<'a> Reader<'a> {
                         match &b.name {
                             None => {
                                 ctx.error(
-                                    Diagnostic::new(Kind::BlockName, format!("`{kind}` needs its kind"), b.kind.span.clone(), "which analysis?")
-                                        .with_help(format!("write `{kind} KIND {{ … }}` with KIND one of {}", list_names(&names))),
+                                    Diagnostic::new(
+                                        Kind::BlockName,
+                                        format!("`{kind}` needs its kind"),
+                                        b.kind.span.clone(),
+                                        "which analysis?",
+                                    )
+                                    .with_help(format!(
+                                        "write `{kind} KIND {{ … }}` with KIND one of {}",
+                                        list_names(&names)
+                                    )),
                                 );
                                 continue;
                             }
                             Some(n) if !names.contains(&n.name.as_str()) => {
                                 ctx.error(
-                                    Diagnostic::new(Kind::UnknownBlock, format!("unknown {kind} kind `{}`", n.name), n.span.clone(), "unknown kind")
-                                        .with_help(suggestion_help(&n.name, &names)),
+                                    Diagnostic::new(
+                                        Kind::UnknownBlock,
+                                        format!("unknown {kind} kind `{}`", n.name),
+                                        n.span.clone(),
+                                        "unknown kind",
+                                    )
+                                    .with_help(suggestion_help(&n.name, &names)),
                                 );
                                 continue;
                             }
@@ -183,40 +227,64 @@ impl<'a> Reader<'a> {
                         match (&b.name, child.name) {
                             (None, NameRule::Required) => {
                                 ctx.error(
-                                    Diagnostic::new(Kind::BlockName, format!("`{kind}` needs a name"), b.kind.span.clone(), "name missing")
-                                        .with_help(format!("write `{kind} NAME {{ … }}`; other items refer to it by NAME")),
+                                    Diagnostic::new(
+                                        Kind::BlockName,
+                                        format!("`{kind}` needs a name"),
+                                        b.kind.span.clone(),
+                                        "name missing",
+                                    )
+                                    .with_help(format!("write `{kind} NAME {{ … }}`; other items refer to it by NAME")),
                                 );
                                 continue;
                             }
                             (Some(n), NameRule::None) => {
                                 ctx.error(
-                                    Diagnostic::new(Kind::BlockName, format!("`{kind}` takes no name"), n.span.clone(), "unexpected name")
-                                        .with_help(format!("write `{kind} {{ … }}`")),
+                                    Diagnostic::new(
+                                        Kind::BlockName,
+                                        format!("`{kind}` takes no name"),
+                                        n.span.clone(),
+                                        "unexpected name",
+                                    )
+                                    .with_help(format!("write `{kind} {{ … }}`")),
                                 );
                                 continue;
                             }
                             _ => {}
                         }
-                        if !child.repeat {
-                            if let Some(first) = blocks.iter().find(|x| x.kind.name == kind) {
+                        if !child.repeat
+                            && let Some(first) = blocks.iter().find(|x| x.kind.name == kind) {
                                 ctx.error(
-                                    Diagnostic::new(Kind::DuplicateKey, format!("block `{kind}` appears twice {place}"), b.kind.span.clone(), "second block")
-                                        .with_label(first.kind.span.clone(), "first block")
-                                        .with_help("merge the two blocks into one"),
+                                    Diagnostic::new(
+                                        Kind::DuplicateKey,
+                                        format!("block `{kind}` appears twice {place}"),
+                                        b.kind.span.clone(),
+                                        "second block",
+                                    )
+                                    .with_label(first.kind.span.clone(), "first block")
+                                    .with_help("merge the two blocks into one"),
                                 );
                                 continue;
                             }
-                        }
                     }
                     blocks.push(b);
                 }
             }
         }
-        Reader { schema, path, assigns, blocks, anchor }
+        Reader {
+            schema,
+            path,
+            assigns,
+            blocks,
+            anchor,
+        }
     }
 
     fn child_path(&self, name: &str) -> String {
-        if self.path.is_empty() { name.to_string() } else { format!("{}.{name}", self.path) }
+        if self.path.is_empty() {
+            name.to_string()
+        } else {
+            format!("{}.{name}", self.path)
+        }
     }
 
     fn field(&self, key: &str) -> &'static Field {
@@ -238,15 +306,26 @@ impl<'a> Reader<'a> {
     }
 
     fn key_span(&self, key: &str) -> Span {
-        self.assigns.get(key).map_or(self.anchor.clone(), |a| a.key.span.clone())
+        self.assigns
+            .get(key)
+            .map_or(self.anchor.clone(), |a| a.key.span.clone())
     }
 
     fn missing(&self, ctx: &mut Ctx, key: &str) {
         let field = self.field(key);
-        let place = if self.path.is_empty() { "the case".to_string() } else { format!("`{}`", self.path) };
+        let place = if self.path.is_empty() {
+            "the case".to_string()
+        } else {
+            format!("`{}`", self.path)
+        };
         ctx.error(
-            Diagnostic::new(Kind::MissingKey, format!("{place} needs `{key}`"), self.anchor.clone(), format!("`{key}` missing here"))
-                .with_help(format!("add `{key} = …` ({})", field.doc.trim_end_matches('.'))),
+            Diagnostic::new(
+                Kind::MissingKey,
+                format!("{place} needs `{key}`"),
+                self.anchor.clone(),
+                format!("`{key}` missing here"),
+            )
+            .with_help(format!("add `{key} = …` ({})", field.doc.trim_end_matches('.'))),
         );
     }
 
@@ -309,8 +388,8 @@ impl<'a> Reader<'a> {
         match self.value(key) {
             Some(v) => match integer_of(v) {
                 Some(n) => {
-                    if let Check::AtLeast(min) = field.check {
-                        if n < min {
+                    if let Check::AtLeast(min) = field.check
+                        && n < min {
                             ctx.error(
                                 Diagnostic::new(
                                     Kind::OutOfRange,
@@ -322,7 +401,6 @@ impl<'a> Reader<'a> {
                             );
                             return min;
                         }
-                    }
                     ctx.record(path, n.to_string(), Source::Given(n.to_string()));
                     n
                 }
@@ -368,8 +446,13 @@ impl<'a> Reader<'a> {
                     None => {
                         match word {
                             Some(w) => ctx.error(
-                                Diagnostic::new(Kind::UnknownLibraryItem, format!("`{w}` is not a value of `{key}`"), v.span.clone(), "unknown value")
-                                    .with_help(suggestion_help(&w, words)),
+                                Diagnostic::new(
+                                    Kind::UnknownLibraryItem,
+                                    format!("`{w}` is not a value of `{key}`"),
+                                    v.span.clone(),
+                                    "unknown value",
+                                )
+                                .with_help(suggestion_help(&w, words)),
                             ),
                             None => self.wrong_type(ctx, key, v, &format!("one of {}", list_names(words))),
                         }
@@ -461,20 +544,34 @@ impl<'a> Reader<'a> {
                 format!("write `{key} = library.NAME` with NAME one of {}", list_names(&names))
             };
             ctx.error(
-                Diagnostic::new(Kind::UnknownLibraryItem, format!("`{}` is not a library {what}", ast::join_path(parts)), v.span.clone(), "expected `library.NAME`")
-                    .with_help(help),
+                Diagnostic::new(
+                    Kind::UnknownLibraryItem,
+                    format!("`{}` is not a library {what}", ast::join_path(parts)),
+                    v.span.clone(),
+                    "expected `library.NAME`",
+                )
+                .with_help(help),
             );
             return None;
         }
         let name = &parts[1];
         if !names.contains(&name.name.as_str()) {
             ctx.error(
-                Diagnostic::new(Kind::UnknownLibraryItem, format!("the library has no {what} `{}`", name.name), name.span.clone(), format!("unknown {what}"))
-                    .with_help(suggestion_help(&name.name, &names)),
+                Diagnostic::new(
+                    Kind::UnknownLibraryItem,
+                    format!("the library has no {what} `{}`", name.name),
+                    name.span.clone(),
+                    format!("unknown {what}"),
+                )
+                .with_help(suggestion_help(&name.name, &names)),
             );
             return None;
         }
-        ctx.record(path, format!("library.{}", name.name), Source::Given(format!("library.{}", name.name)));
+        ctx.record(
+            path,
+            format!("library.{}", name.name),
+            Source::Given(format!("library.{}", name.name)),
+        );
         Some((name.name.clone(), v.span.clone()))
     }
 
@@ -529,8 +626,13 @@ impl<'a> Reader<'a> {
         };
         if items.is_empty() {
             ctx.error(
-                Diagnostic::new(Kind::OutOfRange, format!("`{key}` is an empty list"), self.value(key).map_or(self.anchor.clone(), |v| v.span.clone()), "empty")
-                    .with_help(format!("give at least one {}", dim_expectation(dim))),
+                Diagnostic::new(
+                    Kind::OutOfRange,
+                    format!("`{key}` is an empty list"),
+                    self.value(key).map_or(self.anchor.clone(), |v| v.span.clone()),
+                    "empty",
+                )
+                .with_help(format!("give at least one {}", dim_expectation(dim))),
             );
             return None;
         }
@@ -559,7 +661,11 @@ impl<'a> Reader<'a> {
             })
             .collect::<Vec<_>>()
             .join(", ");
-        ctx.record(self.child_path(key), format!("[{text}]"), Source::Given(format!("[{given}]")));
+        ctx.record(
+            self.child_path(key),
+            format!("[{text}]"),
+            Source::Given(format!("[{given}]")),
+        );
         Some(out)
     }
 
@@ -567,24 +673,27 @@ impl<'a> Reader<'a> {
         let field = self.field(key);
         let path = self.child_path(key);
         let Some(items) = self.list(ctx, key, "a list of whole numbers") else {
-            if self.value(key).is_none() {
-                if let Fallback::Integers(xs) = field.default {
+            if self.value(key).is_none()
+                && let Fallback::Integers(xs) = field.default {
                     ctx.record(path, format!("{xs:?}"), Source::Default);
                     return Some(xs.to_vec());
                 }
-            }
             return None;
         };
         let mut out = Vec::new();
         for item in items {
             match integer_of(item) {
                 Some(n) => {
-                    if let Check::AtLeast(min) = field.check {
-                        if n < min {
-                            ctx.error(Diagnostic::new(Kind::OutOfRange, format!("`{key}` entries must be at least {min}, got {n}"), item.span.clone(), format!("must be ≥ {min}")));
+                    if let Check::AtLeast(min) = field.check
+                        && n < min {
+                            ctx.error(Diagnostic::new(
+                                Kind::OutOfRange,
+                                format!("`{key}` entries must be at least {min}, got {n}"),
+                                item.span.clone(),
+                                format!("must be ≥ {min}"),
+                            ));
                             return None;
                         }
-                    }
                     out.push(n);
                 }
                 None => {
@@ -627,7 +736,11 @@ impl<'a> Reader<'a> {
         let Some(v) = self.value(key) else {
             match field.default {
                 Fallback::Between(a, b) => {
-                    ctx.record(path, format!("{} .. {}", format_si(a, dim), format_si(b, dim)), Source::Default);
+                    ctx.record(
+                        path,
+                        format!("{} .. {}", format_si(a, dim), format_si(b, dim)),
+                        Source::Default,
+                    );
                     return Some(vec![a, b]);
                 }
                 Fallback::Required => self.missing(ctx, key),
@@ -635,7 +748,11 @@ impl<'a> Reader<'a> {
             }
             return None;
         };
-        let example = if stepped { "`start .. end step increment`" } else { "`start .. end`" };
+        let example = if stepped {
+            "`start .. end step increment`"
+        } else {
+            "`start .. end`"
+        };
         let ValueKind::Range(r) = &v.kind else {
             self.wrong_type(ctx, key, v, &format!("a range {example}"));
             return None;
@@ -646,15 +763,25 @@ impl<'a> Reader<'a> {
             (Some(s), true) => convert(ctx, s, dim, key),
             (None, true) => {
                 ctx.error(
-                    Diagnostic::new(Kind::WrongType, format!("the range of `{key}` needs a step"), v.span.clone(), "no step")
-                        .with_help(format!("write {example}, e.g. `20 m/s .. 120 m/s step 1 m/s`")),
+                    Diagnostic::new(
+                        Kind::WrongType,
+                        format!("the range of `{key}` needs a step"),
+                        v.span.clone(),
+                        "no step",
+                    )
+                    .with_help(format!("write {example}, e.g. `20 m/s .. 120 m/s step 1 m/s`")),
                 );
                 None
             }
             (Some(s), false) => {
                 ctx.error(
-                    Diagnostic::new(Kind::WrongType, format!("`{key}` is an interval and takes no step"), s.span.clone(), "remove the step")
-                        .with_help(format!("write {example}")),
+                    Diagnostic::new(
+                        Kind::WrongType,
+                        format!("`{key}` is an interval and takes no step"),
+                        s.span.clone(),
+                        "remove the step",
+                    )
+                    .with_help(format!("write {example}")),
                 );
                 None
             }
@@ -669,7 +796,11 @@ impl<'a> Reader<'a> {
             ctx.error(
                 Diagnostic::new(
                     Kind::OutOfRange,
-                    format!("the range of `{key}` is {what}: it ends at {} but starts at {}", format_si(end, dim), format_si(start, dim)),
+                    format!(
+                        "the range of `{key}` is {what}: it ends at {} but starts at {}",
+                        format_si(end, dim),
+                        format_si(start, dim)
+                    ),
                     v.span.clone(),
                     format!("{what} range"),
                 )
@@ -682,15 +813,25 @@ impl<'a> Reader<'a> {
             let s = r.step.as_ref().map_or(v.span.clone(), |s| s.span.clone());
             if !(step > 0.0) {
                 ctx.error(
-                    Diagnostic::new(Kind::OutOfRange, format!("the step of `{key}` must be greater than zero"), s, "must be > 0")
-                        .with_help("the step is the increment between consecutive values"),
+                    Diagnostic::new(
+                        Kind::OutOfRange,
+                        format!("the step of `{key}` must be greater than zero"),
+                        s,
+                        "must be > 0",
+                    )
+                    .with_help("the step is the increment between consecutive values"),
                 );
                 return None;
             }
             if (end - start) / step > 100_000.0 {
                 ctx.error(
-                    Diagnostic::new(Kind::OutOfRange, format!("the range of `{key}` has more than 100 000 values"), s, "step too small")
-                        .with_help("use a larger step"),
+                    Diagnostic::new(
+                        Kind::OutOfRange,
+                        format!("the range of `{key}` has more than 100 000 values"),
+                        s,
+                        "step too small",
+                    )
+                    .with_help("use a larger step"),
                 );
                 return None;
             }
@@ -701,7 +842,12 @@ impl<'a> Reader<'a> {
             None => format!("{} .. {}", ast_text(&r.start), ast_text(&r.end)),
         };
         let si = if stepped {
-            format!("{} .. {} step {}", format_si(start, dim), format_si(end, dim), format_si(step, dim))
+            format!(
+                "{} .. {} step {}",
+                format_si(start, dim),
+                format_si(end, dim),
+                format_si(step, dim)
+            )
         } else {
             format!("{} .. {}", format_si(start, dim), format_si(end, dim))
         };
@@ -714,13 +860,28 @@ impl<'a> Reader<'a> {
         let found = self.blocks.iter().find(|b| b.kind.name == kind);
         let schema = self.schema.children(kind).next()?;
         match found {
-            Some(b) => Some(Reader::new(ctx, &b.items, schema, self.child_path(kind), b.kind.span.clone())),
+            Some(b) => Some(Reader::new(
+                ctx,
+                &b.items,
+                schema,
+                self.child_path(kind),
+                b.kind.span.clone(),
+            )),
             None => {
                 if schema.required {
-                    let place = if self.path.is_empty() { "the case".to_string() } else { format!("`{}`", self.path) };
+                    let place = if self.path.is_empty() {
+                        "the case".to_string()
+                    } else {
+                        format!("`{}`", self.path)
+                    };
                     ctx.error(
-                        Diagnostic::new(Kind::MissingBlock, format!("{place} needs a `{kind}` block"), self.anchor.clone(), format!("`{kind}` missing"))
-                            .with_help(format!("add `{kind} {{ … }}`: {}", schema.doc)),
+                        Diagnostic::new(
+                            Kind::MissingBlock,
+                            format!("{place} needs a `{kind}` block"),
+                            self.anchor.clone(),
+                            format!("`{kind}` missing"),
+                        )
+                        .with_help(format!("add `{kind} {{ … }}`: {}", schema.doc)),
                     );
                 }
                 None
@@ -733,28 +894,45 @@ impl<'a> Reader<'a> {
         let mut out: Vec<(ast::Ident, Reader<'a>)> = Vec::new();
         for b in self.blocks.iter().filter(|b| b.kind.name == kind) {
             let Some(name) = &b.name else { continue };
-            let schema = match self.schema.children(kind).find(|s| s.variant.is_none_or(|v| v == name.name)) {
+            let schema = match self
+                .schema
+                .children(kind)
+                .find(|s| s.variant.is_none_or(|v| v == name.name))
+            {
                 Some(s) => s,
                 None => continue,
             };
-            if schema.variant.is_none() {
-                if let Some((first, _)) = out.iter().find(|(n, _)| n.name == name.name) {
+            if schema.variant.is_none()
+                && let Some((first, _)) = out.iter().find(|(n, _)| n.name == name.name) {
                     ctx.error(
-                        Diagnostic::new(Kind::DuplicateName, format!("two {kind}s are named `{}`", name.name), name.span.clone(), "second definition")
-                            .with_label(first.span.clone(), "first definition")
-                            .with_help("rename one of them"),
+                        Diagnostic::new(
+                            Kind::DuplicateName,
+                            format!("two {kind}s are named `{}`", name.name),
+                            name.span.clone(),
+                            "second definition",
+                        )
+                        .with_label(first.span.clone(), "first definition")
+                        .with_help("rename one of them"),
                     );
                     continue;
                 }
-            }
             let path = format!("{}.{}", self.child_path(kind), name.name);
-            out.push((name.clone(), Reader::new(ctx, &b.items, schema, path, b.kind.span.clone())));
+            out.push((
+                name.clone(),
+                Reader::new(ctx, &b.items, schema, path, b.kind.span.clone()),
+            ));
         }
         out
     }
 }
 
-static UNKNOWN_FIELD: Field = Field { key: "?", doc: "", ty: Ty::Text, default: Fallback::Optional, check: Check::Any };
+static UNKNOWN_FIELD: Field = Field {
+    key: "?",
+    doc: "",
+    ty: Ty::Text,
+    default: Fallback::Optional,
+    check: Check::Any,
+};
 
 fn on_off(b: bool) -> &'static str {
     if b { "on" } else { "off" }
@@ -782,7 +960,11 @@ fn ast_text(q: &Quantity) -> String {
 
 /// "length (m)"-style words for messages.
 fn dim_expectation(dim: Dim) -> String {
-    if dim == Dim::NONE { "number".to_string() } else { dim.describe() }
+    if dim == Dim::NONE {
+        "number".to_string()
+    } else {
+        dim.describe()
+    }
 }
 
 /// Converts a written quantity to SI, checking its unit and dimension.
@@ -790,8 +972,13 @@ fn convert(ctx: &mut Ctx, q: &Quantity, dim: Dim, key: &str) -> Option<f64> {
     let n = q.number.value;
     if !n.is_finite() {
         ctx.error(
-            Diagnostic::new(Kind::OutOfRange, format!("`{key}` is not a finite number"), q.number.span.clone(), "not finite")
-                .with_help("check the expression for a division by zero or an overflow"),
+            Diagnostic::new(
+                Kind::OutOfRange,
+                format!("`{key}` is not a finite number"),
+                q.number.span.clone(),
+                "not finite",
+            )
+            .with_help("check the expression for a division by zero or an overflow"),
         );
         return None;
     }
@@ -806,7 +993,11 @@ fn convert(ctx: &mut Ctx, q: &Quantity, dim: Dim, key: &str) -> Option<f64> {
                 q.span.clone(),
                 "no unit",
             )
-            .with_help(format!("write the unit after the number, e.g. `{} {}`", q.number.text, dim.si_unit())),
+            .with_help(format!(
+                "write the unit after the number, e.g. `{} {}`",
+                q.number.text,
+                dim.si_unit()
+            )),
         );
         return None;
     };
@@ -822,7 +1013,11 @@ fn convert(ctx: &mut Ctx, q: &Quantity, dim: Dim, key: &str) -> Option<f64> {
                     }
                     h
                 };
-                let found = if unit.dim == Dim::NONE { "dimensionless".to_string() } else { unit.dim.describe() };
+                let found = if unit.dim == Dim::NONE {
+                    "dimensionless".to_string()
+                } else {
+                    unit.dim.describe()
+                };
                 ctx.error(
                     Diagnostic::new(
                         Kind::WrongDimension,
@@ -838,7 +1033,12 @@ fn convert(ctx: &mut Ctx, q: &Quantity, dim: Dim, key: &str) -> Option<f64> {
         }
         Err(e) => {
             let (offset, len, help) = match &e {
-                UnitError::UnknownSymbol { offset, len, suggestion, .. } => (
+                UnitError::UnknownSymbol {
+                    offset,
+                    len,
+                    suggestion,
+                    ..
+                } => (
                     *offset,
                     *len,
                     suggestion.as_ref().map_or_else(
@@ -846,15 +1046,22 @@ fn convert(ctx: &mut Ctx, q: &Quantity, dim: Dim, key: &str) -> Option<f64> {
                         |s| format!("did you mean `{s}`?"),
                     ),
                 ),
-                UnitError::Malformed { offset, len, .. } => {
-                    (*offset, *len, "units are symbols joined by `*` and `/`, with exponents: `kN*s/m`, `kg/m3`".to_string())
-                }
+                UnitError::Malformed { offset, len, .. } => (
+                    *offset,
+                    *len,
+                    "units are symbols joined by `*` and `/`, with exponents: `kN*s/m`, `kg/m3`".to_string(),
+                ),
             };
             let start = u.span.start + offset.min(u.text.len());
             let end = (start + len.max(1)).min(u.span.end);
             ctx.error(
-                Diagnostic::new(Kind::UnknownUnit, format!("unknown unit `{}`: {e}", u.text), start..end.max(start), "not a unit")
-                    .with_help(help),
+                Diagnostic::new(
+                    Kind::UnknownUnit,
+                    format!("unknown unit `{}`: {e}", u.text),
+                    start..end.max(start),
+                    "not a unit",
+                )
+                .with_help(help),
             );
             None
         }
@@ -862,7 +1069,11 @@ fn convert(ctx: &mut Ctx, q: &Quantity, dim: Dim, key: &str) -> Option<f64> {
 }
 
 fn known_symbols() -> String {
-    crate::dsl::units::symbols().iter().map(|(s, _)| *s).collect::<Vec<_>>().join(" ")
+    crate::dsl::units::symbols()
+        .iter()
+        .map(|(s, _)| *s)
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 /// Checks a value against the field's physical range; reports and returns false if outside.
@@ -872,7 +1083,11 @@ fn check_value(ctx: &mut Ctx, field: &Field, x: f64, dim: Dim, span: &Span) -> b
         Check::Any | Check::AtLeast(_) => (true, "", String::new()),
         Check::Positive => (x > 0.0, "must be greater than zero", field_doc_hint(field)),
         Check::NonNegative => (x >= 0.0, "must not be negative", field_doc_hint(field)),
-        Check::Poisson => (x > -1.0 && x < 0.5, "must lie between −1 and 0.5", "Poisson's ratio of an isotropic solid lies in (−1, 0.5); concrete ≈ 0.2, soils 0.25-0.45".to_string()),
+        Check::Poisson => (
+            x > -1.0 && x < 0.5,
+            "must lie between −1 and 0.5",
+            "Poisson's ratio of an isotropic solid lies in (−1, 0.5); concrete ≈ 0.2, soils 0.25-0.45".to_string(),
+        ),
         Check::DampingRatio => (
             (0.0..1.0).contains(&x),
             "must lie in [0, 1)",
@@ -881,7 +1096,13 @@ fn check_value(ctx: &mut Ctx, field: &Field, x: f64, dim: Dim, span: &Span) -> b
     };
     if !ok {
         ctx.error(
-            Diagnostic::new(Kind::OutOfRange, format!("`{}` {rule}, got {shown}", field.key), span.clone(), rule.to_string()).with_help(help),
+            Diagnostic::new(
+                Kind::OutOfRange,
+                format!("`{}` {rule}, got {shown}", field.key),
+                span.clone(),
+                rule.to_string(),
+            )
+            .with_help(help),
         );
     }
     ok
@@ -895,7 +1116,10 @@ struct Defined<T> {
 
 impl<T: Clone> Defined<T> {
     fn new() -> Self {
-        Defined { items: HashMap::new(), order: Vec::new() }
+        Defined {
+            items: HashMap::new(),
+            order: Vec::new(),
+        }
     }
 
     fn insert(&mut self, name: String, value: T, span: Span) {
@@ -928,12 +1152,20 @@ impl<T: Clone> Defined<T> {
 }
 
 fn nan_material() -> Material {
-    Material { name: String::new(), e: f64::NAN, nu: f64::NAN, rho: f64::NAN }
+    Material {
+        name: String::new(),
+        e: f64::NAN,
+        nu: f64::NAN,
+        rho: f64::NAN,
+    }
 }
 
 /// Resolves a parsed file into a [`Case`], or every diagnostic found.
 pub fn resolve(file: &File) -> Result<Resolved, Vec<Diagnostic>> {
-    let mut ctx = Ctx { diags: Vec::new(), prov: Vec::new() };
+    let mut ctx = Ctx {
+        diags: Vec::new(),
+        prov: Vec::new(),
+    };
     let top = Reader::new(&mut ctx, &file.items, &schema::FILE, String::new(), 0..0);
     let title = file
         .items
@@ -960,7 +1192,13 @@ pub fn resolve(file: &File) -> Result<Resolved, Vec<Diagnostic>> {
     let material_ref = |ctx: &mut Ctx, r: &Reader, key: &str| -> Material {
         match r.reference(ctx, key) {
             Some((name, span)) => materials
-                .get(ctx, RefKind::Material, &name, &span, "define one with `material NAME { E = …  nu = …  rho = … }`")
+                .get(
+                    ctx,
+                    RefKind::Material,
+                    &name,
+                    &span,
+                    "define one with `material NAME { E = …  nu = …  rho = … }`",
+                )
                 .unwrap_or_else(nan_material),
             None => nan_material(),
         }
@@ -970,7 +1208,9 @@ pub fn resolve(file: &File) -> Result<Resolved, Vec<Diagnostic>> {
     let track = resolve_track(&mut ctx, &top, &material_ref);
     let soil = top.block(&mut ctx, "soil").map(|r| resolve_soil(&mut ctx, &r));
     let train = resolve_train(&mut ctx, &top, file);
-    let unevenness = top.block(&mut ctx, "unevenness").map(|r| resolve_unevenness(&mut ctx, &r));
+    let unevenness = top
+        .block(&mut ctx, "unevenness")
+        .map(|r| resolve_unevenness(&mut ctx, &r));
 
     // User points, then the analyses that refer to them.
     let mut points = Defined::new();
@@ -981,12 +1221,28 @@ pub fn resolve(file: &File) -> Result<Resolved, Vec<Diagnostic>> {
             "right_rail" => Surface::RightRail,
             _ => Surface::Deck,
         };
-        let p = Point { name: name.name.clone(), x: r.quantity(&mut ctx, "x"), y: r.quantity(&mut ctx, "y"), surface };
+        let p = Point {
+            name: name.name.clone(),
+            x: r.quantity(&mut ctx, "x"),
+            y: r.quantity(&mut ctx, "y"),
+            surface,
+        };
         point_list.push(p.clone());
         points.insert(name.name.clone(), p, name.span.clone());
     }
-    let geometry = Geometry { span: bridge.span, rail_spacing: track.rail_spacing() };
-    let analyses = resolve_analyses(&mut ctx, &top, &points, geometry, soil.is_some(), train.is_some(), unevenness.is_some());
+    let geometry = Geometry {
+        span: bridge.span,
+        rail_spacing: track.rail_spacing(),
+    };
+    let analyses = resolve_analyses(
+        &mut ctx,
+        &top,
+        &points,
+        geometry,
+        soil.is_some(),
+        train.is_some(),
+        unevenness.is_some(),
+    );
 
     if !ctx.diags.is_empty() {
         ctx.diags.sort_by_key(|d| d.offset());
@@ -1003,7 +1259,10 @@ pub fn resolve(file: &File) -> Result<Resolved, Vec<Diagnostic>> {
         points: point_list,
         analyses,
     };
-    Ok(Resolved { case, provenance: ctx.prov })
+    Ok(Resolved {
+        case,
+        provenance: ctx.prov,
+    })
 }
 
 type MaterialRef<'m> = dyn Fn(&mut Ctx, &Reader, &str) -> Material + 'm;
@@ -1024,7 +1283,13 @@ fn resolve_bridge(ctx: &mut Ctx, top: &Reader, material: &MaterialRef) -> Bridge
             spacing: b.quantity(ctx, "spacing"),
             material: material(ctx, b, "material"),
         },
-        None => Beams { count: 0, width: f64::NAN, depth: f64::NAN, spacing: f64::NAN, material: nan_material() },
+        None => Beams {
+            count: 0,
+            width: f64::NAN,
+            depth: f64::NAN,
+            spacing: f64::NAN,
+            material: nan_material(),
+        },
     };
 
     let slab_r = r.and_then(|r| r.block(ctx, "slab"));
@@ -1035,14 +1300,30 @@ fn resolve_bridge(ctx: &mut Ctx, top: &Reader, material: &MaterialRef) -> Bridge
                 ctx.derived(s.child_path("width"), w, Dim::LENGTH, "beam count × beam spacing");
                 w
             });
-            Slab { thickness: s.quantity(ctx, "thickness"), width, material: material(ctx, s, "material") }
+            Slab {
+                thickness: s.quantity(ctx, "thickness"),
+                width,
+                material: material(ctx, s, "material"),
+            }
         }
-        None => Slab { thickness: f64::NAN, width: f64::NAN, material: nan_material() },
+        None => Slab {
+            thickness: f64::NAN,
+            width: f64::NAN,
+            material: nan_material(),
+        },
     };
 
     let bearing = match r.and_then(|r| r.block(ctx, "bearing")) {
-        Some(b) => Bearing { k: b.quantity(ctx, "k"), c: b.quantity(ctx, "c"), thickness: b.quantity(ctx, "thickness") },
-        None => Bearing { k: f64::NAN, c: f64::NAN, thickness: f64::NAN },
+        Some(b) => Bearing {
+            k: b.quantity(ctx, "k"),
+            c: b.quantity(ctx, "c"),
+            thickness: b.quantity(ctx, "thickness"),
+        },
+        None => Bearing {
+            k: f64::NAN,
+            c: f64::NAN,
+            thickness: f64::NAN,
+        },
     };
 
     let abutment = match r.and_then(|r| r.block(ctx, "abutment")) {
@@ -1084,21 +1365,42 @@ fn resolve_bridge(ctx: &mut Ctx, top: &Reader, material: &MaterialRef) -> Bridge
                 );
             }
             let m = |i: usize| modes.get(i).copied().unwrap_or(1).max(1) as usize;
-            Damping { zeta, modes: [m(0), m(1)] }
+            Damping {
+                zeta,
+                modes: [m(0), m(1)],
+            }
         }
-        None => Damping { zeta: f64::NAN, modes: [1, 4] },
+        None => Damping {
+            zeta: f64::NAN,
+            modes: [1, 4],
+        },
     };
 
     let mesh = match r.and_then(|r| r.block(ctx, "mesh")) {
         Some(m) => resolve_bridge_mesh(ctx, &m),
         None => {
             let path = r.map_or("bridge".to_string(), |r| r.child_path("mesh"));
-            let defaults = Reader { schema: &schema::BRIDGE_MESH, path, assigns: BTreeMap::new(), blocks: Vec::new(), anchor: 0..0 };
+            let defaults = Reader {
+                schema: &schema::BRIDGE_MESH,
+                path,
+                assigns: BTreeMap::new(),
+                blocks: Vec::new(),
+                anchor: 0..0,
+            };
             resolve_bridge_mesh(ctx, &defaults)
         }
     };
 
-    Bridge { span, overhang, slab, beams, bearing, abutment, damping, mesh }
+    Bridge {
+        span,
+        overhang,
+        slab,
+        beams,
+        bearing,
+        abutment,
+        damping,
+        mesh,
+    }
 }
 
 fn resolve_bridge_mesh(ctx: &mut Ctx, m: &Reader) -> BridgeMesh {
@@ -1136,17 +1438,34 @@ fn resolve_track(ctx: &mut Ctx, top: &Reader, material: &MaterialRef) -> Track {
         .unwrap_or(library::RAILS[0]);
     let from_profile = |ctx: &mut Ctx, key: &str, value: f64, dim: Dim| {
         rail_reader.opt_quantity(ctx, key).unwrap_or_else(|| {
-            ctx.record(rail_reader.child_path(key), format_si(value, dim), Source::Library(format!("{}: {}", profile.name, profile.source)));
+            ctx.record(
+                rail_reader.child_path(key),
+                format_si(value, dim),
+                Source::Library(format!("{}: {}", profile.name, profile.source)),
+            );
             value
         })
     };
     let ei = from_profile(ctx, "EI", profile.ei, Dim::BENDING_STIFFNESS);
     let mass = from_profile(ctx, "mass", profile.mass, Dim::MASS_PER_LENGTH);
-    let rail = Rail { profile: profile.name.to_string(), ei, mass, head_width: profile.head_width };
+    let rail = Rail {
+        profile: profile.name.to_string(),
+        ei,
+        mass,
+        head_width: profile.head_width,
+    };
 
     let pad = match r.and_then(|r| r.block(ctx, "pad")) {
-        Some(p) => Pad { k: p.quantity(ctx, "k"), c: p.quantity(ctx, "c"), thickness: p.quantity(ctx, "thickness") },
-        None => Pad { k: f64::NAN, c: f64::NAN, thickness: f64::NAN },
+        Some(p) => Pad {
+            k: p.quantity(ctx, "k"),
+            c: p.quantity(ctx, "c"),
+            thickness: p.quantity(ctx, "thickness"),
+        },
+        None => Pad {
+            k: f64::NAN,
+            c: f64::NAN,
+            thickness: f64::NAN,
+        },
     };
     let sleeper = match r.and_then(|r| r.block(ctx, "sleeper")) {
         Some(s) => Sleeper {
@@ -1155,7 +1474,11 @@ fn resolve_track(ctx: &mut Ctx, top: &Reader, material: &MaterialRef) -> Track {
             height: s.quantity(ctx, "height"),
             mass: s.quantity(ctx, "mass"),
             spacing: s.quantity(ctx, "spacing"),
-            model: if s.choice(ctx, "model") == "beam" { SleeperModel::Beam } else { SleeperModel::Rigid },
+            model: if s.choice(ctx, "model") == "beam" {
+                SleeperModel::Beam
+            } else {
+                SleeperModel::Rigid
+            },
         },
         None => Sleeper {
             length: f64::NAN,
@@ -1167,10 +1490,25 @@ fn resolve_track(ctx: &mut Ctx, top: &Reader, material: &MaterialRef) -> Track {
         },
     };
     let ballast = match r.and_then(|r| r.block(ctx, "ballast")) {
-        Some(b) => Ballast { material: material(ctx, &b, "material"), width: b.quantity(ctx, "width"), height: b.quantity(ctx, "height") },
-        None => Ballast { material: nan_material(), width: f64::NAN, height: f64::NAN },
+        Some(b) => Ballast {
+            material: material(ctx, &b, "material"),
+            width: b.quantity(ctx, "width"),
+            height: b.quantity(ctx, "height"),
+        },
+        None => Ballast {
+            material: nan_material(),
+            width: f64::NAN,
+            height: f64::NAN,
+        },
     };
-    Track { approach, gauge, rail, pad, sleeper, ballast }
+    Track {
+        approach,
+        gauge,
+        rail,
+        pad,
+        sleeper,
+        ballast,
+    }
 }
 
 fn resolve_soil(ctx: &mut Ctx, r: &Reader) -> Soil {
@@ -1181,9 +1519,14 @@ fn resolve_soil(ctx: &mut Ctx, r: &Reader) -> Soil {
     let (cp, nu) = match (cp_given, nu_given) {
         (Some(cp), Some(nu)) => {
             ctx.error(
-                Diagnostic::new(Kind::Conflict, "give `cp` or `nu`, not both", r.key_span("nu"), "second way to set ν")
-                    .with_label(r.key_span("cp"), "first way")
-                    .with_help("ν follows from C_s and C_p: ν = (r² − 2)/(2(r² − 1)), r = C_p/C_s"),
+                Diagnostic::new(
+                    Kind::Conflict,
+                    "give `cp` or `nu`, not both",
+                    r.key_span("nu"),
+                    "second way to set ν",
+                )
+                .with_label(r.key_span("cp"), "first way")
+                .with_help("ν follows from C_s and C_p: ν = (r² − 2)/(2(r² − 1)), r = C_p/C_s"),
             );
             (cp, nu)
         }
@@ -1213,8 +1556,13 @@ fn resolve_soil(ctx: &mut Ctx, r: &Reader) -> Soil {
             if !(nu > 0.0) {
                 let span = r.value("nu").map_or(r.anchor.clone(), |v| v.span.clone());
                 ctx.error(
-                    Diagnostic::new(Kind::OutOfRange, format!("the soil's `nu` must be greater than zero, got {nu}"), span, "must be > 0")
-                        .with_help("for a soil 0 < ν < 0.5"),
+                    Diagnostic::new(
+                        Kind::OutOfRange,
+                        format!("the soil's `nu` must be greater than zero, got {nu}"),
+                        span,
+                        "must be > 0",
+                    )
+                    .with_help("for a soil 0 < ν < 0.5"),
                 );
             }
             let cp = derived::p_speed_from_poisson(cs, nu);
@@ -1223,8 +1571,13 @@ fn resolve_soil(ctx: &mut Ctx, r: &Reader) -> Soil {
         }
         (None, None) => {
             ctx.error(
-                Diagnostic::new(Kind::MissingKey, "`soil` needs `cp` or `nu`", r.anchor.clone(), "compression-wave speed missing")
-                    .with_help("add `cp = … m/s` (or `nu = …`)"),
+                Diagnostic::new(
+                    Kind::MissingKey,
+                    "`soil` needs `cp` or `nu`",
+                    r.anchor.clone(),
+                    "compression-wave speed missing",
+                )
+                .with_help("add `cp = … m/s` (or `nu = …`)"),
             );
             (f64::NAN, f64::NAN)
         }
@@ -1255,9 +1608,14 @@ fn resolve_train(ctx: &mut Ctx, top: &Reader, file: &File) -> Option<TrainSpec> 
     let block = top.block(ctx, "train");
     if let (Some((_, lib_span)), Some(b)) = (&lib, &block) {
         ctx.error(
-            Diagnostic::new(Kind::Conflict, "the train is given twice", b.anchor.clone(), "train block")
-                .with_label(lib_span.clone(), "library train")
-                .with_help("keep either `train = library.NAME` or the `train { … }` block"),
+            Diagnostic::new(
+                Kind::Conflict,
+                "the train is given twice",
+                b.anchor.clone(),
+                "train block",
+            )
+            .with_label(lib_span.clone(), "library train")
+            .with_help("keep either `train = library.NAME` or the `train { … }` block"),
         );
         return None;
     }
@@ -1274,15 +1632,31 @@ fn resolve_train(ctx: &mut Ctx, top: &Reader, file: &File) -> Option<TrainSpec> 
     match (consist, has_axles) {
         (Some(_), true) => {
             ctx.error(
-                Diagnostic::new(Kind::Conflict, "a train is either cars (`consist`) or axles (`axle_positions`, `axle_loads`), not both", r.key_span("consist"), "cars")
-                    .with_label(r.key_span(if r.given("axle_positions") { "axle_positions" } else { "axle_loads" }), "axles")
-                    .with_help("remove one of the two descriptions"),
+                Diagnostic::new(
+                    Kind::Conflict,
+                    "a train is either cars (`consist`) or axles (`axle_positions`, `axle_loads`), not both",
+                    r.key_span("consist"),
+                    "cars",
+                )
+                .with_label(
+                    r.key_span(if r.given("axle_positions") {
+                        "axle_positions"
+                    } else {
+                        "axle_loads"
+                    }),
+                    "axles",
+                )
+                .with_help("remove one of the two descriptions"),
             );
             None
         }
         (None, true) => {
             if !r.given("axle_positions") || !r.given("axle_loads") {
-                let missing = if r.given("axle_positions") { "axle_loads" } else { "axle_positions" };
+                let missing = if r.given("axle_positions") {
+                    "axle_loads"
+                } else {
+                    "axle_positions"
+                };
                 r.missing(ctx, missing);
                 return None;
             }
@@ -1324,7 +1698,13 @@ fn resolve_train(ctx: &mut Ctx, top: &Reader, file: &File) -> Option<TrainSpec> 
                     match c.reference(ctx, key) {
                         Some((w, _)) if w == "shared" => CarEnd::Shared,
                         Some((w, span)) => bogies
-                            .get(ctx, RefKind::Bogie, &w, &span, "define one with `bogie NAME { … }` inside `train`, or write `shared`")
+                            .get(
+                                ctx,
+                                RefKind::Bogie,
+                                &w,
+                                &span,
+                                "define one with `bogie NAME { … }` inside `train`, or write `shared`",
+                            )
                             .map_or(CarEnd::Shared, CarEnd::Bogie),
                         None => CarEnd::Shared,
                     }
@@ -1343,19 +1723,40 @@ fn resolve_train(ctx: &mut Ctx, top: &Reader, file: &File) -> Option<TrainSpec> 
             }
             let mut cars = Vec::new();
             for (cname, span) in &consist {
-                if let Some(car) = car_types.get(ctx, RefKind::Car, cname, span, "define one with `car NAME { … }` inside `train`") {
+                if let Some(car) = car_types.get(
+                    ctx,
+                    RefKind::Car,
+                    cname,
+                    span,
+                    "define one with `car NAME { … }` inside `train`",
+                ) {
                     cars.push(car);
                 }
             }
             if consist.is_empty() {
-                ctx.error(Diagnostic::new(Kind::OutOfRange, "`consist` is an empty list", r.key_span("consist"), "no cars").with_help("list the cars from front to rear"));
+                ctx.error(
+                    Diagnostic::new(
+                        Kind::OutOfRange,
+                        "`consist` is an empty list",
+                        r.key_span("consist"),
+                        "no cars",
+                    )
+                    .with_help("list the cars from front to rear"),
+                );
             }
             Some(TrainSpec::Vehicles(CustomTrain { name, cars }))
         }
         (None, false) => {
             ctx.error(
-                Diagnostic::new(Kind::MissingKey, "`train` needs `consist` (cars) or `axle_positions` and `axle_loads`", r.anchor.clone(), "no cars or axles")
-                    .with_help("list the cars with `consist = [car_a, car_b, …]`, or give the axles of a moving-force train"),
+                Diagnostic::new(
+                    Kind::MissingKey,
+                    "`train` needs `consist` (cars) or `axle_positions` and `axle_loads`",
+                    r.anchor.clone(),
+                    "no cars or axles",
+                )
+                .with_help(
+                    "list the cars with `consist = [car_a, car_b, …]`, or give the axles of a moving-force train",
+                ),
             );
             None
         }
@@ -1369,8 +1770,13 @@ fn resolve_unevenness(ctx: &mut Ctx, r: &Reader) -> Unevenness {
         for key in power_law_keys {
             if r.given(key) {
                 ctx.error(
-                    Diagnostic::new(Kind::Conflict, format!("`{key}` does not apply to `psd = {psd_word}`"), r.key_span(key), "not used")
-                        .with_help("`S0`, `k0` and `w` belong to `psd = power_law`"),
+                    Diagnostic::new(
+                        Kind::Conflict,
+                        format!("`{key}` does not apply to `psd = {psd_word}`"),
+                        r.key_span(key),
+                        "not used",
+                    )
+                    .with_help("`S0`, `k0` and `w` belong to `psd = power_law`"),
                 );
             }
         }
@@ -1380,8 +1786,13 @@ fn resolve_unevenness(ctx: &mut Ctx, r: &Reader) -> Unevenness {
     let needs_class = matches!(psd_word, "iso8608" | "fra");
     if !needs_class && class.is_some() {
         ctx.error(
-            Diagnostic::new(Kind::Conflict, format!("`class` does not apply to `psd = {psd_word}`"), r.key_span("class"), "not used")
-                .with_help("`class` belongs to `psd = iso8608` (A-H) and `psd = fra` (1-6)"),
+            Diagnostic::new(
+                Kind::Conflict,
+                format!("`class` does not apply to `psd = {psd_word}`"),
+                r.key_span("class"),
+                "not used",
+            )
+            .with_help("`class` belongs to `psd = iso8608` (A-H) and `psd = fra` (1-6)"),
         );
     }
     let psd = match psd_word {
@@ -1392,32 +1803,56 @@ fn resolve_unevenness(ctx: &mut Ctx, r: &Reader) -> Unevenness {
             });
             if c.is_none() {
                 ctx.error(
-                    Diagnostic::new(Kind::OutOfRange, "ISO 8608 needs a class `A` … `H`", class_span, "class A-H")
-                        .with_help("add `class = A` (smoothest) … `class = H`"),
+                    Diagnostic::new(
+                        Kind::OutOfRange,
+                        "ISO 8608 needs a class `A` … `H`",
+                        class_span,
+                        "class A-H",
+                    )
+                    .with_help("add `class = A` (smoothest) … `class = H`"),
                 );
             }
-            Psd::Iso8608 { class: c.unwrap_or('A') }
+            Psd::Iso8608 {
+                class: c.unwrap_or('A'),
+            }
         }
         "fra" => {
-            let c = class.as_deref().and_then(|c| c.parse::<u8>().ok()).filter(|c| (1..=6).contains(c));
+            let c = class
+                .as_deref()
+                .and_then(|c| c.parse::<u8>().ok())
+                .filter(|c| (1..=6).contains(c));
             if c.is_none() {
                 ctx.error(
-                    Diagnostic::new(Kind::OutOfRange, "the FRA spectrum needs a track class `1` … `6`", class_span, "class 1-6")
-                        .with_help("add `class = 6` (best track) … `class = 1`"),
+                    Diagnostic::new(
+                        Kind::OutOfRange,
+                        "the FRA spectrum needs a track class `1` … `6`",
+                        class_span,
+                        "class 1-6",
+                    )
+                    .with_help("add `class = 6` (best track) … `class = 1`"),
                 );
             }
             Psd::Fra { class: c.unwrap_or(6) }
         }
         "german_low" => Psd::GermanLow,
         "german_high" => Psd::GermanHigh,
-        _ => Psd::PowerLaw { s0: r.quantity(ctx, "S0"), k0: r.quantity(ctx, "k0"), w: r.quantity(ctx, "w") },
+        _ => Psd::PowerLaw {
+            s0: r.quantity(ctx, "S0"),
+            k0: r.quantity(ctx, "k0"),
+            w: r.quantity(ctx, "w"),
+        },
     };
     let band = if r.given("band") {
         if r.given("wavelengths") {
             ctx.error(
-                Diagnostic::new(Kind::Conflict, "give `band` or `wavelengths`, not both", r.key_span("band"), "wavenumbers")
-                    .with_label(r.key_span("wavelengths"), "wavelengths")
-                    .with_help("both set the same band: k = 2π/λ"),
+                Diagnostic::new(
+                    Kind::Conflict,
+                    "give `band` or `wavelengths`, not both",
+                    r.key_span("band"),
+                    "wavenumbers",
+                )
+                .with_label(r.key_span("wavelengths"), "wavelengths")
+                .with_help("both set the same band: k = 2π/λ"),
             );
         }
         let b = r.range(ctx, "band").unwrap_or_else(|| vec![f64::NAN, f64::NAN]);
@@ -1428,12 +1863,20 @@ fn resolve_unevenness(ctx: &mut Ctx, r: &Reader) -> Unevenness {
         let band = [two_pi / w[1], two_pi / w[0]];
         ctx.record(
             r.child_path("band"),
-            format!("{} .. {}", format_si(band[0], Dim::WAVENUMBER), format_si(band[1], Dim::WAVENUMBER)),
+            format!(
+                "{} .. {}",
+                format_si(band[0], Dim::WAVENUMBER),
+                format_si(band[1], Dim::WAVENUMBER)
+            ),
             Source::Derived("2π / wavelengths".into()),
         );
         band
     };
-    let amplitudes = if r.choice(ctx, "amplitudes") == "random" { Amplitudes::Random } else { Amplitudes::Deterministic };
+    let amplitudes = if r.choice(ctx, "amplitudes") == "random" {
+        Amplitudes::Random
+    } else {
+        Amplitudes::Deterministic
+    };
     Unevenness {
         psd,
         band,
@@ -1455,12 +1898,23 @@ fn builtin_point(name: &str, g: Geometry) -> Option<Point> {
     let (x, y, surface) = match *place {
         BuiltinPlace::DeckCentre(q) => (g.span * f64::from(q) / 4.0, 0.0, Surface::Deck),
         BuiltinPlace::DeckUnderRail(side) => (g.span / 2.0, half * f64::from(side), Surface::Deck),
-        BuiltinPlace::RailMidspan(side) => {
-            (g.span / 2.0, half * f64::from(side), if side > 0 { Surface::LeftRail } else { Surface::RightRail })
-        }
+        BuiltinPlace::RailMidspan(side) => (
+            g.span / 2.0,
+            half * f64::from(side),
+            if side > 0 {
+                Surface::LeftRail
+            } else {
+                Surface::RightRail
+            },
+        ),
         BuiltinPlace::BearingTop(line) => (g.span * f64::from(line), 0.0, Surface::BearingTop),
     };
-    Some(Point { name: name.to_string(), x, y, surface })
+    Some(Point {
+        name: name.to_string(),
+        x,
+        y,
+        surface,
+    })
 }
 
 fn soil_setting(word: &str) -> SoilSetting {
@@ -1488,9 +1942,14 @@ fn resolve_analyses(
         if let Some(first) = labels.get(&label) {
             if given_label.is_some() {
                 ctx.error(
-                    Diagnostic::new(Kind::DuplicateName, format!("two analyses are labelled `{label}`"), r.key_span("label"), "second label")
-                        .with_label(first.clone(), "first label")
-                        .with_help("each analysis writes to a folder named by its label: make them different"),
+                    Diagnostic::new(
+                        Kind::DuplicateName,
+                        format!("two analyses are labelled `{label}`"),
+                        r.key_span("label"),
+                        "second label",
+                    )
+                    .with_label(first.clone(), "first label")
+                    .with_help("each analysis writes to a folder named by its label: make them different"),
                 );
             } else {
                 let mut n = 2;
@@ -1506,8 +1965,13 @@ fn resolve_analyses(
             let s = soil_setting(r.choice(ctx, "soil"));
             if s != SoilSetting::Off && !have_soil {
                 ctx.error(
-                    Diagnostic::new(Kind::MissingBlock, "this analysis uses the soil, but the case has no `soil` block", r.value("soil").map_or(r.anchor.clone(), |v| v.span.clone()), "needs `soil { … }`")
-                        .with_help("add `soil { cs = …  cp = …  rho = … }`, or set `soil = off`"),
+                    Diagnostic::new(
+                        Kind::MissingBlock,
+                        "this analysis uses the soil, but the case has no `soil` block",
+                        r.value("soil").map_or(r.anchor.clone(), |v| v.span.clone()),
+                        "needs `soil { … }`",
+                    )
+                    .with_help("add `soil { cs = …  cp = …  rho = … }`, or set `soil = off`"),
                 );
             }
             s
@@ -1526,31 +1990,58 @@ fn resolve_analyses(
                 let builtins: Vec<&str> = library::POINTS.iter().map(|p| p.0).collect();
                 if name.contains('.') {
                     ctx.error(
-                        Diagnostic::new(Kind::UnknownLibraryItem, format!("`{name}` is not a built-in output point"), span, "unknown point")
-                            .with_help(suggestion_help(&name, &builtins)),
+                        Diagnostic::new(
+                            Kind::UnknownLibraryItem,
+                            format!("`{name}` is not a built-in output point"),
+                            span,
+                            "unknown point",
+                        )
+                        .with_help(suggestion_help(&name, &builtins)),
                     );
                     continue;
                 }
-                if let Some(p) = points.get(ctx, RefKind::Point, &name, &span, &format!("define it with `point {name} {{ x = …  y = … }}`, or use a built-in point: {}", list_names(&builtins))) {
+                if let Some(p) = points.get(
+                    ctx,
+                    RefKind::Point,
+                    &name,
+                    &span,
+                    &format!(
+                        "define it with `point {name} {{ x = …  y = … }}`, or use a built-in point: {}",
+                        list_names(&builtins)
+                    ),
+                ) {
                     out.push(p);
                 }
             }
-            let names = format!("[{}]", out.iter().map(|p| p.name.as_str()).collect::<Vec<_>>().join(", "));
+            let names = format!(
+                "[{}]",
+                out.iter().map(|p| p.name.as_str()).collect::<Vec<_>>().join(", ")
+            );
             ctx.record(r.child_path("points"), names.clone(), Source::Given(names));
             out
         };
         let passage_options = |ctx: &mut Ctx| {
             if !have_train {
                 ctx.error(
-                    Diagnostic::new(Kind::MissingBlock, format!("`analysis {}` needs a train", kind.name), kind.span.clone(), "no train in the case")
-                        .with_help("add `train = library.paper_hst` (or another library train) or a `train { … }` block"),
+                    Diagnostic::new(
+                        Kind::MissingBlock,
+                        format!("`analysis {}` needs a train", kind.name),
+                        kind.span.clone(),
+                        "no train in the case",
+                    )
+                    .with_help("add `train = library.paper_hst` (or another library train) or a `train { … }` block"),
                 );
             }
             let unevenness = r.boolean(ctx, "unevenness");
             if unevenness && !have_unevenness {
                 ctx.error(
-                    Diagnostic::new(Kind::MissingBlock, "`unevenness = on` but the case has no `unevenness` block", r.value("unevenness").map_or(r.anchor.clone(), |v| v.span.clone()), "needs `unevenness { … }`")
-                        .with_help("add `unevenness { … }` (the defaults are the paper's PSD), or set `unevenness = off`"),
+                    Diagnostic::new(
+                        Kind::MissingBlock,
+                        "`unevenness = on` but the case has no `unevenness` block",
+                        r.value("unevenness").map_or(r.anchor.clone(), |v| v.span.clone()),
+                        "needs `unevenness { … }`",
+                    )
+                    .with_help("add `unevenness { … }` (the defaults are the paper's PSD), or set `unevenness = off`"),
                 );
             }
             let model = match r.choice(ctx, "model") {
@@ -1562,7 +2053,11 @@ fn resolve_analyses(
                 model,
                 soil: soil(ctx),
                 unevenness,
-                contact: if r.choice(ctx, "contact") == "hertz" { Contact::Hertz } else { Contact::Linear },
+                contact: if r.choice(ctx, "contact") == "hertz" {
+                    Contact::Hertz
+                } else {
+                    Contact::Linear
+                },
                 dt: r.quantity(ctx, "dt"),
                 free_vibration: r.quantity(ctx, "free_vibration"),
                 points: point_list(ctx),

@@ -155,7 +155,13 @@ pub struct Field {
 }
 
 const fn f(key: &'static str, ty: Ty, default: Fallback, check: Check, doc: &'static str) -> Field {
-    Field { key, doc, ty, default, check }
+    Field {
+        key,
+        doc,
+        ty,
+        default,
+        check,
+    }
 }
 
 const fn block(
@@ -167,7 +173,16 @@ const fn block(
     fields: &'static [Field],
     blocks: &'static [&'static BlockSchema],
 ) -> BlockSchema {
-    BlockSchema { kind, variant: None, doc, name, required, repeat, fields, blocks }
+    BlockSchema {
+        kind,
+        variant: None,
+        doc,
+        name,
+        required,
+        repeat,
+        fields,
+        blocks,
+    }
 }
 
 use Check::*;
@@ -192,7 +207,19 @@ pub static FILE: BlockSchema = block(
         Any,
         "A train from the library, `library.paper_hst` or `library.hslm_a1` … `library.hslm_a10`; or write a `train { … }` block instead. Required by `passage` and `sweep` analyses.",
     )],
-    &[&MATERIAL, &BRIDGE, &TRACK, &SOIL, &TRAIN, &UNEVENNESS, &POINT, &MODES, &RECEPTANCE, &PASSAGE, &SWEEP],
+    &[
+        &MATERIAL,
+        &BRIDGE,
+        &TRACK,
+        &SOIL,
+        &TRAIN,
+        &UNEVENNESS,
+        &POINT,
+        &MODES,
+        &RECEPTANCE,
+        &PASSAGE,
+        &SWEEP,
+    ],
 );
 
 pub static MATERIAL: BlockSchema = block(
@@ -203,7 +230,13 @@ pub static MATERIAL: BlockSchema = block(
     "An isotropic linear elastic material, referred to by its name (`material = NAME`).",
     &[
         f("E", Quantity(Dim::PRESSURE), Required, Positive, "Young's modulus."),
-        f("nu", Quantity(Dim::NONE), Required, Poisson, "Poisson's ratio, −1 < ν < 0.5."),
+        f(
+            "nu",
+            Quantity(Dim::NONE),
+            Required,
+            Poisson,
+            "Poisson's ratio, −1 < ν < 0.5.",
+        ),
         f("rho", Quantity(Dim::DENSITY), Required, Positive, "Density."),
     ],
     &[],
@@ -216,7 +249,13 @@ pub static BRIDGE: BlockSchema = block(
     false,
     "A simply supported deck: a slab on beams, on bearings, on two abutments (paper §4.1).",
     &[
-        f("span", Quantity(Dim::LENGTH), Required, Positive, "Distance between the bearing lines."),
+        f(
+            "span",
+            Quantity(Dim::LENGTH),
+            Required,
+            Positive,
+            "Distance between the bearing lines.",
+        ),
         f(
             "overhang",
             Quantity(Dim::LENGTH),
@@ -235,7 +274,13 @@ pub static SLAB: BlockSchema = block(
     false,
     "The deck slab, resting on the beams.",
     &[
-        f("thickness", Quantity(Dim::LENGTH), Required, Positive, "Slab thickness."),
+        f(
+            "thickness",
+            Quantity(Dim::LENGTH),
+            Required,
+            Positive,
+            "Slab thickness.",
+        ),
         f(
             "width",
             Quantity(Dim::LENGTH),
@@ -243,7 +288,13 @@ pub static SLAB: BlockSchema = block(
             Positive,
             "Slab width across the track.",
         ),
-        f("material", Ref(RefKind::Material), Required, Any, "The slab's material."),
+        f(
+            "material",
+            Ref(RefKind::Material),
+            Required,
+            Any,
+            "The slab's material.",
+        ),
     ],
     &[],
 );
@@ -257,9 +308,27 @@ pub static BEAMS: BlockSchema = block(
     &[
         f("count", Integer, Required, AtLeast(1), "Number of beams."),
         f("width", Quantity(Dim::LENGTH), Required, Positive, "Beam width."),
-        f("depth", Quantity(Dim::LENGTH), Required, Positive, "Beam depth below the slab."),
-        f("spacing", Quantity(Dim::LENGTH), Required, Positive, "Centre-to-centre distance between beams."),
-        f("material", Ref(RefKind::Material), Required, Any, "The beams' material."),
+        f(
+            "depth",
+            Quantity(Dim::LENGTH),
+            Required,
+            Positive,
+            "Beam depth below the slab.",
+        ),
+        f(
+            "spacing",
+            Quantity(Dim::LENGTH),
+            Required,
+            Positive,
+            "Centre-to-centre distance between beams.",
+        ),
+        f(
+            "material",
+            Ref(RefKind::Material),
+            Required,
+            Any,
+            "The beams' material.",
+        ),
     ],
     &[],
 );
@@ -271,9 +340,27 @@ pub static BEARING: BlockSchema = block(
     false,
     "One laminated rubber bearing under each beam end, a vertical spring-dashpot.",
     &[
-        f("k", Quantity(Dim::STIFFNESS), Required, Positive, "Vertical stiffness of one bearing."),
-        f("c", Quantity(Dim::DAMPING), Si(0.0), NonNegative, "Vertical damping of one bearing."),
-        f("thickness", Quantity(Dim::LENGTH), Si(0.02), Positive, "Bearing thickness."),
+        f(
+            "k",
+            Quantity(Dim::STIFFNESS),
+            Required,
+            Positive,
+            "Vertical stiffness of one bearing.",
+        ),
+        f(
+            "c",
+            Quantity(Dim::DAMPING),
+            Si(0.0),
+            NonNegative,
+            "Vertical damping of one bearing.",
+        ),
+        f(
+            "thickness",
+            Quantity(Dim::LENGTH),
+            Si(0.02),
+            Positive,
+            "Bearing thickness.",
+        ),
     ],
     &[],
 );
@@ -285,11 +372,41 @@ pub static ABUTMENT: BlockSchema = block(
     false,
     "The two concrete abutments (identical), each a wall on a footing on the soil surface. The paper's Fig. 4b is not available: the defaults are an assumption.",
     &[
-        f("material", Ref(RefKind::Material), Required, Any, "The abutments' material."),
-        f("wall_height", Quantity(Dim::LENGTH), Si(2.0), Positive, "Height of the wall from the top of the footing to the bearings."),
-        f("wall_thickness", Quantity(Dim::LENGTH), Si(1.0), Positive, "Thickness of the wall along the track."),
-        f("footing_length", Quantity(Dim::LENGTH), Si(3.0), Positive, "Length of the footing along the track."),
-        f("footing_thickness", Quantity(Dim::LENGTH), Si(1.0), Positive, "Thickness of the footing."),
+        f(
+            "material",
+            Ref(RefKind::Material),
+            Required,
+            Any,
+            "The abutments' material.",
+        ),
+        f(
+            "wall_height",
+            Quantity(Dim::LENGTH),
+            Si(2.0),
+            Positive,
+            "Height of the wall from the top of the footing to the bearings.",
+        ),
+        f(
+            "wall_thickness",
+            Quantity(Dim::LENGTH),
+            Si(1.0),
+            Positive,
+            "Thickness of the wall along the track.",
+        ),
+        f(
+            "footing_length",
+            Quantity(Dim::LENGTH),
+            Si(3.0),
+            Positive,
+            "Length of the footing along the track.",
+        ),
+        f(
+            "footing_thickness",
+            Quantity(Dim::LENGTH),
+            Si(1.0),
+            Positive,
+            "Thickness of the footing.",
+        ),
         f(
             "width",
             Quantity(Dim::LENGTH),
@@ -308,7 +425,13 @@ pub static DAMPING: BlockSchema = block(
     false,
     "Rayleigh damping C = α0 M + α1 K with the ratio ζ at two deck modes (paper Eqs. 3-5).",
     &[
-        f("zeta", Quantity(Dim::NONE), Required, DampingRatio, "Damping ratio at both modes, 0 ≤ ζ < 1 (`2 %` or `0.02`)."),
+        f(
+            "zeta",
+            Quantity(Dim::NONE),
+            Required,
+            DampingRatio,
+            "Damping ratio at both modes, 0 ≤ ζ < 1 (`2 %` or `0.02`).",
+        ),
         f(
             "modes",
             IntegerList,
@@ -327,7 +450,13 @@ pub static BRIDGE_MESH: BlockSchema = block(
     false,
     "Finite-element mesh density of deck, abutments and track.",
     &[
-        f("element_size", Quantity(Dim::LENGTH), Si(0.5), Positive, "Element length along the span."),
+        f(
+            "element_size",
+            Quantity(Dim::LENGTH),
+            Si(0.5),
+            Positive,
+            "Element length along the span.",
+        ),
         f(
             "across",
             Quantity(Dim::LENGTH),
@@ -335,8 +464,20 @@ pub static BRIDGE_MESH: BlockSchema = block(
             Positive,
             "Element size across the deck.",
         ),
-        f("slab_layers", Integer, Si(1.0), AtLeast(1), "Elements through the slab thickness."),
-        f("beam_layers", Integer, Si(2.0), AtLeast(1), "Elements through the beam depth."),
+        f(
+            "slab_layers",
+            Integer,
+            Si(1.0),
+            AtLeast(1),
+            "Elements through the slab thickness.",
+        ),
+        f(
+            "beam_layers",
+            Integer,
+            Si(2.0),
+            AtLeast(1),
+            "Elements through the beam depth.",
+        ),
     ],
     &[],
 );
@@ -373,9 +514,27 @@ pub static RAIL: BlockSchema = block(
     false,
     "The rails, Euler-Bernoulli beams. Values not given come from the profile.",
     &[
-        f("profile", Library(LibKind::Rail), Word("library.uic60"), Any, "Rail profile: `library.uic60` or `library.uic54`."),
-        f("EI", Quantity(Dim::BENDING_STIFFNESS), Derived("the profile's"), Positive, "Vertical bending stiffness of one rail."),
-        f("mass", Quantity(Dim::MASS_PER_LENGTH), Derived("the profile's"), Positive, "Mass per length of one rail."),
+        f(
+            "profile",
+            Library(LibKind::Rail),
+            Word("library.uic60"),
+            Any,
+            "Rail profile: `library.uic60` or `library.uic54`.",
+        ),
+        f(
+            "EI",
+            Quantity(Dim::BENDING_STIFFNESS),
+            Derived("the profile's"),
+            Positive,
+            "Vertical bending stiffness of one rail.",
+        ),
+        f(
+            "mass",
+            Quantity(Dim::MASS_PER_LENGTH),
+            Derived("the profile's"),
+            Positive,
+            "Mass per length of one rail.",
+        ),
     ],
     &[],
 );
@@ -387,7 +546,13 @@ pub static PAD: BlockSchema = block(
     false,
     "Rail pads, one spring-dashpot between each rail and each sleeper.",
     &[
-        f("k", Quantity(Dim::STIFFNESS), Required, Positive, "Stiffness of one pad."),
+        f(
+            "k",
+            Quantity(Dim::STIFFNESS),
+            Required,
+            Positive,
+            "Stiffness of one pad.",
+        ),
         f("c", Quantity(Dim::DAMPING), Si(0.0), NonNegative, "Damping of one pad."),
         f("thickness", Quantity(Dim::LENGTH), Si(0.01), Positive, "Pad thickness."),
     ],
@@ -401,12 +566,42 @@ pub static SLEEPER: BlockSchema = block(
     false,
     "Monoblock sleepers, equally spaced.",
     &[
-        f("length", Quantity(Dim::LENGTH), Required, Positive, "Sleeper length across the track."),
-        f("width", Quantity(Dim::LENGTH), Required, Positive, "Sleeper width along the track."),
-        f("height", Quantity(Dim::LENGTH), Required, Positive, "Sleeper height under the rail."),
+        f(
+            "length",
+            Quantity(Dim::LENGTH),
+            Required,
+            Positive,
+            "Sleeper length across the track.",
+        ),
+        f(
+            "width",
+            Quantity(Dim::LENGTH),
+            Required,
+            Positive,
+            "Sleeper width along the track.",
+        ),
+        f(
+            "height",
+            Quantity(Dim::LENGTH),
+            Required,
+            Positive,
+            "Sleeper height under the rail.",
+        ),
         f("mass", Quantity(Dim::MASS), Required, Positive, "Mass of one sleeper."),
-        f("spacing", Quantity(Dim::LENGTH), Required, Positive, "Distance between sleepers."),
-        f("model", Choice(&["rigid", "beam"]), Word("rigid"), Any, "A sleeper is a rigid body or a beam."),
+        f(
+            "spacing",
+            Quantity(Dim::LENGTH),
+            Required,
+            Positive,
+            "Distance between sleepers.",
+        ),
+        f(
+            "model",
+            Choice(&["rigid", "beam"]),
+            Word("rigid"),
+            Any,
+            "A sleeper is a rigid body or a beam.",
+        ),
     ],
     &[],
 );
@@ -418,9 +613,27 @@ pub static BALLAST: BlockSchema = block(
     false,
     "The ballast layer, a prism of solid elements under the sleepers.",
     &[
-        f("material", Ref(RefKind::Material), Required, Any, "The ballast's material."),
-        f("width", Quantity(Dim::LENGTH), Required, Positive, "Width of the ballast layer."),
-        f("height", Quantity(Dim::LENGTH), Required, Positive, "Height of the ballast layer."),
+        f(
+            "material",
+            Ref(RefKind::Material),
+            Required,
+            Any,
+            "The ballast's material.",
+        ),
+        f(
+            "width",
+            Quantity(Dim::LENGTH),
+            Required,
+            Positive,
+            "Width of the ballast layer.",
+        ),
+        f(
+            "height",
+            Quantity(Dim::LENGTH),
+            Required,
+            Positive,
+            "Height of the ballast layer.",
+        ),
     ],
     &[],
 );
@@ -432,9 +645,27 @@ pub static SOIL: BlockSchema = block(
     false,
     "A homogeneous elastic half-space under the abutments, by boundary elements (paper Eq. 1). Give `cp` or `nu`, not both.",
     &[
-        f("cs", Quantity(Dim::VELOCITY), Required, Positive, "Shear-wave speed C_s."),
-        f("cp", Quantity(Dim::VELOCITY), Derived("from cs and nu"), Positive, "Compression-wave speed C_p, > C_s·√2."),
-        f("nu", Quantity(Dim::NONE), Derived("from cs and cp"), Poisson, "Poisson's ratio, 0 < ν < 0.5."),
+        f(
+            "cs",
+            Quantity(Dim::VELOCITY),
+            Required,
+            Positive,
+            "Shear-wave speed C_s.",
+        ),
+        f(
+            "cp",
+            Quantity(Dim::VELOCITY),
+            Derived("from cs and nu"),
+            Positive,
+            "Compression-wave speed C_p, > C_s·√2.",
+        ),
+        f(
+            "nu",
+            Quantity(Dim::NONE),
+            Derived("from cs and cp"),
+            Poisson,
+            "Poisson's ratio, 0 < ν < 0.5.",
+        ),
         f("rho", Quantity(Dim::DENSITY), Required, Positive, "Density."),
         f(
             "damping",
@@ -461,8 +692,20 @@ pub static SOIL_MESH: BlockSchema = block(
     false,
     "Boundary-element mesh of the soil surface: the footprints and the free surface around them.",
     &[
-        f("element_size", Quantity(Dim::LENGTH), Si(1.0), Positive, "Size of the 9-node boundary elements."),
-        f("extent", Quantity(Dim::LENGTH), Si(6.0), NonNegative, "Width of free surface meshed around each footprint."),
+        f(
+            "element_size",
+            Quantity(Dim::LENGTH),
+            Si(1.0),
+            Positive,
+            "Size of the 9-node boundary elements.",
+        ),
+        f(
+            "extent",
+            Quantity(Dim::LENGTH),
+            Si(6.0),
+            NonNegative,
+            "Width of free surface meshed around each footprint.",
+        ),
     ],
     &[],
 );
@@ -475,7 +718,13 @@ pub static TRAIN: BlockSchema = block(
     "A train defined in full: bogie and car types and the order of the cars (`consist`); or, for a moving-force train, the axle positions and loads. Use either `train = library.NAME` or this block.",
     &[
         f("name", Text, Word("custom train"), Any, "Name shown in outputs."),
-        f("consist", RefList(RefKind::Car), Optional, Any, "The cars from front to rear, by car type."),
+        f(
+            "consist",
+            RefList(RefKind::Car),
+            Optional,
+            Any,
+            "The cars from front to rear, by car type.",
+        ),
         f(
             "axle_positions",
             QuantityList(Dim::LENGTH),
@@ -483,7 +732,13 @@ pub static TRAIN: BlockSchema = block(
             NonNegative,
             "Moving-force train: axle positions from the first axle.",
         ),
-        f("axle_loads", QuantityList(Dim::FORCE), Optional, Positive, "Moving-force train: axle loads."),
+        f(
+            "axle_loads",
+            QuantityList(Dim::FORCE),
+            Optional,
+            Positive,
+            "Moving-force train: axle loads.",
+        ),
     ],
     &[&BOGIE, &CAR],
 );
@@ -496,13 +751,55 @@ pub static BOGIE: BlockSchema = block(
     "A bogie type (paper Eqs. 7-9): frame, two wheelsets, primary and secondary suspension.",
     &[
         f("mass", Quantity(Dim::MASS), Required, Positive, "Bogie frame mass M_b."),
-        f("pitch_inertia", Quantity(Dim::INERTIA), Required, Positive, "Bogie pitch inertia J_b."),
-        f("wheelset_mass", Quantity(Dim::MASS), Required, Positive, "Mass of one wheelset M_w."),
-        f("wheelbase", Quantity(Dim::LENGTH), Required, Positive, "Distance between the two axles, 2 l_w."),
-        f("k1", Quantity(Dim::STIFFNESS), Required, Positive, "Primary suspension stiffness per wheelset."),
-        f("c1", Quantity(Dim::DAMPING), Si(0.0), NonNegative, "Primary suspension damping per wheelset."),
-        f("k2", Quantity(Dim::STIFFNESS), Required, Positive, "Secondary suspension stiffness."),
-        f("c2", Quantity(Dim::DAMPING), Si(0.0), NonNegative, "Secondary suspension damping."),
+        f(
+            "pitch_inertia",
+            Quantity(Dim::INERTIA),
+            Required,
+            Positive,
+            "Bogie pitch inertia J_b.",
+        ),
+        f(
+            "wheelset_mass",
+            Quantity(Dim::MASS),
+            Required,
+            Positive,
+            "Mass of one wheelset M_w.",
+        ),
+        f(
+            "wheelbase",
+            Quantity(Dim::LENGTH),
+            Required,
+            Positive,
+            "Distance between the two axles, 2 l_w.",
+        ),
+        f(
+            "k1",
+            Quantity(Dim::STIFFNESS),
+            Required,
+            Positive,
+            "Primary suspension stiffness per wheelset.",
+        ),
+        f(
+            "c1",
+            Quantity(Dim::DAMPING),
+            Si(0.0),
+            NonNegative,
+            "Primary suspension damping per wheelset.",
+        ),
+        f(
+            "k2",
+            Quantity(Dim::STIFFNESS),
+            Required,
+            Positive,
+            "Secondary suspension stiffness.",
+        ),
+        f(
+            "c2",
+            Quantity(Dim::DAMPING),
+            Si(0.0),
+            NonNegative,
+            "Secondary suspension damping.",
+        ),
     ],
     &[],
 );
@@ -515,15 +812,47 @@ pub static CAR: BlockSchema = block(
     "A car type (paper Eq. 14): a body with bounce and pitch on two bogie points 2 l_c apart. An end marked `shared` rests on the articulated (Jacobs) bogie named by the neighbouring car.",
     &[
         f("mass", Quantity(Dim::MASS), Required, Positive, "Car-body mass M_c."),
-        f("pitch_inertia", Quantity(Dim::INERTIA), Required, Positive, "Car-body pitch inertia J_c."),
-        f("length", Quantity(Dim::LENGTH), Required, Positive, "Length over couplers (or articulations)."),
-        f("bogie_distance", Quantity(Dim::LENGTH), Required, Positive, "Distance between the bogie centres, 2 l_c."),
-        f("front", BogieOrShared, Required, Any, "The front bogie type, or `shared`."),
-        f("rear", BogieOrShared, Required, Any, "The rear bogie type, or `shared`."),
+        f(
+            "pitch_inertia",
+            Quantity(Dim::INERTIA),
+            Required,
+            Positive,
+            "Car-body pitch inertia J_c.",
+        ),
+        f(
+            "length",
+            Quantity(Dim::LENGTH),
+            Required,
+            Positive,
+            "Length over couplers (or articulations).",
+        ),
+        f(
+            "bogie_distance",
+            Quantity(Dim::LENGTH),
+            Required,
+            Positive,
+            "Distance between the bogie centres, 2 l_c.",
+        ),
+        f(
+            "front",
+            BogieOrShared,
+            Required,
+            Any,
+            "The front bogie type, or `shared`.",
+        ),
+        f(
+            "rear",
+            BogieOrShared,
+            Required,
+            Any,
+            "The rear bogie type, or `shared`.",
+        ),
         f(
             "front_overhang",
             Quantity(Dim::LENGTH),
-            Derived("0 at an articulated end; else length − bogie_distance − rear overhang, split evenly when both ends are own bogies"),
+            Derived(
+                "0 at an articulated end; else length − bogie_distance − rear overhang, split evenly when both ends are own bogies",
+            ),
             NonNegative,
             "Distance from the front end to the front bogie centre.",
         ),
@@ -548,10 +877,28 @@ pub static UNEVENNESS: BlockSchema = block(
             Any,
             "PSD model: `power_law` S(k) = S0 (k/k0)^−w (paper Eq. 18); `iso8608` (class A-H); `german_low`, `german_high`; `fra` (class 1-6).",
         ),
-        f("S0", Quantity(Dim::PSD_WAVENUMBER), Si(6.283185307179586e-8), Positive, "power_law: S(k0), 2π×10⁻⁸ m³ in the paper."),
-        f("k0", Quantity(Dim::WAVENUMBER), Si(1.0), Positive, "power_law: reference wavenumber."),
+        f(
+            "S0",
+            Quantity(Dim::PSD_WAVENUMBER),
+            Si(6.283185307179586e-8),
+            Positive,
+            "power_law: S(k0), 2π×10⁻⁸ m³ in the paper.",
+        ),
+        f(
+            "k0",
+            Quantity(Dim::WAVENUMBER),
+            Si(1.0),
+            Positive,
+            "power_law: reference wavenumber.",
+        ),
         f("w", Quantity(Dim::NONE), Si(3.5), Positive, "power_law: exponent."),
-        f("class", Text, Optional, Any, "iso8608: class `A` … `H`; fra: class `1` … `6`."),
+        f(
+            "class",
+            Text,
+            Optional,
+            Any,
+            "iso8608: class `A` … `H`; fra: class `1` … `6`.",
+        ),
         f(
             "wavelengths",
             Interval(Dim::LENGTH),
@@ -559,9 +906,27 @@ pub static UNEVENNESS: BlockSchema = block(
             Positive,
             "Band of wavelengths generated (the paper gives none; 0.5 m to 50 m assumed). Or give `band`.",
         ),
-        f("band", Interval(Dim::WAVENUMBER), Derived("2π / wavelengths"), Positive, "Band of wavenumbers generated."),
-        f("harmonics", Integer, Si(1000.0), AtLeast(1), "Number of harmonics n in Eq. 17."),
-        f("seed", Integer, Si(1.0), AtLeast(0), "Seed of the random phases (and amplitudes)."),
+        f(
+            "band",
+            Interval(Dim::WAVENUMBER),
+            Derived("2π / wavelengths"),
+            Positive,
+            "Band of wavenumbers generated.",
+        ),
+        f(
+            "harmonics",
+            Integer,
+            Si(1000.0),
+            AtLeast(1),
+            "Number of harmonics n in Eq. 17.",
+        ),
+        f(
+            "seed",
+            Integer,
+            Si(1.0),
+            AtLeast(0),
+            "Seed of the random phases (and amplitudes).",
+        ),
         f(
             "amplitudes",
             Choice(&["deterministic", "random"]),
@@ -580,9 +945,27 @@ pub static POINT: BlockSchema = block(
     true,
     "A named output point on the deck top or a rail, in addition to the built-in points.",
     &[
-        f("x", Quantity(Dim::LENGTH), Required, Any, "Distance along the track from the first bearing line."),
-        f("y", Quantity(Dim::LENGTH), Si(0.0), Any, "Distance across from the track centreline (positive to the left)."),
-        f("on", Choice(&["deck", "left_rail", "right_rail"]), Word("deck"), Any, "The surface the point lies on."),
+        f(
+            "x",
+            Quantity(Dim::LENGTH),
+            Required,
+            Any,
+            "Distance along the track from the first bearing line.",
+        ),
+        f(
+            "y",
+            Quantity(Dim::LENGTH),
+            Si(0.0),
+            Any,
+            "Distance across from the track centreline (positive to the left).",
+        ),
+        f(
+            "on",
+            Choice(&["deck", "left_rail", "right_rail"]),
+            Word("deck"),
+            Any,
+            "The surface the point lies on.",
+        ),
     ],
     &[],
 );
@@ -606,10 +989,28 @@ pub static MODES: BlockSchema = analysis(
     "modes",
     "Natural frequencies and mode shapes of the track-bridge model, classified by shape.",
     &[
-        f("label", Text, Derived("the analysis kind"), Any, "Name of the output folder."),
+        f(
+            "label",
+            Text,
+            Derived("the analysis kind"),
+            Any,
+            "Name of the output folder.",
+        ),
         f("count", Integer, Si(10.0), AtLeast(1), "Number of modes."),
-        f("max_frequency", Quantity(Dim::FREQUENCY), Optional, Positive, "Highest frequency of interest."),
-        f("soil", Choice(ON_OFF_BOTH), Word("off"), Any, "Fixed base (`off`), on the half-space (`on`), or `both`."),
+        f(
+            "max_frequency",
+            Quantity(Dim::FREQUENCY),
+            Optional,
+            Positive,
+            "Highest frequency of interest.",
+        ),
+        f(
+            "soil",
+            Choice(ON_OFF_BOTH),
+            Word("off"),
+            Any,
+            "Fixed base (`off`), on the half-space (`on`), or `both`.",
+        ),
     ],
 );
 
@@ -617,13 +1018,49 @@ pub static RECEPTANCE: BlockSchema = analysis(
     "receptance",
     "Response to a short impulse on both rails at midspan (paper Fig. 7): time history, spectrum, identified frequency and damping.",
     &[
-        f("label", Text, Derived("the analysis kind"), Any, "Name of the output folder."),
-        f("load", Quantity(Dim::FORCE), Si(-1.0), Any, "Force on each rail during the pulse (negative downwards)."),
-        f("pulse", Quantity(Dim::TIME), Si(0.045), Positive, "Duration of the rectangular pulse."),
-        f("duration", Quantity(Dim::TIME), Si(1.0), Positive, "Length of the computed history."),
+        f(
+            "label",
+            Text,
+            Derived("the analysis kind"),
+            Any,
+            "Name of the output folder.",
+        ),
+        f(
+            "load",
+            Quantity(Dim::FORCE),
+            Si(-1.0),
+            Any,
+            "Force on each rail during the pulse (negative downwards).",
+        ),
+        f(
+            "pulse",
+            Quantity(Dim::TIME),
+            Si(0.045),
+            Positive,
+            "Duration of the rectangular pulse.",
+        ),
+        f(
+            "duration",
+            Quantity(Dim::TIME),
+            Si(1.0),
+            Positive,
+            "Length of the computed history.",
+        ),
         f("dt", Quantity(Dim::TIME), Si(0.001), Positive, "Time step."),
-        f("soil", Choice(ON_OFF_BOTH), Word("off"), Any, "Fixed base (`off`), on the half-space (`on`), or `both`."),
-        f("points", RefList(RefKind::Point), Derived("[deck.midspan]"), Any, POINTS_DOC),
+        f(
+            "soil",
+            Choice(ON_OFF_BOTH),
+            Word("off"),
+            Any,
+            "Fixed base (`off`), on the half-space (`on`), or `both`.",
+        ),
+        f(
+            "points",
+            RefList(RefKind::Point),
+            Derived("[deck.midspan]"),
+            Any,
+            POINTS_DOC,
+        ),
     ],
 );
 
@@ -631,15 +1068,63 @@ pub static PASSAGE: BlockSchema = analysis(
     "passage",
     "The train crossing the bridge at each listed speed: deck, rail and vehicle responses and wheel-rail forces.",
     &[
-        f("label", Text, Derived("the analysis kind"), Any, "Name of the output folder."),
-        f("speeds", QuantityList(Dim::VELOCITY), Required, Positive, "Train speeds."),
-        f("model", Choice(VEHICLE_MODELS), Word("multibody"), Any, "Vehicle model: moving `force`s, moving `mass`es, or `multibody`."),
-        f("soil", Choice(ON_OFF_BOTH), Word("off"), Any, "Fixed base (`off`), on the half-space (`on`), or `both`."),
-        f("unevenness", Bool, Word("off"), Any, "Add the `unevenness` profile to the contact (Eq. 16)."),
-        f("contact", Choice(&["linear", "hertz"]), Word("linear"), Any, "Linear contact spring (Eq. 15) or nonlinear Hertz law with loss of contact."),
+        f(
+            "label",
+            Text,
+            Derived("the analysis kind"),
+            Any,
+            "Name of the output folder.",
+        ),
+        f(
+            "speeds",
+            QuantityList(Dim::VELOCITY),
+            Required,
+            Positive,
+            "Train speeds.",
+        ),
+        f(
+            "model",
+            Choice(VEHICLE_MODELS),
+            Word("multibody"),
+            Any,
+            "Vehicle model: moving `force`s, moving `mass`es, or `multibody`.",
+        ),
+        f(
+            "soil",
+            Choice(ON_OFF_BOTH),
+            Word("off"),
+            Any,
+            "Fixed base (`off`), on the half-space (`on`), or `both`.",
+        ),
+        f(
+            "unevenness",
+            Bool,
+            Word("off"),
+            Any,
+            "Add the `unevenness` profile to the contact (Eq. 16).",
+        ),
+        f(
+            "contact",
+            Choice(&["linear", "hertz"]),
+            Word("linear"),
+            Any,
+            "Linear contact spring (Eq. 15) or nonlinear Hertz law with loss of contact.",
+        ),
         f("dt", Quantity(Dim::TIME), Si(0.001), Positive, "Time step."),
-        f("free_vibration", Quantity(Dim::TIME), Si(1.0), NonNegative, "Time computed after the last axle leaves the bridge."),
-        f("points", RefList(RefKind::Point), Derived("[deck.midspan]"), Any, POINTS_DOC),
+        f(
+            "free_vibration",
+            Quantity(Dim::TIME),
+            Si(1.0),
+            NonNegative,
+            "Time computed after the last axle leaves the bridge.",
+        ),
+        f(
+            "points",
+            RefList(RefKind::Point),
+            Derived("[deck.midspan]"),
+            Any,
+            POINTS_DOC,
+        ),
     ],
 );
 
@@ -647,16 +1132,70 @@ pub static SWEEP: BlockSchema = analysis(
     "sweep",
     "Peak responses against train speed (paper Fig. 12), with the resonance speeds V = f·d/i.",
     &[
-        f("label", Text, Derived("the analysis kind"), Any, "Name of the output folder."),
-        f("speeds", SteppedRange(Dim::VELOCITY), Required, Positive, "Speeds `start .. end step increment`."),
-        f("model", Choice(VEHICLE_MODELS), Word("multibody"), Any, "Vehicle model: moving `force`s, moving `mass`es, or `multibody`."),
-        f("soil", Choice(ON_OFF_BOTH), Word("off"), Any, "Fixed base (`off`), on the half-space (`on`), or `both`."),
-        f("unevenness", Bool, Word("off"), Any, "Add the `unevenness` profile to the contact (Eq. 16)."),
-        f("contact", Choice(&["linear", "hertz"]), Word("linear"), Any, "Linear contact spring (Eq. 15) or nonlinear Hertz law with loss of contact."),
+        f(
+            "label",
+            Text,
+            Derived("the analysis kind"),
+            Any,
+            "Name of the output folder.",
+        ),
+        f(
+            "speeds",
+            SteppedRange(Dim::VELOCITY),
+            Required,
+            Positive,
+            "Speeds `start .. end step increment`.",
+        ),
+        f(
+            "model",
+            Choice(VEHICLE_MODELS),
+            Word("multibody"),
+            Any,
+            "Vehicle model: moving `force`s, moving `mass`es, or `multibody`.",
+        ),
+        f(
+            "soil",
+            Choice(ON_OFF_BOTH),
+            Word("off"),
+            Any,
+            "Fixed base (`off`), on the half-space (`on`), or `both`.",
+        ),
+        f(
+            "unevenness",
+            Bool,
+            Word("off"),
+            Any,
+            "Add the `unevenness` profile to the contact (Eq. 16).",
+        ),
+        f(
+            "contact",
+            Choice(&["linear", "hertz"]),
+            Word("linear"),
+            Any,
+            "Linear contact spring (Eq. 15) or nonlinear Hertz law with loss of contact.",
+        ),
         f("dt", Quantity(Dim::TIME), Si(0.001), Positive, "Time step."),
-        f("free_vibration", Quantity(Dim::TIME), Si(1.0), NonNegative, "Time computed after the last axle leaves the bridge."),
-        f("points", RefList(RefKind::Point), Derived("[deck.midspan]"), Any, POINTS_DOC),
-        f("limit", Quantity(Dim::ACCELERATION), Si(3.5), Positive, "Deck acceleration limit drawn and checked (3.5 m/s² ballasted track, EN 1990 A2.4.4.2.1)."),
+        f(
+            "free_vibration",
+            Quantity(Dim::TIME),
+            Si(1.0),
+            NonNegative,
+            "Time computed after the last axle leaves the bridge.",
+        ),
+        f(
+            "points",
+            RefList(RefKind::Point),
+            Derived("[deck.midspan]"),
+            Any,
+            POINTS_DOC,
+        ),
+        f(
+            "limit",
+            Quantity(Dim::ACCELERATION),
+            Si(3.5),
+            Positive,
+            "Deck acceleration limit drawn and checked (3.5 m/s² ballasted track, EN 1990 A2.4.4.2.1).",
+        ),
     ],
 );
 

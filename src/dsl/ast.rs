@@ -81,7 +81,7 @@ pub enum ValueKind {
     /// A dotted name, `deck_concrete`, `library.paper_hst`, `on`.
     Reference(Vec<Ident>),
     List(Vec<Value>),
-    Range(Range),
+    Range(Box<Range>),
 }
 
 impl ValueKind {
@@ -150,9 +150,5 @@ impl Value {
 
 /// `a.b.c` from its parts.
 pub fn join_path(parts: &[Ident]) -> String {
-    parts
-        .iter()
-        .map(|p| p.name.as_str())
-        .collect::<Vec<_>>()
-        .join(".")
+    parts.iter().map(|p| p.name.as_str()).collect::<Vec<_>>().join(".")
 }

@@ -95,7 +95,10 @@ impl Diagnostic {
         Diagnostic {
             kind,
             message: message.into(),
-            labels: vec![Label { span, text: label.into() }],
+            labels: vec![Label {
+                span,
+                text: label.into(),
+            }],
             help: None,
         }
     }
@@ -114,7 +117,10 @@ impl Diagnostic {
 
     /// Adds a secondary label.
     pub fn with_label(mut self, span: Span, text: impl Into<String>) -> Self {
-        self.labels.push(Label { span, text: text.into() });
+        self.labels.push(Label {
+            span,
+            text: text.into(),
+        });
         self
     }
 
@@ -187,16 +193,18 @@ impl miette::Diagnostic for Rendered<'_> {
 
     fn labels(&self) -> Option<Box<dyn Iterator<Item = LabeledSpan> + '_>> {
         let len = self.source.inner().len();
-        Some(Box::new(self.diagnostic.labels.iter().enumerate().map(move |(i, l)| {
-            let start = l.span.start.min(len);
-            let end = l.span.end.clamp(start, len);
-            let span = SourceSpan::from(start..end);
-            if i == 0 {
-                LabeledSpan::new_primary_with_span(Some(l.text.clone()), span)
-            } else {
-                LabeledSpan::new_with_span(Some(l.text.clone()), span)
-            }
-        })))
+        Some(Box::new(self.diagnostic.labels.iter().enumerate().map(
+            move |(i, l)| {
+                let start = l.span.start.min(len);
+                let end = l.span.end.clamp(start, len);
+                let span = SourceSpan::from(start..end);
+                if i == 0 {
+                    LabeledSpan::new_primary_with_span(Some(l.text.clone()), span)
+                } else {
+                    LabeledSpan::new_with_span(Some(l.text.clone()), span)
+                }
+            },
+        )))
     }
 }
 
@@ -240,10 +248,7 @@ pub fn render_all(diagnostics: &[Diagnostic], file: &str, source: &str, style: S
         out.push('\n');
     }
     let n = sorted.len();
-    out.push_str(&format!(
-        "{file}: {n} error{}\n",
-        if n == 1 { "" } else { "s" }
-    ));
+    out.push_str(&format!("{file}: {n} error{}\n", if n == 1 { "" } else { "s" }));
     out
 }
 
@@ -262,7 +267,7 @@ pub fn did_you_mean<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str
 }
 
 /// "did you mean `x`?" or a list of what is allowed.
-pub fn suggestion_help<'a>(word: &str, candidates: &[&'a str]) -> String {
+pub fn suggestion_help(word: &str, candidates: &[&str]) -> String {
     match did_you_mean(word, candidates.iter().copied()) {
         Some(c) => format!("did you mean `{c}`?"),
         None => format!("expected one of: {}", list_names(candidates)),
@@ -271,11 +276,7 @@ pub fn suggestion_help<'a>(word: &str, candidates: &[&'a str]) -> String {
 
 /// `a`, `b` and `c` quoted for a message.
 pub fn list_names(names: &[&str]) -> String {
-    names
-        .iter()
-        .map(|n| format!("`{n}`"))
-        .collect::<Vec<_>>()
-        .join(", ")
+    names.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", ")
 }
 
 #[cfg(test)]

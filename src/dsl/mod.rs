@@ -2,6 +2,6 @@
 
 pub mod ast;
 pub mod diagnostic;
+pub mod format;
 pub mod parse;
 pub mod units;
-pub mod format;

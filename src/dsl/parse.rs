@@ -15,9 +15,9 @@ struct HstParser;
 /// Parses a case file into its syntax tree, or the syntax error.
 pub fn parse(source: &str) -> Result<File, Diagnostic> {
     let mut pairs = HstParser::parse(Rule::file, source).map_err(|e| syntax_error(source, e))?;
-    let file_pair = pairs.next().ok_or_else(|| {
-        Diagnostic::new(Kind::Syntax, "empty parse", 0..0, "here")
-    })?;
+    let file_pair = pairs
+        .next()
+        .ok_or_else(|| Diagnostic::new(Kind::Syntax, "empty parse", 0..0, "here"))?;
     let mut items = Vec::new();
     for p in file_pair.into_inner() {
         match p.as_rule() {
@@ -26,7 +26,10 @@ pub fn parse(source: &str) -> Result<File, Diagnostic> {
             _ => {}
         }
     }
-    let mut file = File { items, end_comments: Vec::new() };
+    let mut file = File {
+        items,
+        end_comments: Vec::new(),
+    };
     attach_comments(source, &mut file);
     Ok(file)
 }
@@ -49,7 +52,10 @@ fn span_of(p: &Pair<Rule>) -> Span {
 fn header(p: Pair<Rule>) -> (ItemKind, Span) {
     let span = span_of(&p);
     let s = p.into_inner().find(|q| q.as_rule() == Rule::string);
-    let lit = s.map(string_lit).unwrap_or(StringLit { text: String::new(), span: span.clone() });
+    let lit = s.map(string_lit).unwrap_or(StringLit {
+        text: String::new(),
+        span: span.clone(),
+    });
     (ItemKind::Header(lit), span)
 }
 
@@ -82,7 +88,10 @@ fn item(p: Pair<Rule>) -> Result<Item, Diagnostic> {
             if let Some(off) = text[after - base..].find('{') {
                 open_span = after + off..after + off + 1;
             }
-            let kind = kind.unwrap_or(Ident { name: String::new(), span: span.clone() });
+            let kind = kind.unwrap_or(Ident {
+                name: String::new(),
+                span: span.clone(),
+            });
             ItemKind::Block(Block {
                 kind,
                 name,
@@ -102,7 +111,10 @@ fn next<'a>(it: &mut pest::iterators::Pairs<'a, Rule>, span: &Span) -> Result<Pa
 }
 
 fn ident(p: Pair<Rule>) -> Ident {
-    Ident { name: p.as_str().to_string(), span: span_of(&p) }
+    Ident {
+        name: p.as_str().to_string(),
+        span: span_of(&p),
+    }
 }
 
 fn string_lit(p: Pair<Rule>) -> StringLit {
@@ -132,7 +144,10 @@ fn value(p: Pair<Rule>) -> Result<Value, Diagnostic> {
             let mut parts = Vec::new();
             let mut off = 0;
             for part in p.as_str().split('.') {
-                parts.push(Ident { name: part.to_string(), span: base + off..base + off + part.len() });
+                parts.push(Ident {
+                    name: part.to_string(),
+                    span: base + off..base + off + part.len(),
+                });
                 off += part.len() + 1;
             }
             ValueKind::Reference(parts)
@@ -155,7 +170,11 @@ fn value(p: Pair<Rule>) -> Result<Value, Diagnostic> {
             let (Some(start), Some(end)) = (it.next(), it.next()) else {
                 return Err(Diagnostic::new(Kind::Syntax, "incomplete range", span, "here"));
             };
-            ValueKind::Range(Range { start, end, step: it.next() })
+            ValueKind::Range(Box::new(Range {
+                start,
+                end,
+                step: it.next(),
+            }))
         }
         _ => return Err(Diagnostic::new(Kind::Syntax, "unexpected value", span, "here")),
     };
@@ -169,7 +188,12 @@ fn quantity(p: Pair<Rule>) -> Result<Quantity, Diagnostic> {
     for q in p.into_inner() {
         match q.as_rule() {
             Rule::number => number = Some(parse_number(q)?),
-            Rule::unit => unit = Some(UnitText { text: q.as_str().to_string(), span: span_of(&q) }),
+            Rule::unit => {
+                unit = Some(UnitText {
+                    text: q.as_str().to_string(),
+                    span: span_of(&q),
+                })
+            }
             _ => {}
         }
     }
@@ -192,7 +216,11 @@ fn parse_number(p: Pair<Rule>) -> Result<Number, Diagnostic> {
                 Some(s) => eval_sum(s),
                 None => (String::new(), f64::NAN),
             };
-            Ok(Number { text: format!("({text})"), value, span })
+            Ok(Number {
+                text: format!("({text})"),
+                value,
+                span,
+            })
         }
         _ => Err(Diagnostic::new(Kind::Syntax, "malformed number", span, "here")),
     }
@@ -306,9 +334,7 @@ fn syntax_error(source: &str, e: pest::error::Error<Rule>) -> Diagnostic {
         format!("`{}`", &rest[..len])
     };
     let mut expected: Vec<&'static str> = match &e.variant {
-        ErrorVariant::ParsingError { positives, .. } => {
-            positives.iter().filter_map(|r| describe_rule(*r)).collect()
-        }
+        ErrorVariant::ParsingError { positives, .. } => positives.iter().filter_map(|r| describe_rule(*r)).collect(),
         ErrorVariant::CustomError { .. } => Vec::new(),
     };
     expected.sort_unstable();
@@ -346,7 +372,9 @@ fn syntax_hint(source: &str, start: usize, rest: &str) -> Option<String> {
         return Some("check that every `{` has its `}` and every key has `= value`".into());
     }
     if rest.starts_with(',') || rest.starts_with(';') {
-        return Some("items are separated by spaces or new lines, not by `,` or `;` (commas only separate list elements)".into());
+        return Some(
+            "items are separated by spaces or new lines, not by `,` or `;` (commas only separate list elements)".into(),
+        );
     }
     if rest.starts_with('"') {
         return Some("a string is a value: write `key = \"…\"`".into());
@@ -431,13 +459,12 @@ fn attach_in(
                 break;
             }
             let Some(c) = comments.next() else { break };
-            if let Some(slot) = open_comment.as_deref_mut() {
-                if slot.is_none() && pending.is_empty() && same_line(source, container_start, c.start) {
+            if let Some(slot) = open_comment.as_deref_mut()
+                && slot.is_none() && pending.is_empty() && same_line(source, container_start, c.start) {
                     *slot = Some(c.text);
                     prev_end = c.start;
                     continue;
                 }
-            }
             if pending.is_empty() {
                 pending_start = Some(c.start);
             }
@@ -470,13 +497,11 @@ fn attach_in(
                 }
             }
         }
-        if let Some(c) = comments.peek() {
-            if c.start < container_end && same_line(source, item.span.end, c.start) {
-                if let Some(c) = comments.next() {
+        if let Some(c) = comments.peek()
+            && c.start < container_end && same_line(source, item.span.end, c.start)
+                && let Some(c) = comments.next() {
                     item.trailing_comment = Some(c.text);
                 }
-            }
-        }
         prev_end = item.span.end;
     }
     // Comments after the last item, up to the end of this container.
@@ -485,12 +510,11 @@ fn attach_in(
             break;
         }
         if let Some(c) = comments.next() {
-            if let Some(slot) = open_comment.as_deref_mut() {
-                if items.is_empty() && slot.is_none() && same_line(source, container_start, c.start) {
+            if let Some(slot) = open_comment.as_deref_mut()
+                && items.is_empty() && slot.is_none() && same_line(source, container_start, c.start) {
                     *slot = Some(c.text);
                     continue;
                 }
-            }
             end_comments.push(c.text);
         }
     }
@@ -548,7 +572,14 @@ mod tests {
             .items
             .iter()
             .map(|i| match &i.kind {
-                ItemKind::Assign(Assignment { value: Value { kind: ValueKind::Quantity(q), .. }, .. }) => q.number.value,
+                ItemKind::Assign(Assignment {
+                    value:
+                        Value {
+                            kind: ValueKind::Quantity(q),
+                            ..
+                        },
+                    ..
+                }) => q.number.value,
                 _ => f64::NAN,
             })
             .collect();

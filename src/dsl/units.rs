@@ -195,27 +195,11 @@ impl Dim {
     /// Generic case-language form, e.g. "kg*m2/s3", "1/m/s".
     fn generic_ascii(self) -> String {
         let pow = |s: &str, e: i8| {
-            if e == 1 {
-                s.to_string()
-            } else {
-                format!("{s}{e}")
-            }
+            if e == 1 { s.to_string() } else { format!("{s}{e}") }
         };
-        let num: Vec<String> = self
-            .parts()
-            .filter(|&(_, e)| e > 0)
-            .map(|(s, e)| pow(s, e))
-            .collect();
-        let den: Vec<String> = self
-            .parts()
-            .filter(|&(_, e)| e < 0)
-            .map(|(s, e)| pow(s, -e))
-            .collect();
-        let mut out = if num.is_empty() {
-            "1".to_string()
-        } else {
-            num.join("*")
-        };
+        let num: Vec<String> = self.parts().filter(|&(_, e)| e > 0).map(|(s, e)| pow(s, e)).collect();
+        let den: Vec<String> = self.parts().filter(|&(_, e)| e < 0).map(|(s, e)| pow(s, -e)).collect();
+        let mut out = if num.is_empty() { "1".to_string() } else { num.join("*") };
         for d in den {
             out.push('/');
             out.push_str(&d);
@@ -232,16 +216,8 @@ impl Dim {
                 format!("{s}{}", superscript(e))
             }
         };
-        let num: Vec<String> = self
-            .parts()
-            .filter(|&(_, e)| e > 0)
-            .map(|(s, e)| pow(s, e))
-            .collect();
-        let den: Vec<String> = self
-            .parts()
-            .filter(|&(_, e)| e < 0)
-            .map(|(s, e)| pow(s, -e))
-            .collect();
+        let num: Vec<String> = self.parts().filter(|&(_, e)| e > 0).map(|(s, e)| pow(s, e)).collect();
+        let den: Vec<String> = self.parts().filter(|&(_, e)| e < 0).map(|(s, e)| pow(s, -e)).collect();
         let num = if num.is_empty() {
             "1".to_string()
         } else {
@@ -472,9 +448,7 @@ impl fmt::Display for UnitError {
     /// `unknown unit `GPA`; did you mean `GPa`?` or the message of a malformed unit.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            UnitError::UnknownSymbol {
-                symbol, suggestion, ..
-            } => {
+            UnitError::UnknownSymbol { symbol, suggestion, .. } => {
                 write!(f, "unknown unit `{symbol}`")?;
                 if let Some(s) = suggestion {
                     write!(f, "; did you mean `{s}`?")?;
@@ -641,10 +615,7 @@ pub fn prefixes() -> &'static [(&'static str, &'static str)] {
         ("G", "giga, 1e9"),
         ("M", "mega, 1e6"),
         ("k", "kilo, 1e3"),
-        (
-            "h",
-            "hecto, 1e2 (only before a unit, e.g. hPa; bare h is the hour)",
-        ),
+        ("h", "hecto, 1e2 (only before a unit, e.g. hPa; bare h is the hour)"),
         ("c", "centi, 1e-2"),
         ("m", "milli, 1e-3"),
         ("u", "micro, 1e-6"),
@@ -658,8 +629,8 @@ pub fn prefixes() -> &'static [(&'static str, &'static str)] {
 
 /// Common symbols offered as suggestions (besides the base symbols), most common first.
 const COMMON: &[&str] = &[
-    "kg", "mm", "cm", "km", "kN", "MN", "kPa", "MPa", "GPa", "hPa", "ms", "kHz", "MHz", "mrad",
-    "kJ", "MJ", "kW", "MW", "mg", "um", "µm", "nm", "us", "ns", "GN",
+    "kg", "mm", "cm", "km", "kN", "MN", "kPa", "MPa", "GPa", "hPa", "ms", "kHz", "MHz", "mrad", "kJ", "MJ", "kW", "MW",
+    "mg", "um", "µm", "nm", "us", "ns", "GN",
 ];
 
 /// Frequent non-SI spellings and what to write instead.
@@ -730,10 +701,8 @@ fn suggest(symbol: &str) -> Option<String> {
     }
     let candidates = || BASES.iter().map(|b| b.symbol).chain(COMMON.iter().copied());
     let lower = symbol.to_lowercase();
-    let best = |it: &mut dyn Iterator<Item = &'static str>| {
-        it.map(|c| (levenshtein(symbol, c), c))
-            .min_by_key(|&(d, _)| d)
-    };
+    let best =
+        |it: &mut dyn Iterator<Item = &'static str>| it.map(|c| (levenshtein(symbol, c), c)).min_by_key(|&(d, _)| d);
     if let Some((_, c)) = best(&mut candidates().filter(|c| c.to_lowercase() == lower)) {
         return Some(c.to_string());
     }
@@ -807,10 +776,7 @@ pub fn parse_unit(text: &str) -> Result<Unit, UnitError> {
         pos = 2;
         sign = -1;
     } else if bytes[0].is_ascii_digit() || bytes[0] == b'.' {
-        let n = text
-            .bytes()
-            .take_while(|b| b.is_ascii_digit() || *b == b'.')
-            .count();
+        let n = text.bytes().take_while(|b| b.is_ascii_digit() || *b == b'.').count();
         return Err(malformed(
             "a unit cannot start with a number (only `1/` is allowed, e.g. `1/s`)",
             0,
@@ -860,29 +826,16 @@ pub fn parse_unit(text: &str) -> Result<Unit, UnitError> {
         pos += 1;
     }
     let factor = acc.other * format!("1e{}", acc.dec).parse::<f64>().unwrap_or(f64::NAN);
-    Ok(Unit {
-        factor,
-        dim: acc.dim,
-    })
+    Ok(Unit { factor, dim: acc.dim })
 }
 
 /// Parse one term starting at `start` (whose first char is `c`), fold it into `acc` with the
 /// sign of the preceding operator, and return the byte position after it.
-fn parse_term(
-    text: &str,
-    start: usize,
-    c: char,
-    sign: i32,
-    acc: &mut Acc,
-) -> Result<usize, UnitError> {
+fn parse_term(text: &str, start: usize, c: char, sign: i32, acc: &mut Acc) -> Result<usize, UnitError> {
     if c == '%' {
         let end = start + 1;
         if let Some(n) = text[end..].chars().next()
-            && (n == '^'
-                || n == '-'
-                || n == '⁻'
-                || n.is_ascii_digit()
-                || superscript_digit(n).is_some())
+            && (n == '^' || n == '-' || n == '⁻' || n.is_ascii_digit() || superscript_digit(n).is_some())
         {
             return Err(malformed("`%` takes no exponent", end, n.len_utf8()));
         }
@@ -968,11 +921,7 @@ fn parse_exponent(text: &str, pos: usize) -> Result<(i32, usize), UnitError> {
             }
         }
         if d.is_empty() {
-            return Err(malformed(
-                "expected exponent digits after `⁻`",
-                pos,
-                i - pos,
-            ));
+            return Err(malformed("expected exponent digits after `⁻`", pos, i - pos));
         }
         digits = d;
     } else {
@@ -1050,19 +999,13 @@ mod tests {
         let u = parse_unit(text).unwrap_or_else(|e| panic!("{text}: {e}"));
         assert_eq!(u.dim, dim, "{text}: dimension");
         let rel = ((u.factor - factor) / factor).abs();
-        assert!(
-            rel <= 1e-12,
-            "{text}: factor {} expected {factor}",
-            u.factor
-        );
+        assert!(rel <= 1e-12, "{text}: factor {} expected {factor}", u.factor);
     }
 
     #[track_caller]
     fn malformed_at(text: &str, offset: usize, len: usize) {
         match parse_unit(text) {
-            Err(UnitError::Malformed {
-                offset: o, len: l, ..
-            }) => assert_eq!((o, l), (offset, len), "{text}"),
+            Err(UnitError::Malformed { offset: o, len: l, .. }) => assert_eq!((o, l), (offset, len), "{text}"),
             other => panic!("{text}: expected Malformed, got {other:?}"),
         }
     }
@@ -1293,10 +1236,7 @@ mod tests {
             parse_unit("m^").unwrap_err().to_string(),
             "expected an exponent after `^`"
         );
-        assert_eq!(
-            parse_unit("m*").unwrap_err().to_string(),
-            "expected a unit after `*`"
-        );
+        assert_eq!(parse_unit("m*").unwrap_err().to_string(), "expected a unit after `*`");
     }
 
     #[test]
@@ -1307,15 +1247,7 @@ mod tests {
                 continue;
             }
             let u = parse_unit(&d.si_unit()).unwrap_or_else(|e| panic!("{d:?}: {e}"));
-            assert_eq!(
-                u,
-                Unit {
-                    factor: 1.0,
-                    dim: d
-                },
-                "{}",
-                d.si_unit()
-            );
+            assert_eq!(u, Unit { factor: 1.0, dim: d }, "{}", d.si_unit());
         }
     }
 
@@ -1330,14 +1262,7 @@ mod tests {
                     }
                     let s = d.si_unit();
                     let u = parse_unit(&s).unwrap_or_else(|e| panic!("{d:?} `{s}`: {e}"));
-                    assert_eq!(
-                        u,
-                        Unit {
-                            factor: 1.0,
-                            dim: d
-                        },
-                        "`{s}`"
-                    );
+                    assert_eq!(u, Unit { factor: 1.0, dim: d }, "`{s}`");
                 }
             }
         }
@@ -1382,10 +1307,7 @@ mod tests {
         assert_eq!(Dim::FORCE.div(Dim::LENGTH), Dim::STIFFNESS);
         assert_eq!(Dim::STIFFNESS.mul(Dim::TIME), Dim::DAMPING);
         assert_eq!(Dim::FORCE.div(Dim::AREA), Dim::PRESSURE);
-        assert_eq!(
-            Dim::PRESSURE.mul(Dim::SECOND_MOMENT),
-            Dim::BENDING_STIFFNESS
-        );
+        assert_eq!(Dim::PRESSURE.mul(Dim::SECOND_MOMENT), Dim::BENDING_STIFFNESS);
         assert_eq!(Dim::DENSITY.mul(Dim::AREA), Dim::MASS_PER_LENGTH);
         assert_eq!(Dim::LENGTH.powi(3), Dim::VOLUME);
         assert_eq!(Dim::TIME.powi(-1), Dim::FREQUENCY);

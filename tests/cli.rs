@@ -1,0 +1,148 @@
+//! The `hst` binary end to end: exit codes, every bundled case checks, `show` of the paper case,
+//! `fmt`, and the committed language reference matching the schema.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn hst(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_hst"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("NO_COLOR", "1")
+        .output()
+        .expect("the hst binary runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn case_files() -> Vec<String> {
+    let mut files: Vec<String> = std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("cases"))
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "hst"))
+        .map(|p| format!("cases/{}", p.file_name().unwrap().to_string_lossy()))
+        .collect();
+    files.sort();
+    files
+}
+
+fn scratch(name: &str, text: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("hst-cli-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+#[test]
+fn check_passes_on_every_bundled_case() {
+    let files = case_files();
+    assert!(files.len() >= 3, "{files:?}");
+    let mut args = vec!["check"];
+    args.extend(files.iter().map(String::as_str));
+    let (code, stdout, stderr) = hst(&args);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    for f in &files {
+        assert!(stdout.contains(&format!("{f}: ok")), "{stdout}");
+    }
+}
+
+#[test]
+fn fmt_check_passes_on_every_bundled_case() {
+    let files = case_files();
+    let mut args = vec!["fmt", "--check"];
+    args.extend(files.iter().map(String::as_str));
+    let (code, stdout, stderr) = hst(&args);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+}
+
+#[test]
+fn invalid_input_exits_1_with_file_line_column() {
+    let p = scratch("bad.hst", "bridge {\n  spam = 12 m\n}\n");
+    let (code, _, stderr) = hst(&["check", p.to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(stderr.contains("bad.hst:2:3"), "{stderr}");
+    assert!(stderr.contains("did you mean `span`?"), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
+
+#[test]
+fn usage_and_io_errors_exit_2() {
+    assert_eq!(hst(&["check", "no/such/file.hst"]).0, 2);
+    assert_eq!(hst(&["frobnicate"]).0, 2);
+    assert_eq!(hst(&["check"]).0, 2);
+}
+
+#[test]
+fn help_is_there_for_every_command() {
+    for cmd in ["check", "fmt", "show", "run", "doc"] {
+        let (code, stdout, _) = hst(&[cmd, "--help"]);
+        assert_eq!(code, 0, "{cmd}");
+        assert!(stdout.contains("Usage"), "{cmd}: {stdout}");
+    }
+}
+
+#[test]
+fn fmt_rewrites_and_then_is_stable() {
+    let p = scratch(
+        "messy.hst",
+        "material c {E=31 GPa\n nu = 0.2   rho=2500 kg/m3}   # concrete\n",
+    );
+    let path = p.to_str().unwrap();
+    assert_eq!(hst(&["fmt", "--check", path]).0, 1);
+    let (code, stdout, _) = hst(&["fmt", path]);
+    assert_eq!(code, 0, "{stdout}");
+    let text = std::fs::read_to_string(&p).unwrap();
+    assert_eq!(
+        text,
+        "material c { E = 31 GPa  nu = 0.2  rho = 2500 kg/m3 }  # concrete\n"
+    );
+    assert_eq!(hst(&["fmt", "--check", path]).0, 0);
+    // No temporary file is left beside it.
+    let leftovers: Vec<_> = std::fs::read_dir(p.parent().unwrap())
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().contains("hst-tmp"))
+        .collect();
+    assert!(leftovers.is_empty());
+}
+
+#[test]
+fn fmt_leaves_a_file_with_a_syntax_error_untouched() {
+    let text = "bridge { span: 12 m }\n";
+    let p = scratch("syntax.hst", text);
+    assert_eq!(hst(&["fmt", p.to_str().unwrap()]).0, 1);
+    assert_eq!(std::fs::read_to_string(&p).unwrap(), text);
+}
+
+#[test]
+fn show_prints_the_paper_case_in_si() {
+    let (code, stdout, stderr) = hst(&["show", "cases/paper-12m.hst"]);
+    assert_eq!(code, 0, "{stderr}");
+    insta::assert_snapshot!("show_paper_12m", stdout);
+}
+
+#[test]
+fn run_validates_and_prints_the_case() {
+    let (code, stdout, _) = hst(&["run", "cases/paper-12m.hst"]);
+    assert_eq!(code, 0);
+    assert!(stdout.contains("bridge.span"), "{stdout}");
+    let p = scratch("run-bad.hst", "bridge { }\n");
+    assert_eq!(hst(&["run", p.to_str().unwrap()]).0, 1);
+}
+
+#[test]
+fn committed_language_reference_matches_the_schema() {
+    let (code, stdout, _) = hst(&["doc"]);
+    assert_eq!(code, 0);
+    let committed = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/language.md"))
+        .expect("docs/language.md exists");
+    assert!(
+        committed == stdout,
+        "docs/language.md is stale: run `cargo run -- doc > docs/language.md`"
+    );
+}
