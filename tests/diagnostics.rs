@@ -220,7 +220,10 @@ fn every_kind_is_shown() {
         .copied()
         .filter(|k| !NOT_FROM_A_FILE.contains(k) && !shown.contains(k))
         .collect();
-    assert!(missing.is_empty(), "no file in tests/errors/ shows these kinds: {missing:?}");
+    assert!(
+        missing.is_empty(),
+        "no file in tests/errors/ shows these kinds: {missing:?}"
+    );
 }
 
 #[test]
@@ -235,7 +238,10 @@ fn every_error_file_is_tested() {
         }
     }
     let untested: Vec<&String> = files.iter().filter(|f| !listed.contains(f.as_str())).collect();
-    assert!(untested.is_empty(), "files in tests/errors/ without a test: {untested:?}");
+    assert!(
+        untested.is_empty(),
+        "files in tests/errors/ without a test: {untested:?}"
+    );
     let absent: Vec<&&str> = listed.iter().filter(|n| !files.contains(**n)).collect();
     assert!(absent.is_empty(), "tests without a file in tests/errors/: {absent:?}");
 }

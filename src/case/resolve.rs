@@ -252,19 +252,20 @@ impl<'a> Reader<'a> {
                             _ => {}
                         }
                         if !child.repeat
-                            && let Some(first) = blocks.iter().find(|x| x.kind.name == kind) {
-                                ctx.error(
-                                    Diagnostic::new(
-                                        Kind::DuplicateKey,
-                                        format!("block `{kind}` appears twice {place}"),
-                                        b.kind.span.clone(),
-                                        "second block",
-                                    )
-                                    .with_label(first.kind.span.clone(), "first block")
-                                    .with_help("merge the two blocks into one"),
-                                );
-                                continue;
-                            }
+                            && let Some(first) = blocks.iter().find(|x| x.kind.name == kind)
+                        {
+                            ctx.error(
+                                Diagnostic::new(
+                                    Kind::DuplicateKey,
+                                    format!("block `{kind}` appears twice {place}"),
+                                    b.kind.span.clone(),
+                                    "second block",
+                                )
+                                .with_label(first.kind.span.clone(), "first block")
+                                .with_help("merge the two blocks into one"),
+                            );
+                            continue;
+                        }
                     }
                     blocks.push(b);
                 }
@@ -389,18 +390,19 @@ impl<'a> Reader<'a> {
             Some(v) => match integer_of(v) {
                 Some(n) => {
                     if let Check::AtLeast(min) = field.check
-                        && n < min {
-                            ctx.error(
-                                Diagnostic::new(
-                                    Kind::OutOfRange,
-                                    format!("`{key}` must be at least {min}, got {n}"),
-                                    v.span.clone(),
-                                    format!("must be ≥ {min}"),
-                                )
-                                .with_help(field.doc),
-                            );
-                            return min;
-                        }
+                        && n < min
+                    {
+                        ctx.error(
+                            Diagnostic::new(
+                                Kind::OutOfRange,
+                                format!("`{key}` must be at least {min}, got {n}"),
+                                v.span.clone(),
+                                format!("must be ≥ {min}"),
+                            )
+                            .with_help(field.doc),
+                        );
+                        return min;
+                    }
                     ctx.record(path, n.to_string(), Source::Given(n.to_string()));
                     n
                 }
@@ -674,10 +676,11 @@ impl<'a> Reader<'a> {
         let path = self.child_path(key);
         let Some(items) = self.list(ctx, key, "a list of whole numbers") else {
             if self.value(key).is_none()
-                && let Fallback::Integers(xs) = field.default {
-                    ctx.record(path, format!("{xs:?}"), Source::Default);
-                    return Some(xs.to_vec());
-                }
+                && let Fallback::Integers(xs) = field.default
+            {
+                ctx.record(path, format!("{xs:?}"), Source::Default);
+                return Some(xs.to_vec());
+            }
             return None;
         };
         let mut out = Vec::new();
@@ -685,15 +688,16 @@ impl<'a> Reader<'a> {
             match integer_of(item) {
                 Some(n) => {
                     if let Check::AtLeast(min) = field.check
-                        && n < min {
-                            ctx.error(Diagnostic::new(
-                                Kind::OutOfRange,
-                                format!("`{key}` entries must be at least {min}, got {n}"),
-                                item.span.clone(),
-                                format!("must be ≥ {min}"),
-                            ));
-                            return None;
-                        }
+                        && n < min
+                    {
+                        ctx.error(Diagnostic::new(
+                            Kind::OutOfRange,
+                            format!("`{key}` entries must be at least {min}, got {n}"),
+                            item.span.clone(),
+                            format!("must be ≥ {min}"),
+                        ));
+                        return None;
+                    }
                     out.push(n);
                 }
                 None => {
@@ -903,19 +907,20 @@ impl<'a> Reader<'a> {
                 None => continue,
             };
             if schema.variant.is_none()
-                && let Some((first, _)) = out.iter().find(|(n, _)| n.name == name.name) {
-                    ctx.error(
-                        Diagnostic::new(
-                            Kind::DuplicateName,
-                            format!("two {kind}s are named `{}`", name.name),
-                            name.span.clone(),
-                            "second definition",
-                        )
-                        .with_label(first.span.clone(), "first definition")
-                        .with_help("rename one of them"),
-                    );
-                    continue;
-                }
+                && let Some((first, _)) = out.iter().find(|(n, _)| n.name == name.name)
+            {
+                ctx.error(
+                    Diagnostic::new(
+                        Kind::DuplicateName,
+                        format!("two {kind}s are named `{}`", name.name),
+                        name.span.clone(),
+                        "second definition",
+                    )
+                    .with_label(first.span.clone(), "first definition")
+                    .with_help("rename one of them"),
+                );
+                continue;
+            }
             let path = format!("{}.{}", self.child_path(kind), name.name);
             out.push((
                 name.clone(),

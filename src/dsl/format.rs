@@ -70,12 +70,13 @@ fn write_item(out: &mut String, item: &Item, level: usize) {
                 None => format!("{pad}{} {{", b.kind.name),
             };
             if let Some(line) = inline_block(b, &head)
-                && line.len() + trailing.len() <= WIDTH {
-                    out.push_str(&line);
-                    out.push_str(&trailing);
-                    out.push('\n');
-                    return;
-                }
+                && line.len() + trailing.len() <= WIDTH
+            {
+                out.push_str(&line);
+                out.push_str(&trailing);
+                out.push('\n');
+                return;
+            }
             out.push_str(&head);
             if let Some(c) = &b.open_comment {
                 out.push_str(&format!("  #{c}"));

@@ -460,11 +460,14 @@ fn attach_in(
             }
             let Some(c) = comments.next() else { break };
             if let Some(slot) = open_comment.as_deref_mut()
-                && slot.is_none() && pending.is_empty() && same_line(source, container_start, c.start) {
-                    *slot = Some(c.text);
-                    prev_end = c.start;
-                    continue;
-                }
+                && slot.is_none()
+                && pending.is_empty()
+                && same_line(source, container_start, c.start)
+            {
+                *slot = Some(c.text);
+                prev_end = c.start;
+                continue;
+            }
             if pending.is_empty() {
                 pending_start = Some(c.start);
             }
@@ -498,10 +501,12 @@ fn attach_in(
             }
         }
         if let Some(c) = comments.peek()
-            && c.start < container_end && same_line(source, item.span.end, c.start)
-                && let Some(c) = comments.next() {
-                    item.trailing_comment = Some(c.text);
-                }
+            && c.start < container_end
+            && same_line(source, item.span.end, c.start)
+            && let Some(c) = comments.next()
+        {
+            item.trailing_comment = Some(c.text);
+        }
         prev_end = item.span.end;
     }
     // Comments after the last item, up to the end of this container.
@@ -511,10 +516,13 @@ fn attach_in(
         }
         if let Some(c) = comments.next() {
             if let Some(slot) = open_comment.as_deref_mut()
-                && items.is_empty() && slot.is_none() && same_line(source, container_start, c.start) {
-                    *slot = Some(c.text);
-                    continue;
-                }
+                && items.is_empty()
+                && slot.is_none()
+                && same_line(source, container_start, c.start)
+            {
+                *slot = Some(c.text);
+                continue;
+            }
             end_comments.push(c.text);
         }
     }
