@@ -81,12 +81,12 @@ cases! {
     syntax_unit_with_spaces => [Syntax];
 
     // Unknown blocks and keys.
-    /// A misspelt required block is also reported missing.
-    unknown_block_typo => [MissingBlock, UnknownBlock];
+    /// A misspelt required block is not reported missing too: the did-you-mean says it all.
+    unknown_block_typo => [UnknownBlock];
     unknown_block_optional_typo => [UnknownBlock];
     unknown_analysis_kind => [UnknownBlock];
-    /// A misspelt required key is also reported missing.
-    unknown_key_typo => [MissingKey, UnknownKey];
+    /// A misspelt required key is not reported missing too.
+    unknown_key_typo => [UnknownKey];
     key_written_as_block => [UnknownBlock];
     block_written_as_key => [UnknownKey];
 
@@ -96,15 +96,14 @@ cases! {
 
     // Duplicates.
     duplicate_key => [DuplicateKey];
-    duplicate_block => [DuplicateKey];
+    duplicate_block => [DuplicateBlock];
     duplicate_name => [DuplicateName];
     duplicate_analysis_label => [DuplicateName];
 
     // Block names.
     block_name_missing => [BlockName];
-    /// The named `bridge` is dropped, so it is also reported missing (see the report: this second
-    /// message is misleading).
-    block_name_unexpected => [MissingBlock, BlockName];
+    /// The wrongly named block is still read: nothing else is reported.
+    block_name_unexpected => [BlockName];
     block_name_analysis_without_kind => [BlockName];
 
     // Units and dimensions.
@@ -126,8 +125,7 @@ cases! {
     out_of_range_zero_mass => [OutOfRange];
     out_of_range_zero_count => [OutOfRange];
     out_of_range_poisson => [OutOfRange];
-    /// KNOWN BUG: reported twice, the second time as "got NaN" (see the report).
-    out_of_range_soil_poisson => [OutOfRange, OutOfRange];
+    out_of_range_soil_poisson => [OutOfRange];
     out_of_range_soil_cp => [OutOfRange];
     out_of_range_damping_ratio => [OutOfRange];
     out_of_range_empty_range => [OutOfRange];
@@ -157,7 +155,7 @@ cases! {
     unknown_library_train => [UnknownLibraryItem];
     library_prefix_missing => [UnknownLibraryItem];
     unknown_rail_profile => [UnknownLibraryItem];
-    unknown_choice_word => [UnknownLibraryItem];
+    unknown_choice_word => [UnknownWord];
 
     // All errors of a file in one pass, in source order.
     several_errors => [UnknownUnit, OutOfRange, UnresolvedReference, OutOfRange, UnknownKey, MissingBlock];
@@ -172,6 +170,7 @@ const ALL_KINDS: &[Kind] = &[
     Kind::MissingKey,
     Kind::MissingBlock,
     Kind::DuplicateKey,
+    Kind::DuplicateBlock,
     Kind::DuplicateName,
     Kind::BlockName,
     Kind::UnknownUnit,
@@ -181,7 +180,7 @@ const ALL_KINDS: &[Kind] = &[
     Kind::Conflict,
     Kind::UnresolvedReference,
     Kind::UnknownLibraryItem,
-    Kind::Io,
+    Kind::UnknownWord,
 ];
 
 fn _exhaustive(kind: Kind) {
@@ -192,6 +191,7 @@ fn _exhaustive(kind: Kind) {
         | Kind::MissingKey
         | Kind::MissingBlock
         | Kind::DuplicateKey
+        | Kind::DuplicateBlock
         | Kind::DuplicateName
         | Kind::BlockName
         | Kind::UnknownUnit
@@ -201,12 +201,9 @@ fn _exhaustive(kind: Kind) {
         | Kind::Conflict
         | Kind::UnresolvedReference
         | Kind::UnknownLibraryItem
-        | Kind::Io => {}
+        | Kind::UnknownWord => {}
     }
 }
-
-/// Kinds a case file cannot produce (`Io` is reported when the file cannot be read at all).
-const NOT_FROM_A_FILE: &[Kind] = &[Kind::Io];
 
 #[test]
 fn every_kind_is_shown() {
@@ -215,11 +212,7 @@ fn every_kind_is_shown() {
         let (_, _, diags) = load_errors(name);
         shown.extend(diags.iter().map(|d| d.kind));
     }
-    let missing: Vec<Kind> = ALL_KINDS
-        .iter()
-        .copied()
-        .filter(|k| !NOT_FROM_A_FILE.contains(k) && !shown.contains(k))
-        .collect();
+    let missing: Vec<Kind> = ALL_KINDS.iter().copied().filter(|k| !shown.contains(k)).collect();
     assert!(
         missing.is_empty(),
         "no file in tests/errors/ shows these kinds: {missing:?}"

@@ -152,7 +152,7 @@ pub fn language_reference() -> String {
     out.push_str(
         "\nCompound units join symbols with `*` and `/`, left to right (`N*s/m`, `kg/m3`, `kg/m^3`, \
          `kg*m2`, `m/s2`, `1/s`); an exponent follows the symbol (`m3`, `m^3`, `s^-2`). A unit is written \
-         on the same line as its number. `Ns` is nanoseconds: write `N*s`.\n",
+         on the same line as its number. Write `N*s`, not `Ns`.\n",
     );
     out
 }

@@ -89,6 +89,9 @@ struct Reader<'a> {
     blocks: Vec<&'a Block>,
     /// Where "missing key" errors point: the block's kind (or the file's start).
     anchor: Span,
+    /// Keys and block kinds that a did-you-mean has already pointed to: their absence is not
+    /// reported again.
+    suggested: Vec<&'static str>,
 }
 
 const BOOL_WORDS: &[(&str, bool)] = &[
@@ -101,15 +104,39 @@ const BOOL_WORDS: &[(&str, bool)] = &[
 ];
 
 fn field_doc_hint(field: &Field) -> String {
+    let key = field.key;
+    let doc = field.doc.trim_end_matches('.');
+    // "Young's modulus" stays, "Number of beams" becomes "number of beams".
+    let mut chars = doc.chars();
+    let doc = match (chars.next(), chars.next()) {
+        (Some(a), Some(b))
+            if a.is_uppercase()
+                && b.is_lowercase()
+                && !["Young", "Poisson", "Rayleigh"].iter().any(|n| doc.starts_with(n)) =>
+        {
+            format!("{}{}", a.to_lowercase(), &doc[a.len_utf8()..])
+        }
+        _ => doc.to_string(),
+    };
     match field.ty {
-        Ty::Quantity(d) if d != Dim::NONE => format!("`{}` is a {}", field.key, d.describe()),
-        _ => format!("`{}`: {}", field.key, field.doc),
+        Ty::Quantity(d) if d != Dim::NONE => format!("`{key}`: {doc}, in {}", d.si_unit()),
+        Ty::Quantity(_) => format!("`{key}`: {doc}, a plain number"),
+        Ty::Integer => format!("`{key}`: {doc}, a whole number"),
+        Ty::Ref(k) => format!(
+            "`{key}`: {doc}; write `{key} = NAME` with NAME a {} defined in the file",
+            k.describe()
+        ),
+        Ty::RefList(k) => format!("`{key}`: {doc}; write `{key} = [a, b]` with names of {}s", k.describe()),
+        Ty::IntegerList => format!("`{key}`: {doc}; write `{key} = [1, 4]`"),
+        Ty::QuantityList(d) => format!("`{key}`: {doc}; write `{key} = [… {u}, … {u}]`", u = d.si_unit()),
+        _ => format!("`{key}`: {doc}"),
     }
 }
 
 impl<'a> Reader<'a> {
     fn new(ctx: &mut Ctx, items: &'a [Item], schema: &'static BlockSchema, path: String, anchor: Span) -> Self {
         let mut assigns: BTreeMap<&'a str, &'a Assignment> = BTreeMap::new();
+        let mut suggested: Vec<&'static str> = Vec::new();
         let mut blocks: Vec<&'a Block> = Vec::new();
         let field_keys: Vec<&str> = schema.fields.iter().map(|f| f.key).collect();
         let mut block_kinds: Vec<&str> = schema.blocks.iter().map(|b| b.kind).collect();
@@ -139,6 +166,7 @@ impl<'a> Reader<'a> {
                         } else if field_keys.is_empty() {
                             format!("`{path}` takes no keys, only blocks: {}", list_names(&block_kinds))
                         } else {
+                            suggested.extend(did_you_mean(key, field_keys.iter().copied()));
                             suggestion_help(key, &field_keys)
                         };
                         ctx.error(
@@ -176,6 +204,7 @@ impl<'a> Reader<'a> {
                         } else if block_kinds.is_empty() {
                             format!("`{path}` holds no blocks, only keys: {}", list_names(&field_keys))
                         } else {
+                            suggested.extend(did_you_mean(kind, block_kinds.iter().copied()));
                             suggestion_help(kind, &block_kinds)
                         };
                         ctx.error(
@@ -247,7 +276,7 @@ impl<'a> Reader<'a> {
                                     )
                                     .with_help(format!("write `{kind} {{ … }}`")),
                                 );
-                                continue;
+                                // The block is still read, so its contents are checked too.
                             }
                             _ => {}
                         }
@@ -256,7 +285,7 @@ impl<'a> Reader<'a> {
                         {
                             ctx.error(
                                 Diagnostic::new(
-                                    Kind::DuplicateKey,
+                                    Kind::DuplicateBlock,
                                     format!("block `{kind}` appears twice {place}"),
                                     b.kind.span.clone(),
                                     "second block",
@@ -277,6 +306,19 @@ impl<'a> Reader<'a> {
             assigns,
             blocks,
             anchor,
+            suggested,
+        }
+    }
+
+    /// A reader of an absent block: every key takes its default.
+    fn empty(schema: &'static BlockSchema, path: String) -> Reader<'static> {
+        Reader {
+            schema,
+            path,
+            assigns: BTreeMap::new(),
+            blocks: Vec::new(),
+            anchor: 0..0,
+            suggested: Vec::new(),
         }
     }
 
@@ -313,6 +355,9 @@ impl<'a> Reader<'a> {
     }
 
     fn missing(&self, ctx: &mut Ctx, key: &str) {
+        if self.suggested.contains(&key) {
+            return;
+        }
         let field = self.field(key);
         let place = if self.path.is_empty() {
             "the case".to_string()
@@ -362,7 +407,7 @@ impl<'a> Reader<'a> {
                     return Some(f64::NAN);
                 };
                 let x = convert(ctx, q, dim, key)?;
-                if !check_value(ctx, field, x, dim, &q.span) {
+                if !check_value(ctx, field, x, dim, q) {
                     return Some(f64::NAN);
                 }
                 ctx.record(path, format_si(x, dim), Source::Given(ast_text(q)));
@@ -399,7 +444,7 @@ impl<'a> Reader<'a> {
                                 v.span.clone(),
                                 format!("must be ≥ {min}"),
                             )
-                            .with_help(field.doc),
+                            .with_help(field_doc_hint(field)),
                         );
                         return min;
                     }
@@ -449,7 +494,7 @@ impl<'a> Reader<'a> {
                         match word {
                             Some(w) => ctx.error(
                                 Diagnostic::new(
-                                    Kind::UnknownLibraryItem,
+                                    Kind::UnknownWord,
                                     format!("`{w}` is not a value of `{key}`"),
                                     v.span.clone(),
                                     "unknown value",
@@ -620,7 +665,7 @@ impl<'a> Reader<'a> {
             debug_assert!(false);
             return None;
         };
-        let Some(items) = self.list(ctx, key, &format!("a list of {}s", dim_expectation(dim))) else {
+        let Some(items) = self.list(ctx, key, &format!("a list of values in {}", dim_unit_text(dim))) else {
             if self.value(key).is_none() && field.default == Fallback::Required {
                 self.missing(ctx, key);
             }
@@ -647,7 +692,7 @@ impl<'a> Reader<'a> {
                 continue;
             };
             match convert(ctx, q, dim, key) {
-                Some(x) if check_value(ctx, field, x, dim, &q.span) => out.push(x),
+                Some(x) if check_value(ctx, field, x, dim, q) => out.push(x),
                 _ => ok = false,
             }
         }
@@ -690,12 +735,15 @@ impl<'a> Reader<'a> {
                     if let Check::AtLeast(min) = field.check
                         && n < min
                     {
-                        ctx.error(Diagnostic::new(
-                            Kind::OutOfRange,
-                            format!("`{key}` entries must be at least {min}, got {n}"),
-                            item.span.clone(),
-                            format!("must be ≥ {min}"),
-                        ));
+                        ctx.error(
+                            Diagnostic::new(
+                                Kind::OutOfRange,
+                                format!("`{key}` entries must be at least {min}, got {n}"),
+                                item.span.clone(),
+                                format!("must be ≥ {min}"),
+                            )
+                            .with_help(field_doc_hint(field)),
+                        );
                         return None;
                     }
                     out.push(n);
@@ -792,7 +840,7 @@ impl<'a> Reader<'a> {
             (None, false) => Some(f64::NAN),
         };
         let (start, end, step) = (start?, end?, step?);
-        if !check_value(ctx, field, start, dim, &r.start.span) || !check_value(ctx, field, end, dim, &r.end.span) {
+        if !check_value(ctx, field, start, dim, &r.start) || !check_value(ctx, field, end, dim, &r.end) {
             return None;
         }
         if !(end > start) {
@@ -872,21 +920,20 @@ impl<'a> Reader<'a> {
                 b.kind.span.clone(),
             )),
             None => {
-                if schema.required {
-                    let place = if self.path.is_empty() {
-                        "the case".to_string()
+                if schema.required && !self.suggested.contains(&kind) {
+                    let help = format!("add `{kind} {{ … }}`: {}", schema.doc);
+                    // At the top level there is no place to point at: the file lacks the block.
+                    let d = if self.path.is_empty() {
+                        Diagnostic::unlocated(Kind::MissingBlock, format!("the case needs a `{kind}` block"))
                     } else {
-                        format!("`{}`", self.path)
-                    };
-                    ctx.error(
                         Diagnostic::new(
                             Kind::MissingBlock,
-                            format!("{place} needs a `{kind}` block"),
+                            format!("`{}` needs a `{kind}` block", self.path),
                             self.anchor.clone(),
                             format!("`{kind}` missing"),
                         )
-                        .with_help(format!("add `{kind} {{ … }}`: {}", schema.doc)),
-                    );
+                    };
+                    ctx.error(d.with_help(help));
                 }
                 None
             }
@@ -963,6 +1010,15 @@ fn ast_text(q: &Quantity) -> String {
     crate::dsl::format::quantity_text(q)
 }
 
+/// `m/s` for messages; "plain numbers" when dimensionless.
+fn dim_unit_text(dim: Dim) -> String {
+    if dim == Dim::NONE {
+        "plain numbers".to_string()
+    } else {
+        format!("`{}`", dim.si_unit())
+    }
+}
+
 /// "length (m)"-style words for messages.
 fn dim_expectation(dim: Dim) -> String {
     if dim == Dim::NONE {
@@ -1012,11 +1068,12 @@ fn convert(ctx: &mut Ctx, q: &Quantity, dim: Dim, key: &str) -> Option<f64> {
                 let help = if dim == Dim::NONE {
                     format!("`{key}` is a plain number (or a percentage with `%`)")
                 } else {
-                    let mut h = format!("`{key}` takes a {}, e.g. `{}`", dim.describe(), dim.si_unit());
-                    if u.text.starts_with("Ns") || u.text.contains("Ns/") {
-                        h.push_str("; `Ns` reads as nanoseconds: write `N*s`");
-                    }
-                    h
+                    format!(
+                        "`{key}` takes a {}, e.g. `{} {}`",
+                        dim.describe(),
+                        q.number.text,
+                        dim.si_unit()
+                    )
                 };
                 let found = if unit.dim == Dim::NONE {
                     "dimensionless".to_string()
@@ -1062,7 +1119,10 @@ fn convert(ctx: &mut Ctx, q: &Quantity, dim: Dim, key: &str) -> Option<f64> {
             ctx.error(
                 Diagnostic::new(
                     Kind::UnknownUnit,
-                    format!("unknown unit `{}`: {e}", u.text),
+                    match &e {
+                        UnitError::UnknownSymbol { .. } => format!("unknown unit `{}`", u.text),
+                        UnitError::Malformed { message, .. } => format!("malformed unit `{}`: {message}", u.text),
+                    },
                     start..end.max(start),
                     "not a unit",
                 )
@@ -1082,8 +1142,15 @@ fn known_symbols() -> String {
 }
 
 /// Checks a value against the field's physical range; reports and returns false if outside.
-fn check_value(ctx: &mut Ctx, field: &Field, x: f64, dim: Dim, span: &Span) -> bool {
-    let shown = format_si(x, dim);
+fn check_value(ctx: &mut Ctx, field: &Field, x: f64, dim: Dim, q: &Quantity) -> bool {
+    let si = format_si(x, dim);
+    let written = ast_text(q);
+    let shown = if written == si {
+        si
+    } else {
+        format!("{written} (= {si})")
+    };
+    let span = &q.span;
     let (ok, rule, help) = match field.check {
         Check::Any | Check::AtLeast(_) => (true, "", String::new()),
         Check::Positive => (x > 0.0, "must be greater than zero", field_doc_hint(field)),
@@ -1385,13 +1452,7 @@ fn resolve_bridge(ctx: &mut Ctx, top: &Reader, material: &MaterialRef) -> Bridge
         Some(m) => resolve_bridge_mesh(ctx, &m),
         None => {
             let path = r.map_or("bridge".to_string(), |r| r.child_path("mesh"));
-            let defaults = Reader {
-                schema: &schema::BRIDGE_MESH,
-                path,
-                assigns: BTreeMap::new(),
-                blocks: Vec::new(),
-                anchor: 0..0,
-            };
+            let defaults = Reader::empty(&schema::BRIDGE_MESH, path);
             resolve_bridge_mesh(ctx, &defaults)
         }
     };
@@ -1429,13 +1490,8 @@ fn resolve_track(ctx: &mut Ctx, top: &Reader, material: &MaterialRef) -> Track {
     let gauge = r.map_or(f64::NAN, |r| r.quantity(ctx, "gauge"));
 
     let rail_r = r.and_then(|r| r.block(ctx, "rail"));
-    let rail_reader = rail_r.unwrap_or_else(|| Reader {
-        schema: &schema::RAIL,
-        path: r.map_or("track".into(), |r| r.child_path("rail")),
-        assigns: BTreeMap::new(),
-        blocks: Vec::new(),
-        anchor: 0..0,
-    });
+    let rail_reader =
+        rail_r.unwrap_or_else(|| Reader::empty(&schema::RAIL, r.map_or("track.rail".into(), |r| r.child_path("rail"))));
     let profile = rail_reader
         .library(ctx, "profile")
         .and_then(|(name, _)| library::rail(&name))
@@ -1558,7 +1614,7 @@ fn resolve_soil(ctx: &mut Ctx, r: &Reader) -> Soil {
             (cp, nu)
         }
         (None, Some(nu)) => {
-            if !(nu > 0.0) {
+            if nu.is_finite() && nu <= 0.0 {
                 let span = r.value("nu").map_or(r.anchor.clone(), |v| v.span.clone());
                 ctx.error(
                     Diagnostic::new(
@@ -1589,13 +1645,9 @@ fn resolve_soil(ctx: &mut Ctx, r: &Reader) -> Soil {
     };
     let damping = r.quantity(ctx, "damping");
     let beta = r.quantity(ctx, "beta");
-    let mesh = r.block(ctx, "mesh").unwrap_or_else(|| Reader {
-        schema: &schema::SOIL_MESH,
-        path: r.child_path("mesh"),
-        assigns: BTreeMap::new(),
-        blocks: Vec::new(),
-        anchor: 0..0,
-    });
+    let mesh = r
+        .block(ctx, "mesh")
+        .unwrap_or_else(|| Reader::empty(&schema::SOIL_MESH, r.child_path("mesh")));
     Soil {
         cs,
         cp,

@@ -24,8 +24,10 @@ pub enum Kind {
     MissingKey,
     /// A required block is absent.
     MissingBlock,
-    /// The same key twice in one block, or a block that may appear once appears twice.
+    /// The same key twice in one block.
     DuplicateKey,
+    /// A block that may appear once appears twice.
+    DuplicateBlock,
     /// Two items of one kind share a name.
     DuplicateName,
     /// A block that must be named has no name, or one that takes no name has one.
@@ -44,8 +46,8 @@ pub enum Kind {
     UnresolvedReference,
     /// A `library.` name that the library does not hold.
     UnknownLibraryItem,
-    /// The file could not be read.
-    Io,
+    /// A word that is not one of the values a key accepts (`model = multibdy`).
+    UnknownWord,
 }
 
 impl Kind {
@@ -58,6 +60,7 @@ impl Kind {
             Kind::MissingKey => "missing_key",
             Kind::MissingBlock => "missing_block",
             Kind::DuplicateKey => "duplicate_key",
+            Kind::DuplicateBlock => "duplicate_block",
             Kind::DuplicateName => "duplicate_name",
             Kind::BlockName => "block_name",
             Kind::UnknownUnit => "unknown_unit",
@@ -67,7 +70,7 @@ impl Kind {
             Kind::Conflict => "conflict",
             Kind::UnresolvedReference => "unresolved_reference",
             Kind::UnknownLibraryItem => "unknown_library_item",
-            Kind::Io => "io",
+            Kind::UnknownWord => "unknown_word",
         }
     }
 }
@@ -99,6 +102,16 @@ impl Diagnostic {
                 span,
                 text: label.into(),
             }],
+            help: None,
+        }
+    }
+
+    /// A diagnostic about the file as a whole, with no place in it.
+    pub fn unlocated(kind: Kind, message: impl Into<String>) -> Self {
+        Diagnostic {
+            kind,
+            message: message.into(),
+            labels: Vec::new(),
             help: None,
         }
     }
@@ -258,7 +271,15 @@ pub fn did_you_mean<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str
     candidates
         .into_iter()
         .map(|c| {
-            let score = strsim::jaro_winkler(&lower, &c.to_lowercase());
+            let cl = c.to_lowercase();
+            let mut score = strsim::jaro_winkler(&lower, &cl);
+            // A part of a longer name (`concret` for `deck_concrete`) is a plausible slip too.
+            let part = cl
+                .split(['_', '.'])
+                .any(|p| p.len() >= 3 && strsim::levenshtein(p, &lower) <= 1);
+            if part {
+                score = score.max(0.85);
+            }
             (c, score)
         })
         .filter(|(_, s)| *s >= 0.8)
