@@ -146,3 +146,31 @@ fn committed_language_reference_matches_the_schema() {
         "docs/language.md is stale: run `cargo run -- doc > docs/language.md`"
     );
 }
+
+/// The language example in the README is a valid case, and the error shown there is the one hst prints.
+#[test]
+fn readme_examples_are_true() {
+    let readme = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
+    let blocks: Vec<&str> = readme.split("```").skip(1).step_by(2).collect();
+    let example = blocks
+        .iter()
+        .find(|b| b.contains("case \"12 m"))
+        .expect("README has the language example");
+    let example = example.trim_start_matches(|c: char| c != '\n');
+    if let Err(diags) = hst::case::load(example) {
+        panic!("README example does not resolve: {diags:#?}");
+    }
+    let shown = blocks
+        .iter()
+        .find(|b| b.contains("hst::unknown_key"))
+        .expect("README shows an error");
+    let p = scratch("bad.hst", "case \"bad\"\nbridge {\n  spam = 12 m\n}\n");
+    let (_, _, stderr) = hst(&["check", p.to_str().unwrap()]);
+    let stderr = stderr.replace(p.to_str().unwrap(), "cases/bad.hst");
+    for line in shown.lines().filter(|l| !l.trim().is_empty()) {
+        assert!(
+            stderr.contains(line.trim_end()),
+            "README line `{line}` not in\n{stderr}"
+        );
+    }
+}
