@@ -333,10 +333,11 @@ fn suspicious_brace(source: &str, pos: usize) -> Option<usize> {
     scan_code(source, pos, |i, b| match b {
         b'{' => stack.push(i),
         b'}' => {
-            if let Some(open) = stack.pop() {
-                if suspect.is_none() && indent_of_line(source, i) < indent_of_line(source, open) {
-                    suspect = Some(open);
-                }
+            if let Some(open) = stack.pop()
+                && suspect.is_none()
+                && indent_of_line(source, i) < indent_of_line(source, open)
+            {
+                suspect = Some(open);
             }
         }
         _ => {}
@@ -430,28 +431,26 @@ fn syntax_error(source: &str, e: pest::error::Error<Rule>) -> Diagnostic {
     let rest = &source[start..];
     let at_end = rest.trim().is_empty();
     let brackets = open_brackets(source, start);
-    if at_end {
-        if let Some(&(open, b)) = brackets.last() {
-            let (close, what) = if b == b'{' { ('}', "block") } else { (']', "list") };
-            let d = Diagnostic::new(
+    if at_end && let Some(&(open, b)) = brackets.last() {
+        let (close, what) = if b == b'{' { ('}', "block") } else { (']', "list") };
+        let d = Diagnostic::new(
+            Kind::Syntax,
+            format!("syntax error: expected `{close}`, found end of file"),
+            open..open + 1,
+            format!("this `{}` is never closed", b as char),
+        );
+        // With the layout as a guide, point at the inner block that lost its `}`.
+        return match suspicious_brace(source, start).filter(|s| b == b'{' && *s != open) {
+            Some(inner) => Diagnostic::new(
                 Kind::Syntax,
                 format!("syntax error: expected `{close}`, found end of file"),
-                open..open + 1,
-                format!("this `{}` is never closed", b as char),
-            );
-            // With the layout as a guide, point at the inner block that lost its `}`.
-            return match suspicious_brace(source, start).filter(|s| b == b'{' && *s != open) {
-                Some(inner) => Diagnostic::new(
-                    Kind::Syntax,
-                    format!("syntax error: expected `{close}`, found end of file"),
-                    inner..inner + 1,
-                    "this `{` is probably not closed",
-                )
-                .with_label(open..open + 1, "so this one is never closed")
-                .with_help("the `}` that closes this block is indented like an outer block's: add the missing `}`"),
-                None => d.with_help(format!("close the {what} with `{close}`")),
-            };
-        }
+                inner..inner + 1,
+                "this `{` is probably not closed",
+            )
+            .with_label(open..open + 1, "so this one is never closed")
+            .with_help("the `}` that closes this block is indented like an outer block's: add the missing `}`"),
+            None => d.with_help(format!("close the {what} with `{close}`")),
+        };
     }
     let len = token_len(rest);
     let found = if at_end {
@@ -526,22 +525,22 @@ fn syntax_hint(source: &str, start: usize, rest: &str, in_list: bool) -> Option<
         );
     }
     // `key =` at the end of a line, then `block {` on the next: the block's kind became the value.
-    if rest.starts_with('{') {
-        if let Some((w, word)) = word_before(source, start) {
-            let before = &source[..w];
-            let trimmed = before.trim_end();
-            if let Some(key_end) = trimmed.strip_suffix('=') {
-                if before[trimmed.len()..].contains('\n') {
-                    let key = key_end
-                        .trim_end()
-                        .rsplit(|c: char| c.is_whitespace() || c == '{')
-                        .next()
-                        .unwrap_or("");
-                    return Some(format!(
-                        "`{key} =` has no value on its line, so `{word}` on the next line was read as its value: write the value after `=`"
-                    ));
-                }
-            }
+    if rest.starts_with('{')
+        && let Some((w, word)) = word_before(source, start)
+    {
+        let before = &source[..w];
+        let trimmed = before.trim_end();
+        if let Some(key_end) = trimmed.strip_suffix('=')
+            && before[trimmed.len()..].contains('\n')
+        {
+            let key = key_end
+                .trim_end()
+                .rsplit(|c: char| c.is_whitespace() || c == '{')
+                .next()
+                .unwrap_or("");
+            return Some(format!(
+                "`{key} =` has no value on its line, so `{word}` on the next line was read as its value: write the value after `=`"
+            ));
         }
     }
     if (rest.starts_with('/') || rest.starts_with('*'))
