@@ -72,6 +72,18 @@ enum Command {
     },
     /// Print the language reference (Markdown), generated from the schema.
     Doc,
+    /// Run the verification checks; write report.md and report.json; exit 1 if any fails.
+    Verify {
+        /// Folder for the report.
+        #[arg(long, default_value = "verification-report")]
+        out: PathBuf,
+        /// Test-sized settings (what `cargo test` runs).
+        #[arg(long)]
+        quick: bool,
+        /// Run only this family of checks.
+        #[arg(long)]
+        only: Option<String>,
+    },
 }
 
 /// Output streams and style, so tests can capture them.
@@ -174,6 +186,45 @@ fn run_command(command: &Command, io: &mut Io) -> Exit {
             let _ = write!(io.stdout, "{}", case::docs::language_reference());
             Exit::Ok
         }
+        Command::Verify { out, quick, only } => verify(out, *quick, only.as_deref(), io),
+    }
+}
+
+fn verify(out: &Path, quick: bool, only: Option<&str>, io: &mut Io) -> Exit {
+    use crate::verify;
+    if let Some(name) = only
+        && !verify::FAMILIES.iter().any(|f| f.name == name)
+    {
+        let names: Vec<&str> = verify::FAMILIES.iter().map(|f| f.name).collect();
+        let _ = writeln!(
+            io.stderr,
+            "error: no check family `{name}`; families: {}",
+            names.join(", ")
+        );
+        return Exit::Usage;
+    }
+    let settings = verify::Settings { quick };
+    let checks = verify::run(settings, only);
+    let _ = write!(io.stdout, "{}", verify::summary_table(&checks));
+    let written = std::fs::create_dir_all(out).and_then(|()| {
+        write_atomically(
+            &out.join("report.md"),
+            verify::report_markdown(&checks, settings).as_bytes(),
+        )?;
+        write_atomically(
+            &out.join("report.json"),
+            verify::report_json(&checks, settings).as_bytes(),
+        )
+    });
+    if let Err(e) = written {
+        let _ = writeln!(io.stderr, "error: cannot write the report in {}: {e}", out.display());
+        return Exit::Usage;
+    }
+    let _ = writeln!(io.stdout, "report: {}", out.join("report.md").display());
+    if checks.iter().all(|c| c.passed) {
+        Exit::Ok
+    } else {
+        Exit::Invalid
     }
 }
 

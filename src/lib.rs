@@ -7,3 +7,5 @@
 pub mod case;
 pub mod cli;
 pub mod dsl;
+pub mod train;
+pub mod verify;

@@ -1,0 +1,179 @@
+//! The train library: the paper's Thalys-type HST and the EN 1991-2 HSLM-A trains.
+
+use crate::case::{BogieType, Car, CarEnd};
+
+/// A library train before it is built: cars for a multibody train, or axles for a point-force one.
+#[derive(Clone, Debug, PartialEq)]
+pub enum LibraryTrain {
+    Vehicles {
+        name: String,
+        cars: Vec<Car>,
+        assumptions: Vec<&'static str>,
+        source: &'static str,
+    },
+    PointForces {
+        name: String,
+        positions: Vec<f64>,
+        loads: Vec<f64>,
+        source: &'static str,
+    },
+}
+
+#[allow(clippy::too_many_arguments)] // Table 1 column order
+fn bogie(
+    name: &str,
+    mass: f64,
+    pitch_inertia: f64,
+    wheelset_mass: f64,
+    k1: f64,
+    c1: f64,
+    k2: f64,
+    c2: f64,
+) -> BogieType {
+    BogieType {
+        name: name.to_string(),
+        mass,
+        pitch_inertia,
+        wheelset_mass,
+        wheelbase: 3.0,
+        k1,
+        c1,
+        k2,
+        c2,
+    }
+}
+
+fn car(
+    name: &str,
+    mass: f64,
+    pitch_inertia: f64,
+    length: f64,
+    bogie_distance: f64,
+    front: CarEnd,
+    rear: CarEnd,
+) -> Car {
+    Car {
+        name: name.to_string(),
+        mass,
+        pitch_inertia,
+        length,
+        bogie_distance,
+        front,
+        rear,
+        front_overhang: None,
+    }
+}
+
+/// The assumptions behind `paper_hst`, printed by `hst show`.
+pub const PAPER_HST_ASSUMPTIONS: &[&str] = &[
+    "Table 1 of the paper with the pitch inertias corrected (printed swapped): J_c = 1.15e6 (traction) and 1.48e6 kg m2 (passenger), J_b = 1.48e3 and 2.68e3 kg m2",
+    "layout (Fig. 8 missing): Thalys-type, traction + 8 articulated passenger cars + traction; TGV-family car lengths 22.15 m (traction), 21.84 m (end passenger), 18.70 m (central)",
+    "bogie wheelbase 3.0 m; traction-car bogies 14.0 m apart; articulated (Jacobs) bogies 18.7 m apart (the paper's d = 18.7 m)",
+    "Table 1's bogie data apply to each bogie of a car type: traction cars on motor bogies, passenger cars and their articulations on trailer bogies",
+    "each car body's centre of mass midway between its bogie centres; axle positions follow: first axles at 0, 3, 14, 17, 21.215, 24.215 m, last at 195.03 m",
+];
+
+/// The paper's train: 2 traction cars and 8 articulated passenger cars (13 bogies, 26 axles).
+pub fn paper_hst_cars() -> Vec<Car> {
+    let motor = bogie("motor", 2380.0, 1.48e3, 2048.0, 2.45e6, 20e3, 2.45e6, 40e3);
+    let trailer = bogie("trailer", 3040.0, 2.68e3, 2003.0, 1.4e6, 10e3, 0.82e6, 48e3);
+    let traction = || {
+        car(
+            "traction",
+            55790.0,
+            1.15e6,
+            22.15,
+            14.0,
+            CarEnd::Bogie(motor.clone()),
+            CarEnd::Bogie(motor.clone()),
+        )
+    };
+    let passenger =
+        |name: &str, length: f64, front: CarEnd, rear: CarEnd| car(name, 24000.0, 1.48e6, length, 18.7, front, rear);
+    let mut cars = vec![
+        traction(),
+        passenger(
+            "end_front",
+            21.84,
+            CarEnd::Bogie(trailer.clone()),
+            CarEnd::Bogie(trailer.clone()),
+        ),
+    ];
+    for _ in 0..6 {
+        cars.push(passenger(
+            "central",
+            18.7,
+            CarEnd::Shared,
+            CarEnd::Bogie(trailer.clone()),
+        ));
+    }
+    cars.push(passenger(
+        "end_rear",
+        21.84,
+        CarEnd::Shared,
+        CarEnd::Bogie(trailer.clone()),
+    ));
+    cars.push(traction());
+    cars
+}
+
+/// EN 1991-2 Annex E HSLM-A: (N coaches, D coach length m, d bogie axle spacing m, P axle load N).
+pub const HSLM_A: [(usize, f64, f64, f64); 10] = [
+    (18, 18.0, 2.0, 170e3),
+    (17, 19.0, 3.5, 200e3),
+    (16, 20.0, 2.0, 180e3),
+    (15, 21.0, 3.0, 190e3),
+    (14, 22.0, 2.0, 170e3),
+    (13, 23.0, 2.0, 180e3),
+    (13, 24.0, 2.0, 190e3),
+    (12, 25.0, 2.5, 190e3),
+    (11, 26.0, 2.0, 210e3),
+    (11, 27.0, 2.0, 210e3),
+];
+
+/// Axle positions of HSLM-A`number` (1 … 10) from the first axle, m (EN 1991-2 Annex E,
+/// `shared/references.md` §2): power car 0, 3, 14, 17 m; the end coach's own bogie at 20.525 m
+/// and 20.525 m + d; N + 1 articulated bogies centred at D + 18.7625 + (k − 1)D, axles at the
+/// centre ± d/2; the rear half the mirror image of the front.
+pub fn hslm_a_positions(number: usize) -> Vec<f64> {
+    let (n, coach, d, _) = HSLM_A[number.clamp(1, 10) - 1];
+    let mut front = vec![0.0, 3.0, 14.0, 17.0, 20.525, 20.525 + d];
+    let centres: Vec<f64> = (1..=n + 1)
+        .map(|k| coach + 18.7625 + (k as f64 - 1.0) * coach)
+        .collect();
+    let mut middle = Vec::new();
+    for c in &centres {
+        middle.push(c - d / 2.0);
+        middle.push(c + d / 2.0);
+    }
+    // The mirror line: the first and last articulated bogie centres are symmetric.
+    let total = centres[0] + centres[n];
+    let mut rear: Vec<f64> = front.iter().rev().map(|x| total - x).collect();
+    front.append(&mut middle);
+    front.append(&mut rear);
+    front
+}
+
+/// The library train of this name (the names of `case::library::TRAINS`).
+pub fn library_train(name: &str) -> Option<LibraryTrain> {
+    if name == "paper_hst" {
+        return Some(LibraryTrain::Vehicles {
+            name: "paper_hst".into(),
+            cars: paper_hst_cars(),
+            assumptions: PAPER_HST_ASSUMPTIONS.to_vec(),
+            source: "paper Table 1 and §4.2; layout from shared/references.md §1",
+        });
+    }
+    let number: usize = name.strip_prefix("hslm_a")?.parse().ok()?;
+    if !(1..=10).contains(&number) {
+        return None;
+    }
+    let positions = hslm_a_positions(number);
+    let load = HSLM_A[number - 1].3;
+    Some(LibraryTrain::PointForces {
+        name: name.into(),
+        loads: vec![load; positions.len()],
+        positions,
+        source: "EN 1991-2 Annex E, Table E.1 and Fig. E.1",
+    })
+}

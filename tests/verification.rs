@@ -1,0 +1,31 @@
+//! Every verification check runs under `cargo test`, at the quick setting, and must pass.
+//! One test per family, so a failure names its family; the message lists every failed check.
+
+use hst::verify::{self, Settings};
+
+fn run_family(name: &str) {
+    let checks = verify::run(Settings { quick: true }, Some(name));
+    assert!(!checks.is_empty(), "family {name} has no checks");
+    let failed: Vec<String> = checks
+        .iter()
+        .filter(|c| !c.passed)
+        .map(|c| {
+            format!(
+                "{}: computed {} expected {} error {:e} > {:e} ({})",
+                c.id, c.computed, c.expected, c.error, c.tolerance, c.reference
+            )
+        })
+        .collect();
+    assert!(failed.is_empty(), "failed checks:\n{}", failed.join("\n"));
+}
+
+#[test]
+fn every_family_is_tested() {
+    let names: Vec<&str> = verify::FAMILIES.iter().map(|f| f.name).collect();
+    assert_eq!(names, ["train"], "add a test below for each new family");
+}
+
+#[test]
+fn train() {
+    run_family("train");
+}
