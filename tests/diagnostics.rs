@@ -157,6 +157,16 @@ cases! {
     unknown_rail_profile => [UnknownLibraryItem];
     unknown_choice_word => [UnknownWord];
 
+    // Trains: layout and vehicle level.
+    train_shared_without_neighbour => [Conflict];
+    train_no_bogie_at_junction => [Conflict];
+    train_articulated_overhang => [Conflict];
+    train_axles_overlap => [OutOfRange];
+    train_axle_count_mismatch => [Conflict];
+    train_point_forces_not_increasing => [OutOfRange];
+    train_model_needs_vehicles => [Conflict];
+    train_unknown_library_typo => [UnknownLibraryItem];
+
     // All errors of a file in one pass, in source order.
     several_errors => [UnknownUnit, OutOfRange, UnresolvedReference, OutOfRange, UnknownKey, MissingBlock];
 }

@@ -1312,7 +1312,7 @@ pub fn resolve(file: &File) -> Result<Resolved, Vec<Diagnostic>> {
         &points,
         geometry,
         soil.is_some(),
-        train.is_some(),
+        train.as_ref(),
         unevenness.is_some(),
     );
 
@@ -1731,6 +1731,8 @@ fn resolve_train(ctx: &mut Ctx, top: &Reader, file: &File) -> Option<TrainSpec> 
                 );
                 return None;
             }
+            check_axle_positions(ctx, &r, &positions);
+            check_axle_count(ctx, &r, positions.len(), None);
             Some(TrainSpec::PointForces { name, positions, loads })
         }
         (Some(consist), false) => {
@@ -1800,6 +1802,8 @@ fn resolve_train(ctx: &mut Ctx, top: &Reader, file: &File) -> Option<TrainSpec> 
                     )
                     .with_help("list the cars from front to rear"),
                 );
+            } else if cars.len() == consist.len() && ctx.diags.is_empty() {
+                check_layout(ctx, &r, &cars, &consist);
             }
             Some(TrainSpec::Vehicles(CustomTrain { name, cars }))
         }
@@ -1817,6 +1821,139 @@ fn resolve_train(ctx: &mut Ctx, top: &Reader, file: &File) -> Option<TrainSpec> 
             );
             None
         }
+    }
+}
+
+/// Lays the consist out and reports what does not fit, at the consist entry of the car.
+fn check_layout(ctx: &mut Ctx, r: &Reader, cars: &[Car], consist: &[(String, Span)]) {
+    use crate::train::layout::{End, LayoutError, MIN_AXLE_GAP, lay_out};
+    let end_name = |e: End| if e == End::Front { "front" } else { "rear" };
+    match lay_out(cars) {
+        Ok(layout) => {
+            let axles = layout.axle_positions().len();
+            check_axle_count(ctx, r, axles, Some(layout.bogies.len()));
+        }
+        Err(errors) => {
+            for e in errors {
+                let d = match e {
+                    LayoutError::SharedWithoutNeighbour { car, end } => Diagnostic::new(
+                        Kind::Conflict,
+                        format!("car {} (`{}`) has a shared {} bogie but no car {}", car + 1, consist[car].0, end_name(end), if end == End::Front { "in front" } else { "behind" }),
+                        consist[car].1.clone(),
+                        format!("`{} = shared` with no neighbour", end_name(end)),
+                    )
+                    .with_help(format!("the {} end of the train rests on its own bogie: give that car type `{} = BOGIE`", end_name(end), end_name(end))),
+                    LayoutError::NoBogieAtJunction { car } => Diagnostic::new(
+                        Kind::Conflict,
+                        format!("cars {} and {} both say `shared`: no bogie is named at their junction", car, car + 1),
+                        consist[car].1.clone(),
+                        "`front = shared`",
+                    )
+                    .with_label(consist[car - 1].1.clone(), "`rear = shared`")
+                    .with_help("at an articulation one car names the bogie (`rear = trailer`) and the other says `shared`"),
+                    LayoutError::ArticulatedOverhang { car, end, overhang } => Diagnostic::new(
+                        Kind::Conflict,
+                        format!(
+                            "car {} (`{}`) is articulated at its {} end but its bogie is {} from that end",
+                            car + 1,
+                            consist[car].0,
+                            end_name(end),
+                            format_si(overhang, Dim::LENGTH)
+                        ),
+                        consist[car].1.clone(),
+                        "articulated end with an overhang",
+                    )
+                    .with_help("an articulated end sits on the bogie centre: check `length`, `bogie_distance` and `front_overhang` (length = bogie_distance + overhang at the other end)"),
+                    LayoutError::NegativeOverhang { car, end, overhang } => Diagnostic::new(
+                        Kind::OutOfRange,
+                        format!(
+                            "car {} (`{}`): its {} bogie lies {} beyond the car's end",
+                            car + 1,
+                            consist[car].0,
+                            end_name(end),
+                            format_si(-overhang, Dim::LENGTH)
+                        ),
+                        consist[car].1.clone(),
+                        "bogie outside the car",
+                    )
+                    .with_help("`bogie_distance` plus the overhangs must equal `length`"),
+                    LayoutError::AxlesOverlap { car, first_axle, gap } => Diagnostic::new(
+                        Kind::OutOfRange,
+                        format!(
+                            "axles {} and {} are {} apart, closer than {}: they overlap",
+                            first_axle + 1,
+                            first_axle + 2,
+                            format_si(gap, Dim::LENGTH),
+                            format_si(MIN_AXLE_GAP, Dim::LENGTH)
+                        ),
+                        consist[car].1.clone(),
+                        format!("at car {}", car + 1),
+                    )
+                    .with_help("check the wheelbase of the bogies and the overhangs of the cars around this one"),
+                };
+                ctx.error(d);
+            }
+        }
+    }
+}
+
+/// Point-force axles must follow each other at least `MIN_AXLE_GAP` apart.
+fn check_axle_positions(ctx: &mut Ctx, r: &Reader, positions: &[f64]) {
+    use crate::train::layout::MIN_AXLE_GAP;
+    let spans: Vec<Span> = match r.value("axle_positions").map(|v| &v.kind) {
+        Some(ValueKind::List(items)) => items.iter().map(|i| i.span.clone()).collect(),
+        _ => return,
+    };
+    for (i, w) in positions.windows(2).enumerate() {
+        if w[1] - w[0] < MIN_AXLE_GAP {
+            let what = if w[1] <= w[0] { "does not follow" } else { "overlaps" };
+            ctx.error(
+                Diagnostic::new(
+                    Kind::OutOfRange,
+                    format!(
+                        "axle {} at {} {what} axle {} at {}",
+                        i + 2,
+                        format_si(w[1], Dim::LENGTH),
+                        i + 1,
+                        format_si(w[0], Dim::LENGTH)
+                    ),
+                    spans[i + 1].clone(),
+                    format!(
+                        "less than {} behind the previous axle",
+                        format_si(MIN_AXLE_GAP, Dim::LENGTH)
+                    ),
+                )
+                .with_label(spans[i].clone(), "previous axle")
+                .with_help("list the axles from front to rear, at least 1 m apart"),
+            );
+        }
+    }
+}
+
+/// The optional `axles = N` of a train block must match the axles its description gives.
+fn check_axle_count(ctx: &mut Ctx, r: &Reader, axles: usize, bogies: Option<usize>) {
+    if !r.given("axles") {
+        return;
+    }
+    let expected = r.integer(ctx, "axles");
+    if expected >= 0 && expected as usize != axles {
+        let how = match bogies {
+            Some(b) => format!("the consist has {b} bogies, so {axles} axles"),
+            None => format!("{axles} axle positions are listed"),
+        };
+        ctx.error(
+            Diagnostic::new(
+                Kind::Conflict,
+                format!("`axles = {expected}` but {how}"),
+                r.value("axles").map_or(r.anchor.clone(), |v| v.span.clone()),
+                "does not match the cars",
+            )
+            .with_label(
+                r.key_span(if bogies.is_some() { "consist" } else { "axle_positions" }),
+                "from these",
+            )
+            .with_help("an articulated junction adds one bogie, not two: check which ends say `shared`"),
+        );
     }
 }
 
@@ -1988,9 +2125,11 @@ fn resolve_analyses(
     points: &Defined<Point>,
     g: Geometry,
     have_soil: bool,
-    have_train: bool,
+    train: Option<&TrainSpec>,
     have_unevenness: bool,
 ) -> Vec<Analysis> {
+    let have_train = train.is_some();
+    let point_force = train.is_some_and(crate::train::is_point_force);
     let mut out = Vec::new();
     let mut labels: HashMap<String, Span> = HashMap::new();
     for (kind, r) in top.named_blocks(ctx, "analysis") {
@@ -2106,6 +2245,26 @@ fn resolve_analyses(
                 "mass" => VehicleModel::Mass,
                 _ => VehicleModel::Multibody,
             };
+            if point_force && model != VehicleModel::Force {
+                let word = if model == VehicleModel::Mass {
+                    "mass"
+                } else {
+                    "multibody"
+                };
+                let (span, label) = match r.value("model") {
+                    Some(v) => (v.span.clone(), format!("`{word}` needs vehicles")),
+                    None => (kind.span.clone(), format!("`model` defaults to `{word}`")),
+                };
+                ctx.error(
+                    Diagnostic::new(
+                        Kind::Conflict,
+                        format!("the train is a moving-force train (axle loads only), so `model = {word}` cannot run"),
+                        span,
+                        label,
+                    )
+                    .with_help("write `model = force`, or use a train with cars (`library.paper_hst` or a `train { … }` block with `consist`)"),
+                );
+            }
             PassageOptions {
                 model,
                 soil: soil(ctx),

@@ -739,6 +739,13 @@ pub static TRAIN: BlockSchema = block(
             Positive,
             "Moving-force train: axle loads.",
         ),
+        f(
+            "axles",
+            Integer,
+            Optional,
+            AtLeast(1),
+            "The number of axles you expect: if given, it must match what the cars (or positions) give.",
+        ),
     ],
     &[&BOGIE, &CAR],
 );

@@ -5,7 +5,7 @@
 use super::derived::{
     deck_section, poisson_from_speeds, rayleigh_speed, rayleigh_speed_viktorov, simply_supported_frequency,
 };
-use super::{CarEnd, Case, Resolved, TrainSpec, library, sweep_speeds};
+use super::{Case, Resolved, sweep_speeds};
 use crate::dsl::units::{Dim, format_si};
 
 /// A derived quantity: name, SI value text, how it was computed.
@@ -147,66 +147,6 @@ pub fn derived_quantities(case: &Case) -> Vec<DerivedQuantity> {
         ));
     }
 
-    match &case.train {
-        Some(TrainSpec::Library(name)) => {
-            let text = library::TRAINS.iter().find(|t| t.0 == name).map_or("", |t| t.1);
-            out.push(DerivedQuantity {
-                name: "train".into(),
-                value: format!("library.{name}"),
-                how: text.into(),
-            });
-        }
-        Some(TrainSpec::PointForces { name, positions, loads }) => {
-            out.push(DerivedQuantity {
-                name: "train".into(),
-                value: format!("{name:?}"),
-                how: "moving forces".into(),
-            });
-            out.push(DerivedQuantity {
-                name: "train.axle_count".into(),
-                value: positions.len().to_string(),
-                how: "given".into(),
-            });
-            let total: f64 = loads.iter().sum();
-            out.push(dq("train.total_load", total, Dim::FORCE, "Σ axle loads"));
-            let length =
-                positions.iter().copied().fold(0.0, f64::max) - positions.iter().copied().fold(f64::INFINITY, f64::min);
-            out.push(dq("train.axle_span", length, Dim::LENGTH, "first to last axle"));
-        }
-        Some(TrainSpec::Vehicles(t)) => {
-            out.push(DerivedQuantity {
-                name: "train".into(),
-                value: format!("{:?}", t.name),
-                how: "multibody cars".into(),
-            });
-            out.push(DerivedQuantity {
-                name: "train.car_count".into(),
-                value: t.cars.len().to_string(),
-                how: "consist".into(),
-            });
-            let bogies: usize = t
-                .cars
-                .iter()
-                .map(|c| {
-                    usize::from(matches!(c.front, CarEnd::Bogie(_))) + usize::from(matches!(c.rear, CarEnd::Bogie(_)))
-                })
-                .sum();
-            out.push(DerivedQuantity {
-                name: "train.bogie_count".into(),
-                value: bogies.to_string(),
-                how: "bogie ends named in the consist (a shared bogie counts once)".into(),
-            });
-            out.push(DerivedQuantity {
-                name: "train.axle_count".into(),
-                value: (2 * bogies).to_string(),
-                how: "two per bogie".into(),
-            });
-            let body_mass: f64 = t.cars.iter().map(|c| c.mass).sum();
-            out.push(dq("train.body_mass", body_mass, Dim::MASS, "Σ car-body masses"));
-        }
-        None => {}
-    }
-
     if let Some(u) = &case.unevenness {
         let dk = (u.band[1] - u.band[0]) / u.harmonics as f64;
         out.push(dq("unevenness.dk", dk, Dim::WAVENUMBER, "(k_max − k_min) / harmonics"));
@@ -269,9 +209,153 @@ pub fn show(resolved: &Resolved) -> String {
     for d in &derived {
         out.push_str(&format!("  {:<width$}  {:<vwidth$}  {}\n", d.name, d.value, d.how));
     }
+    if let Some(spec) = &case.train {
+        out.push_str(&train_section(spec));
+    }
     out.push_str(&format!("\nanalyses: {}\n", case.analyses.len()));
     for a in &case.analyses {
         out.push_str(&format!("  {}\n", a.label()));
+    }
+    out
+}
+
+/// Consecutive equal names grouped: `traction + end_front + central ×6 + end_rear + traction`.
+fn composition(names: &[&str]) -> String {
+    let mut parts: Vec<(String, usize)> = Vec::new();
+    for n in names {
+        match parts.last_mut() {
+            Some((last, count)) if last == n => *count += 1,
+            _ => parts.push((n.to_string(), 1)),
+        }
+    }
+    parts
+        .iter()
+        .map(|(n, c)| if *c > 1 { format!("{n} ×{c}") } else { n.clone() })
+        .collect::<Vec<_>>()
+        .join(" + ")
+}
+
+/// Frequencies of one kind, clustered within 0.5 %: `0.82, 1.21 ×2`.
+fn clustered(freqs: &[f64]) -> String {
+    let mut groups: Vec<(f64, usize)> = Vec::new();
+    for &f in freqs {
+        match groups.last_mut() {
+            Some((g, n)) if (f - *g).abs() <= 0.005 * *g => *n += 1,
+            _ => groups.push((f, 1)),
+        }
+    }
+    groups
+        .iter()
+        .map(|(f, n)| {
+            if *n > 1 {
+                format!("{f:.3} ×{n}")
+            } else {
+                format!("{f:.3}")
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The train: composition, axles and static loads, mass and length, natural frequencies on a
+/// rigid track, suspension isolation frequencies, and what was assumed.
+pub fn train_section(spec: &super::TrainSpec) -> String {
+    use crate::train::dynamics::{self, ModeKind, PAPER_HERTZ_STIFFNESS, Support};
+    let mut out = String::from("\ntrain\n");
+    let train = match crate::train::build(spec) {
+        Ok(t) => t,
+        Err(e) => {
+            out.push_str(&format!("  cannot be built: {e:?}\n"));
+            return out;
+        }
+    };
+    out.push_str(&format!(
+        "  name           {}\n  source         {}\n",
+        train.name, train.source
+    ));
+    if let Some(mb) = &train.multibody {
+        let names: Vec<&str> = mb.layout.cars.iter().map(|c| c.name.as_str()).collect();
+        out.push_str(&format!(
+            "  composition    {} ({} cars, {} bogies, {} axles)\n",
+            composition(&names),
+            names.len(),
+            mb.bogie_count(),
+            train.axles.len()
+        ));
+    } else {
+        out.push_str(&format!(
+            "  composition    moving forces, {} axles\n",
+            train.axles.len()
+        ));
+    }
+    out.push_str(&format!(
+        "  total mass     {}\n  first to last axle {}\n",
+        format_si(train.total_mass(), Dim::MASS),
+        format_si(train.axle_span(), Dim::LENGTH)
+    ));
+    out.push_str("  axles (position from the first axle, static load):\n");
+    for (i, a) in train.axles.iter().enumerate() {
+        out.push_str(&format!(
+            "    {:>3}  {:>9.3} m  {:>8.2} kN\n",
+            i + 1,
+            a.position,
+            a.static_load / 1e3
+        ));
+    }
+    let total: f64 = train.axles.iter().map(|a| a.static_load).sum();
+    out.push_str(&format!("    sum of static loads {:.2} kN\n", total / 1e3));
+    if let Some(mb) = &train.multibody {
+        if let Some(modes) = dynamics::modes(mb, Support::FixedWheels) {
+            out.push_str("  natural frequencies on a rigid track, wheelsets held (Hz):\n");
+            for kind in [
+                ModeKind::BodyBounce,
+                ModeKind::BodyPitch,
+                ModeKind::BogieBounce,
+                ModeKind::BogiePitch,
+            ] {
+                let f: Vec<f64> = modes.iter().filter(|m| m.kind == kind).map(|m| m.frequency).collect();
+                if !f.is_empty() {
+                    out.push_str(&format!("    {:<13} {}\n", kind.describe(), clustered(&f)));
+                }
+            }
+        }
+        if let Some(modes) = dynamics::modes(mb, Support::ContactSpring(2.0 * PAPER_HERTZ_STIFFNESS)) {
+            let f: Vec<f64> = modes
+                .iter()
+                .filter(|m| m.kind == ModeKind::Wheelset)
+                .map(|m| m.frequency)
+                .collect();
+            out.push_str(&format!(
+                "    {:<13} {} (on contact springs 2 k_H = 2.8e9 N/m per axle, paper §4.2)\n",
+                "wheelset hop",
+                clustered(&f)
+            ));
+        }
+        out.push_str("  suspension isolation (|x/u| < 1 above; all wheels moved in phase by u):\n");
+        let mut seen_cars: Vec<&str> = Vec::new();
+        for (i, car) in mb.layout.cars.iter().enumerate() {
+            if seen_cars.contains(&car.name.as_str()) {
+                continue;
+            }
+            seen_cars.push(&car.name);
+            let k = car.front_bogie;
+            let bogie = |f: f64| dynamics::transmissibility(mb, k, i, &[f]).and_then(|v| v.first().map(|t| t.bogie));
+            let body = |f: f64| dynamics::transmissibility(mb, k, i, &[f]).and_then(|v| v.first().map(|t| t.body));
+            let show = |x: Option<f64>| x.map_or("—".to_string(), |f| format!("{f:.2} Hz"));
+            out.push_str(&format!(
+                "    {:<13} body above {}, its front bogie ({}) above {}\n",
+                car.name,
+                show(dynamics::isolation_frequency(body, 0.05, 200.0)),
+                mb.layout.bogies[k].kind.name,
+                show(dynamics::isolation_frequency(bogie, 0.05, 200.0))
+            ));
+        }
+    }
+    if !train.assumptions.is_empty() {
+        out.push_str("  assumptions:\n");
+        for a in &train.assumptions {
+            out.push_str(&format!("    - {a}\n"));
+        }
     }
     out
 }
