@@ -174,3 +174,17 @@ fn readme_examples_are_true() {
         );
     }
 }
+
+#[test]
+fn verify_writes_the_report_and_passes() {
+    let dir = std::env::temp_dir().join(format!("hst-verify-test-{}", std::process::id()));
+    let (code, stdout, stderr) = hst(&["verify", "--quick", "--out", dir.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    assert!(stdout.contains("0 failed"), "{stdout}");
+    let md = std::fs::read_to_string(dir.join("report.md")).unwrap();
+    assert!(md.contains("train.axle_loads_sum_to_weight"), "{md}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
+    assert_eq!(json["passed"], json["total"]);
+    assert_eq!(hst(&["verify", "--only", "nope", "--out", dir.to_str().unwrap()]).0, 2);
+}

@@ -288,8 +288,13 @@ pub fn train_section(spec: &super::TrainSpec) -> String {
             train.axles.len()
         ));
     }
+    let mass_label = if train.multibody.is_some() {
+        "total mass"
+    } else {
+        "total load / g"
+    };
     out.push_str(&format!(
-        "  total mass     {}\n  first to last axle {}\n",
+        "  {mass_label:<14} {}\n  first to last axle {}\n",
         format_si(train.total_mass(), Dim::MASS),
         format_si(train.axle_span(), Dim::LENGTH)
     ));
@@ -305,6 +310,26 @@ pub fn train_section(spec: &super::TrainSpec) -> String {
     let total: f64 = train.axles.iter().map(|a| a.static_load).sum();
     out.push_str(&format!("    sum of static loads {:.2} kN\n", total / 1e3));
     if let Some(mb) = &train.multibody {
+        if let Some(st) = dynamics::statics(mb) {
+            let mut seen: Vec<(String, f64, f64)> = Vec::new();
+            for (k, b) in mb.layout.bogies.iter().enumerate() {
+                let (sec, pri) = (st.secondary_preload[k], st.primary_preload[2 * k]);
+                if !seen
+                    .iter()
+                    .any(|(n, s, p)| *n == b.kind.name && (s - sec).abs() < 1.0 && (p - pri).abs() < 1.0)
+                {
+                    seen.push((b.kind.name.clone(), sec, pri));
+                }
+            }
+            out.push_str("  spring preloads under gravity (compression):\n");
+            for (name, sec, pri) in seen {
+                out.push_str(&format!(
+                    "    {name:<13} secondary {:.2} kN per bogie, primary {:.2} kN per wheelset\n",
+                    sec / 1e3,
+                    pri / 1e3
+                ));
+            }
+        }
         if let Some(modes) = dynamics::modes(mb, Support::FixedWheels) {
             out.push_str("  natural frequencies on a rigid track, wheelsets held (Hz):\n");
             for kind in [

@@ -67,6 +67,14 @@ impl Train {
         layout::axle_span(&self.axles.iter().map(|a| a.position).collect::<Vec<_>>())
     }
 
+    /// Moving masses: (position, static load, wheelset mass) per axle.
+    pub fn moving_masses(&self) -> Vec<(f64, f64, f64)> {
+        self.axles
+            .iter()
+            .map(|a| (a.position, a.static_load, a.wheelset_mass))
+            .collect()
+    }
+
     /// Moving forces: (position, static load) per axle.
     pub fn moving_forces(&self) -> Vec<(f64, f64)> {
         self.axles.iter().map(|a| (a.position, a.static_load)).collect()
