@@ -164,7 +164,8 @@ fn readme_examples_are_true() {
         .iter()
         .find(|b| b.contains("hst::unknown_key"))
         .expect("README shows an error");
-    let p = scratch("bad.hst", "case \"bad\"\nbridge {\n  spam = 12 m\n}\n");
+    // Each test writes its own file: tests run in parallel in one scratch folder.
+    let p = scratch("readme-bad.hst", "case \"bad\"\nbridge {\n  spam = 12 m\n}\n");
     let (_, _, stderr) = hst(&["check", p.to_str().unwrap()]);
     let stderr = stderr.replace(p.to_str().unwrap(), "cases/bad.hst");
     for line in shown.lines().filter(|l| !l.trim().is_empty()) {

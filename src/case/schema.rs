@@ -977,8 +977,6 @@ pub static POINT: BlockSchema = block(
     &[],
 );
 
-const POINTS_DOC: &str = "Output points: built-in (`deck.midspan`, …) or defined with `point`.";
-
 const fn analysis(variant: &'static str, doc: &'static str, fields: &'static [Field]) -> BlockSchema {
     BlockSchema {
         kind: "analysis",
@@ -992,17 +990,63 @@ const fn analysis(variant: &'static str, doc: &'static str, fields: &'static [Fi
     }
 }
 
+// Keys shared by several analyses.
+const LABEL: Field = f(
+    "label",
+    Text,
+    Derived("the analysis kind"),
+    Any,
+    "Name of the output folder.",
+);
+const SOIL_SETTING: Field = f(
+    "soil",
+    Choice(ON_OFF_BOTH),
+    Word("off"),
+    Any,
+    "Fixed base (`off`), on the half-space (`on`), or `both`.",
+);
+const POINTS: Field = f(
+    "points",
+    RefList(RefKind::Point),
+    Derived("[deck.midspan]"),
+    Any,
+    "Output points: built-in (`deck.midspan`, …) or defined with `point`.",
+);
+const DT: Field = f("dt", Quantity(Dim::TIME), Si(0.001), Positive, "Time step.");
+const MODEL: Field = f(
+    "model",
+    Choice(VEHICLE_MODELS),
+    Word("multibody"),
+    Any,
+    "Vehicle model: moving `force`s, moving `mass`es, or `multibody`.",
+);
+const UNEVENNESS_ON: Field = f(
+    "unevenness",
+    Bool,
+    Word("off"),
+    Any,
+    "Add the `unevenness` profile to the contact (Eq. 16).",
+);
+const CONTACT: Field = f(
+    "contact",
+    Choice(&["linear", "hertz"]),
+    Word("linear"),
+    Any,
+    "Linear contact spring (Eq. 15) or nonlinear Hertz law with loss of contact.",
+);
+const FREE_VIBRATION: Field = f(
+    "free_vibration",
+    Quantity(Dim::TIME),
+    Si(1.0),
+    NonNegative,
+    "Time computed after the last axle leaves the bridge.",
+);
+
 pub static MODES: BlockSchema = analysis(
     "modes",
     "Natural frequencies and mode shapes of the track-bridge model, classified by shape.",
     &[
-        f(
-            "label",
-            Text,
-            Derived("the analysis kind"),
-            Any,
-            "Name of the output folder.",
-        ),
+        LABEL,
         f("count", Integer, Si(10.0), AtLeast(1), "Number of modes."),
         f(
             "max_frequency",
@@ -1011,13 +1055,7 @@ pub static MODES: BlockSchema = analysis(
             Positive,
             "Highest frequency of interest.",
         ),
-        f(
-            "soil",
-            Choice(ON_OFF_BOTH),
-            Word("off"),
-            Any,
-            "Fixed base (`off`), on the half-space (`on`), or `both`.",
-        ),
+        SOIL_SETTING,
     ],
 );
 
@@ -1025,13 +1063,7 @@ pub static RECEPTANCE: BlockSchema = analysis(
     "receptance",
     "Response to a short impulse on both rails at midspan (paper Fig. 7): time history, spectrum, identified frequency and damping.",
     &[
-        f(
-            "label",
-            Text,
-            Derived("the analysis kind"),
-            Any,
-            "Name of the output folder.",
-        ),
+        LABEL,
         f(
             "load",
             Quantity(Dim::FORCE),
@@ -1053,21 +1085,9 @@ pub static RECEPTANCE: BlockSchema = analysis(
             Positive,
             "Length of the computed history.",
         ),
-        f("dt", Quantity(Dim::TIME), Si(0.001), Positive, "Time step."),
-        f(
-            "soil",
-            Choice(ON_OFF_BOTH),
-            Word("off"),
-            Any,
-            "Fixed base (`off`), on the half-space (`on`), or `both`.",
-        ),
-        f(
-            "points",
-            RefList(RefKind::Point),
-            Derived("[deck.midspan]"),
-            Any,
-            POINTS_DOC,
-        ),
+        DT,
+        SOIL_SETTING,
+        POINTS,
     ],
 );
 
@@ -1075,13 +1095,7 @@ pub static PASSAGE: BlockSchema = analysis(
     "passage",
     "The train crossing the bridge at each listed speed: deck, rail and vehicle responses and wheel-rail forces.",
     &[
-        f(
-            "label",
-            Text,
-            Derived("the analysis kind"),
-            Any,
-            "Name of the output folder.",
-        ),
+        LABEL,
         f(
             "speeds",
             QuantityList(Dim::VELOCITY),
@@ -1089,49 +1103,13 @@ pub static PASSAGE: BlockSchema = analysis(
             Positive,
             "Train speeds.",
         ),
-        f(
-            "model",
-            Choice(VEHICLE_MODELS),
-            Word("multibody"),
-            Any,
-            "Vehicle model: moving `force`s, moving `mass`es, or `multibody`.",
-        ),
-        f(
-            "soil",
-            Choice(ON_OFF_BOTH),
-            Word("off"),
-            Any,
-            "Fixed base (`off`), on the half-space (`on`), or `both`.",
-        ),
-        f(
-            "unevenness",
-            Bool,
-            Word("off"),
-            Any,
-            "Add the `unevenness` profile to the contact (Eq. 16).",
-        ),
-        f(
-            "contact",
-            Choice(&["linear", "hertz"]),
-            Word("linear"),
-            Any,
-            "Linear contact spring (Eq. 15) or nonlinear Hertz law with loss of contact.",
-        ),
-        f("dt", Quantity(Dim::TIME), Si(0.001), Positive, "Time step."),
-        f(
-            "free_vibration",
-            Quantity(Dim::TIME),
-            Si(1.0),
-            NonNegative,
-            "Time computed after the last axle leaves the bridge.",
-        ),
-        f(
-            "points",
-            RefList(RefKind::Point),
-            Derived("[deck.midspan]"),
-            Any,
-            POINTS_DOC,
-        ),
+        MODEL,
+        SOIL_SETTING,
+        UNEVENNESS_ON,
+        CONTACT,
+        DT,
+        FREE_VIBRATION,
+        POINTS,
     ],
 );
 
@@ -1139,13 +1117,7 @@ pub static SWEEP: BlockSchema = analysis(
     "sweep",
     "Peak responses against train speed (paper Fig. 12), with the resonance speeds V = f·d/i.",
     &[
-        f(
-            "label",
-            Text,
-            Derived("the analysis kind"),
-            Any,
-            "Name of the output folder.",
-        ),
+        LABEL,
         f(
             "speeds",
             SteppedRange(Dim::VELOCITY),
@@ -1153,49 +1125,13 @@ pub static SWEEP: BlockSchema = analysis(
             Positive,
             "Speeds `start .. end step increment`.",
         ),
-        f(
-            "model",
-            Choice(VEHICLE_MODELS),
-            Word("multibody"),
-            Any,
-            "Vehicle model: moving `force`s, moving `mass`es, or `multibody`.",
-        ),
-        f(
-            "soil",
-            Choice(ON_OFF_BOTH),
-            Word("off"),
-            Any,
-            "Fixed base (`off`), on the half-space (`on`), or `both`.",
-        ),
-        f(
-            "unevenness",
-            Bool,
-            Word("off"),
-            Any,
-            "Add the `unevenness` profile to the contact (Eq. 16).",
-        ),
-        f(
-            "contact",
-            Choice(&["linear", "hertz"]),
-            Word("linear"),
-            Any,
-            "Linear contact spring (Eq. 15) or nonlinear Hertz law with loss of contact.",
-        ),
-        f("dt", Quantity(Dim::TIME), Si(0.001), Positive, "Time step."),
-        f(
-            "free_vibration",
-            Quantity(Dim::TIME),
-            Si(1.0),
-            NonNegative,
-            "Time computed after the last axle leaves the bridge.",
-        ),
-        f(
-            "points",
-            RefList(RefKind::Point),
-            Derived("[deck.midspan]"),
-            Any,
-            POINTS_DOC,
-        ),
+        MODEL,
+        SOIL_SETTING,
+        UNEVENNESS_ON,
+        CONTACT,
+        DT,
+        FREE_VIBRATION,
+        POINTS,
         f(
             "limit",
             Quantity(Dim::ACCELERATION),

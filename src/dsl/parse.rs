@@ -347,7 +347,13 @@ fn suspicious_brace(source: &str, pos: usize) -> Option<usize> {
 
 /// Calls `f` with the offset and byte of every character of code before `pos` (not in a string
 /// or a comment).
-fn scan_code(source: &str, pos: usize, mut f: impl FnMut(usize, u8)) {
+fn scan_code(source: &str, pos: usize, f: impl FnMut(usize, u8)) {
+    scan(source, pos, f, |_, _| {});
+}
+
+/// Walks the source up to `pos`: `code` gets every character outside strings and comments,
+/// `comment` the span of every comment (from `#` to the end of its line).
+fn scan(source: &str, pos: usize, mut code: impl FnMut(usize, u8), mut comment: impl FnMut(usize, usize)) {
     let bytes = source.as_bytes();
     let mut i = 0;
     let mut in_string = false;
@@ -362,10 +368,12 @@ fn scan_code(source: &str, pos: usize, mut f: impl FnMut(usize, u8)) {
         } else if b == b'"' {
             in_string = true;
         } else if b == b'#' {
-            i = source[i..].find('\n').map_or(bytes.len(), |n| i + n);
+            let end = source[i..].find('\n').map_or(bytes.len(), |n| i + n);
+            comment(i, end);
+            i = end;
             continue;
         } else {
-            f(i, b);
+            code(i, b);
         }
         i += 1;
     }
@@ -575,28 +583,17 @@ struct Comment {
 /// Finds comments, skipping `#` inside strings.
 fn scan_comments(source: &str) -> Vec<Comment> {
     let mut out = Vec::new();
-    let bytes = source.as_bytes();
-    let mut i = 0;
-    let mut in_string = false;
-    while i < bytes.len() {
-        let b = bytes[i];
-        if in_string {
-            match b {
-                b'\\' => i += 1,
-                b'"' | b'\n' => in_string = false,
-                _ => {}
-            }
-        } else if b == b'"' {
-            in_string = true;
-        } else if b == b'#' {
-            let end = source[i..].find('\n').map_or(source.len(), |n| i + n);
-            let text = source[i + 1..end].trim_end().to_string();
-            out.push(Comment { start: i, text });
-            i = end;
-            continue;
-        }
-        i += 1;
-    }
+    scan(
+        source,
+        source.len(),
+        |_, _| {},
+        |start, end| {
+            out.push(Comment {
+                start,
+                text: source[start + 1..end].trim_end().to_string(),
+            });
+        },
+    );
     out
 }
 
