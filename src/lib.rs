@@ -7,5 +7,6 @@
 pub mod case;
 pub mod cli;
 pub mod dsl;
+pub mod fem;
 pub mod train;
 pub mod verify;

@@ -22,10 +22,15 @@ fn run_family(name: &str) {
 #[test]
 fn every_family_is_tested() {
     let names: Vec<&str> = verify::FAMILIES.iter().map(|f| f.name).collect();
-    assert_eq!(names, ["train"], "add a test below for each new family");
+    assert_eq!(names, ["train", "fem"], "add a test below for each new family");
 }
 
 #[test]
 fn train() {
     run_family("train");
+}
+
+#[test]
+fn fem() {
+    run_family("fem");
 }

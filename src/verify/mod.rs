@@ -6,6 +6,8 @@
 //! A check is a function returning [`Check`] records; a family is a module listing its checks in
 //! [`FAMILIES`].
 
+pub mod fem;
+pub mod reference;
 pub mod train;
 
 use std::time::Instant;
@@ -104,11 +106,18 @@ pub struct Family {
 }
 
 /// Every family, in report order.
-pub const FAMILIES: &[Family] = &[Family {
-    name: "train",
-    doc: "multibody train (paper Eqs. 6-14): matrices, statics, frequencies, articulation, HSLM-A layouts",
-    run: train::checks,
-}];
+pub const FAMILIES: &[Family] = &[
+    Family {
+        name: "train",
+        doc: "multibody train (paper Eqs. 6-14): matrices, statics, frequencies, articulation, HSLM-A layouts",
+        run: train::checks,
+    },
+    Family {
+        name: "fem",
+        doc: "finite-element core (paper Eqs. 2-5): elements, convergence, moving loads, damping, Newmark, modes",
+        run: fem::checks,
+    },
+];
 
 /// Runs the families (all, or those named in `only`).
 pub fn run(settings: Settings, only: Option<&str>) -> Vec<Check> {

@@ -1,0 +1,856 @@
+//! Checks of the finite-element core against closed forms (`verify::reference`): beam and solid
+//! frequencies and their convergence, the solid patch test, Frýba's moving force, a row of
+//! forces at resonance and cancellation, Rayleigh damping, Newmark's order and energy, and a
+//! moving load on a beam on a Winkler foundation.
+
+use faer::linalg::solvers::{DenseSolveCore, Solve};
+use faer::{Col, Mat, Par};
+
+use super::reference::{self, SimplySupportedBeam, WinklerBeam};
+use super::{Check, Measure, Settings, check};
+use crate::fem::assembly::{System, assemble};
+use crate::fem::beam::Section;
+use crate::fem::damping::Rayleigh;
+use crate::fem::model::{BeamElement, Model, SolidElement, Spring};
+use crate::fem::modes::{SubspaceSettings, dense_modes, lowest_modes};
+use crate::fem::moving::BeamLine;
+use crate::fem::newmark::{Newmark, NewmarkParams};
+
+const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
+/// A deck-like beam: the paper's 12 m span, EI and mass of its slab-on-beams section.
+const SPAN: f64 = 12.0;
+const EI: f64 = 7.2e9;
+const MASS: f64 = 7156.0;
+
+fn section(ei: f64, mass: f64) -> Section {
+    let young = 3.1e10;
+    let i = ei / young;
+    Section {
+        young,
+        shear_modulus: young / 2.4,
+        density: 2500.0,
+        area: 1.0,
+        iy: i,
+        iz: i,
+        torsion: 2.0 * i,
+        shear_area: None,
+        mass_per_length: Some(mass),
+    }
+}
+
+/// A beam along x from `x0`, `n` elements of length `h`, vertical bending only (u_x, u_y, θ_x, θ_z
+/// fixed at every node). Returns the model and its nodes.
+fn beam_line(n: usize, x0: f64, h: f64, ei: f64, mass: f64) -> (Model, Vec<usize>) {
+    let mut model = Model::default();
+    let nodes: Vec<usize> = (0..=n)
+        .map(|i| model.add_frame_node([x0 + i as f64 * h, 0.0, 0.0]))
+        .collect();
+    for w in nodes.windows(2) {
+        model.beams.push(BeamElement {
+            nodes: [w[0], w[1]],
+            section: section(ei, mass),
+            up: [0.0, 0.0, 1.0],
+        });
+    }
+    for &nd in &nodes {
+        for c in [0, 1, 3, 5] {
+            model.fix(nd, c);
+        }
+    }
+    (model, nodes)
+}
+
+/// A simply supported beam of `n` elements.
+fn simply_supported(n: usize, span: f64, ei: f64, mass: f64) -> (Model, Vec<usize>) {
+    let (mut model, nodes) = beam_line(n, 0.0, span / n as f64, ei, mass);
+    model.fix(nodes[0], 2);
+    model.fix(nodes[n], 2);
+    (model, nodes)
+}
+
+fn frequencies(sys: &System, count: usize) -> Vec<f64> {
+    dense_modes(sys.k.as_ref(), sys.m.as_ref(), count)
+        .map(|m| m.frequencies())
+        .unwrap_or_default()
+}
+
+/// History of a row of forces (distance behind the first, force N downwards) crossing a simply
+/// supported FE beam at speed c: (t, midspan deflection downwards, midspan acceleration downwards).
+fn passage(
+    n: usize,
+    loads: &[(f64, f64)],
+    c: f64,
+    rayleigh: Option<Rayleigh>,
+    t_end: f64,
+    dt: f64,
+) -> Vec<(f64, f64, f64)> {
+    let (model, nodes) = simply_supported(n, SPAN, EI, MASS);
+    let Ok(sys) = assemble(&model) else { return Vec::new() };
+    let Ok(line) = BeamLine::new(&model, &sys.dofs, &nodes) else {
+        return Vec::new();
+    };
+    let damping = match rayleigh {
+        Some(r) => r.matrix(sys.m.as_ref(), sys.k.as_ref(), sys.c.as_ref()),
+        None => sys.c.clone(),
+    };
+    let size = sys.dofs.len();
+    let force_at = |t: f64, f: &mut Col<f64>| {
+        f.fill(0.0);
+        for &(d, p) in loads {
+            line.add_force(c * t - d, -p, f);
+        }
+    };
+    let mut f = Col::zeros(size);
+    force_at(0.0, &mut f);
+    let Ok(mut nm) = Newmark::new(
+        sys.k.as_ref(),
+        sys.m.as_ref(),
+        damping.as_ref(),
+        dt,
+        NewmarkParams::default(),
+        Col::zeros(size),
+        Col::zeros(size),
+        &f,
+        Par::Seq,
+    ) else {
+        return Vec::new();
+    };
+    let steps = (t_end / dt).round() as usize;
+    let mut out = Vec::with_capacity(steps + 1);
+    out.push((0.0, 0.0, -line.displacement(SPAN / 2.0, &nm.acc)));
+    for s in 1..=steps {
+        let t = s as f64 * dt;
+        force_at(t, &mut f);
+        nm.step(&f);
+        out.push((
+            t,
+            -line.displacement(SPAN / 2.0, &nm.u),
+            -line.displacement(SPAN / 2.0, &nm.acc),
+        ));
+    }
+    out
+}
+
+/// max |a − b| / max |b| over a history.
+fn history_error(computed: &[f64], reference: &[f64]) -> f64 {
+    let scale = reference.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    computed
+        .iter()
+        .zip(reference)
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()))
+        / scale
+}
+
+pub fn checks(settings: Settings) -> Vec<Check> {
+    let mut out = Vec::new();
+    beam_frequencies(&mut out);
+    solid_checks(&mut out, settings);
+    moving_force(&mut out, settings);
+    row_of_forces(&mut out, settings);
+    rayleigh(&mut out);
+    newmark(&mut out);
+    winkler(&mut out, settings);
+    partial_eigen(&mut out);
+    out
+}
+
+fn beam_frequencies(out: &mut Vec<Check>) {
+    let exact = SimplySupportedBeam {
+        span: SPAN,
+        ei: EI,
+        mass_per_length: MASS,
+        zeta: vec![],
+        modes: 1,
+    };
+    // Five modes at 32 elements; the consistent-mass Hermite beam errs by about (nπh/L)⁴/720.
+    let (model, _) = simply_supported(32, SPAN, EI, MASS);
+    let f = assemble(&model).map(|s| frequencies(&s, 5)).unwrap_or_default();
+    for n in 1..=5 {
+        let estimate = (n as f64 * std::f64::consts::PI / 32.0).powi(4) / 720.0;
+        out.push(check(
+            &format!("fem.ss_beam_frequency_{n}"),
+            &format!("frequency of mode {n} of a simply supported beam of 32 Euler-Bernoulli elements"),
+            "f_n = n²π/(2L²)·√(EI/m) (references.md §3)",
+            f.get(n - 1).copied().unwrap_or(f64::NAN),
+            exact.frequency(n),
+            "Hz",
+            Measure::Relative,
+            (2.0 * estimate).max(1e-12),
+            "twice the leading discretisation error (nπh/L)⁴/720 of the consistent-mass Hermite beam",
+        ));
+    }
+    // Observed order of convergence of mode 3 from 4, 8, 16 elements.
+    let err = |n: usize| {
+        let (model, _) = simply_supported(n, SPAN, EI, MASS);
+        let f = assemble(&model).map(|s| frequencies(&s, 3)).unwrap_or_default();
+        (f.get(2).copied().unwrap_or(f64::NAN) - exact.frequency(3)).abs() / exact.frequency(3)
+    };
+    let (e4, e8, e16) = (err(4), err(8), err(16));
+    let order = ((e8 / e16).log2() + (e4 / e8).log2()) / 2.0;
+    out.push(check(
+        "fem.ss_beam_convergence_order",
+        &format!(
+            "observed order of the mode-3 frequency error with 4, 8, 16 elements (errors {e4:.2e}, {e8:.2e}, {e16:.2e})"
+        ),
+        "consistent-mass Hermite elements converge like h⁴ in frequency (Strang & Fix)",
+        order,
+        4.0,
+        "",
+        Measure::Absolute,
+        0.3,
+        "the asymptotic rate is approached from the coarse side; ±0.3 accepts pre-asymptotic meshes",
+    ));
+}
+
+/// A box of hexahedra `nx × ny × nz` over [0, lx] × [0, ly] × [0, lz].
+fn solid_box(
+    nx: usize,
+    ny: usize,
+    nz: usize,
+    l: [f64; 3],
+    young: f64,
+    poisson: f64,
+    density: f64,
+) -> (Model, impl Fn(usize, usize, usize) -> usize) {
+    let mut model = Model::default();
+    let id = move |i: usize, j: usize, k: usize| (k * (ny + 1) + j) * (nx + 1) + i;
+    for k in 0..=nz {
+        for j in 0..=ny {
+            for i in 0..=nx {
+                model.add_node([
+                    l[0] * i as f64 / nx as f64,
+                    l[1] * j as f64 / ny as f64,
+                    l[2] * k as f64 / nz as f64,
+                ]);
+            }
+        }
+    }
+    for k in 0..nz {
+        for j in 0..ny {
+            for i in 0..nx {
+                let nodes = [
+                    id(i, j, k),
+                    id(i + 1, j, k),
+                    id(i + 1, j + 1, k),
+                    id(i, j + 1, k),
+                    id(i, j, k + 1),
+                    id(i + 1, j, k + 1),
+                    id(i + 1, j + 1, k + 1),
+                    id(i, j + 1, k + 1),
+                ];
+                model.solids.push(SolidElement {
+                    nodes,
+                    young,
+                    poisson,
+                    density,
+                });
+            }
+        }
+    }
+    (model, id)
+}
+
+fn solid_checks(out: &mut Vec<Check>, settings: Settings) {
+    // Simply supported beam of solids: L = 10 m, 0.5 × 1 m section, ν = 0, supports on the
+    // end faces' mid-height lines (u_z = 0), one end also held along x and the centreline across.
+    let (len, b, h) = (10.0, 0.5, 1.0);
+    let (young, rho) = (3.0e10, 2500.0);
+    let nx = if settings.quick { 20 } else { 40 };
+    let (ny, nz) = (1, 4);
+    let (mut model, id) = solid_box(nx, ny, nz, [len, b, h], young, 0.0, rho);
+    for j in 0..=ny {
+        model.fix(id(0, j, nz / 2), 2);
+        model.fix(id(nx, j, nz / 2), 2);
+        model.fix(id(0, j, nz / 2), 0);
+    }
+    for i in [0, nx] {
+        for k in 0..=nz {
+            model.fix(id(i, 0, k), 1);
+        }
+    }
+    let f1 = assemble(&model)
+        .ok()
+        .and_then(|s| lowest_modes(s.k.as_ref(), s.m.as_ref(), 6, SubspaceSettings::default()).ok());
+    // The lowest vertical bending mode: the one whose shape is mostly u_z (lateral bending
+    // has the lower stiffness b < h and comes first).
+    let bending = f1.and_then(|(modes, _)| {
+        let sys = assemble(&model).ok()?;
+        (0..modes.omega.len())
+            .find(|&j| {
+                let (mut z, mut y) = (0.0, 0.0);
+                for i in 0..sys.dofs.len() {
+                    let v = modes.shapes[(i, j)].powi(2);
+                    match sys.dofs.owner(i).1 {
+                        2 => z += v,
+                        1 => y += v,
+                        _ => {}
+                    }
+                }
+                z > 2.0 * y
+            })
+            .map(|j| modes.omega[j] / TWO_PI)
+    });
+    let i = b * h.powi(3) / 12.0;
+    let f_eb = reference::SimplySupportedBeam {
+        span: len,
+        ei: young * i,
+        mass_per_length: rho * b * h,
+        zeta: vec![],
+        modes: 1,
+    }
+    .frequency(1);
+    // Timoshenko correction for mode 1: r² = I/A, κ = 5/6, G = E/2 (ν = 0).
+    let r2 = i / (b * h);
+    let shear = (std::f64::consts::PI / len).powi(2) * r2 * (1.0 + young / (5.0 / 6.0 * young / 2.0));
+    let f_t = f_eb / (1.0 + shear).sqrt();
+    out.push(check(
+        "fem.solid_beam_frequency",
+        &format!("first vertical bending frequency of a simply supported beam of {nx}×{ny}×{nz} incompatible-mode hexahedra (L/h = 10)"),
+        "Euler-Bernoulli f1 with Timoshenko's shear and rotary-inertia correction 1/√(1 + (π r/L)²(1 + E/κG)), κ = 5/6",
+        bending.unwrap_or(f64::NAN),
+        f_t,
+        "Hz",
+        Measure::Relative,
+        0.01,
+        "the issue's 1 % at this stated mesh: the element bends exactly, the rest is the mesh along the span and the correction's own approximation",
+    ));
+
+    // Patch test: a 2×2×2 patch of the unit cube with the centre node moved; boundary nodes
+    // follow a linear field, interior free; the interior must follow it exactly.
+    let (mut model, id) = solid_box(2, 2, 2, [1.0, 1.0, 1.0], 2.0e11, 0.3, 7800.0);
+    let centre = id(1, 1, 1);
+    model.nodes[centre].x = [0.43, 0.58, 0.55];
+    let field = |x: [f64; 3]| -> [f64; 3] {
+        [
+            1e-3 * x[0] + 2e-4 * x[1] - 3e-4 * x[2] + 1e-5,
+            -5e-4 * x[0] + 7e-4 * x[1] + 1e-4 * x[2],
+            3e-4 * x[0] - 2e-4 * x[1] + 4e-4 * x[2] - 2e-5,
+        ]
+    };
+    // Impose the boundary values with stiff springs to the ground carrying the matching force.
+    let penalty = 1e20;
+    let mut loads = Vec::new();
+    for (n, node) in model.nodes.clone().iter().enumerate() {
+        if n == centre {
+            continue;
+        }
+        let u = field(node.x);
+        for (c, uc) in u.iter().enumerate() {
+            model.springs.push(Spring {
+                a: (n, c),
+                b: None,
+                k: penalty,
+                c: 0.0,
+            });
+            loads.push(((n, c), penalty * uc));
+        }
+    }
+    let err = assemble(&model)
+        .ok()
+        .map(|sys| {
+            let mut f = Col::<f64>::zeros(sys.dofs.len());
+            for (d, v) in &loads {
+                if let Ok(Some(i)) = sys.dofs.index(*d) {
+                    f[i] += v;
+                }
+            }
+            let x = sys.k.as_ref().partial_piv_lu().solve(&f);
+            let u = field(model.nodes[centre].x);
+            let e = (0..3)
+                .map(|c| {
+                    sys.dofs
+                        .index((centre, c))
+                        .ok()
+                        .flatten()
+                        .map_or(f64::NAN, |i| (x[i] - u[c]).abs())
+                })
+                .fold(0.0, f64::max);
+            e / 1e-3
+        })
+        .unwrap_or(f64::NAN);
+    out.push(check(
+        "fem.solid_patch_test",
+        "patch test: a distorted 8-element patch under a linear displacement field reproduces it at the free interior node",
+        "constant strain is represented exactly (Irons' patch test; Taylor et al. 1976 for incompatible modes)",
+        err,
+        0.0,
+        "",
+        Measure::Absolute,
+        1e-8,
+        "error relative to the field's scale; the 1e20 penalty springs leave 1e-9-level residues",
+    ));
+}
+
+fn moving_force(out: &mut Vec<Check>, settings: Settings) {
+    let n = if settings.quick { 20 } else { 40 };
+    let p = 100e3;
+    let beam_zeta = |zeta: f64| {
+        // The FE gets Rayleigh damping with ζ at modes 1 and 3; the reference the same ζ(ω_j) per mode.
+        let exact = SimplySupportedBeam {
+            span: SPAN,
+            ei: EI,
+            mass_per_length: MASS,
+            zeta: vec![],
+            modes: 1,
+        };
+        let r = Rayleigh::from_two_modes(zeta, exact.omega(1), zeta, exact.omega(3));
+        // Modes up to 60, stopping before Rayleigh damping makes them overdamped.
+        let modes = (1..=60).take_while(|&j| r.zeta(exact.omega(j)) < 0.9).count();
+        let z: Vec<f64> = (1..=modes).map(|j| r.zeta(exact.omega(j))).collect();
+        (
+            r,
+            SimplySupportedBeam {
+                span: SPAN,
+                ei: EI,
+                mass_per_length: MASS,
+                zeta: z,
+                modes,
+            },
+        )
+    };
+    let f1 = SimplySupportedBeam {
+        span: SPAN,
+        ei: EI,
+        mass_per_length: MASS,
+        zeta: vec![],
+        modes: 1,
+    }
+    .frequency(1);
+    for &alpha in &[0.1, 0.6, 1.2] {
+        for &zeta in &[0.0, 0.02] {
+            let c = alpha * 2.0 * f1 * SPAN;
+            let (r, exact) = beam_zeta(zeta);
+            let t_on = SPAN / c;
+            let t_end = t_on + 2.0 / f1;
+            let dt = (1.0 / f1) / 400.0;
+            let hist = passage(n, &[(0.0, p)], c, (zeta > 0.0).then_some(r), t_end, dt);
+            let w_ref: Vec<f64> = hist
+                .iter()
+                .map(|h| exact.moving_force(p, c, SPAN / 2.0, h.0).0)
+                .collect();
+            let w: Vec<f64> = hist.iter().map(|h| h.1).collect();
+            out.push(check(
+                &format!("fem.fryba_deflection_alpha{alpha}_zeta{zeta}"),
+                &format!("midspan deflection history, one moving force, α = {alpha}, ζ = {zeta} ({n} elements, T1/400 steps, on the span and 2 periods after)"),
+                "Frýba (1972) modal closed form, 60 modes, the FE's Rayleigh ζ(ω_j) per mode",
+                history_error(&w, &w_ref),
+                0.0,
+                "",
+                Measure::Absolute,
+                5e-3,
+                "max |w − w_ref| / max |w_ref|: Newmark's period error at T1/400 (≈ 2e-5 per period) and the mesh's frequency error accumulate to a few 1e-3 after three periods",
+            ));
+        }
+    }
+    // Dynamic amplification against α (undamped), FE against the closed form.
+    let mut worst = 0.0f64;
+    for &alpha in &[0.2, 0.4, 0.6, 0.8, 1.0] {
+        let c = alpha * 2.0 * f1 * SPAN;
+        let hist = passage(n, &[(0.0, 1.0)], c, None, SPAN / c + 1.5 / f1, (1.0 / f1) / 400.0);
+        let exact = SimplySupportedBeam {
+            span: SPAN,
+            ei: EI,
+            mass_per_length: MASS,
+            zeta: vec![],
+            modes: 60,
+        };
+        let daf = hist.iter().fold(0.0f64, |m, h| m.max(h.1)) / exact.static_midspan(1.0);
+        let daf_ref = reference::dynamic_amplification(alpha, 0.0, 60);
+        worst = worst.max((daf - daf_ref).abs() / daf_ref);
+    }
+    out.push(check(
+        "fem.dynamic_amplification",
+        "undamped dynamic amplification of midspan deflection at α = 0.2, 0.4, 0.6, 0.8, 1.0 (worst relative difference)",
+        "Frýba's closed form (references.md §3), max over the whole history / PL³/48EI",
+        worst,
+        0.0,
+        "",
+        Measure::Absolute,
+        5e-3,
+        "both sample the history; the maxima agree to the deflection histories' accuracy",
+    ));
+}
+
+fn row_of_forces(out: &mut Vec<Check>, settings: Settings) {
+    let n = if settings.quick { 10 } else { 20 };
+    let exact = SimplySupportedBeam {
+        span: SPAN,
+        ei: EI,
+        mass_per_length: MASS,
+        zeta: vec![],
+        modes: 1,
+    };
+    let f1 = exact.frequency(1);
+    let zeta = 0.02;
+    let r = Rayleigh::from_two_modes(zeta, exact.omega(1), zeta, exact.omega(3));
+    // Ten equal forces d apart (a train of bogies).
+    let d = 18.7;
+    let loads: Vec<(f64, f64)> = (0..10).map(|k| (k as f64 * d, 100e3)).collect();
+    let peak_acc = |c: f64| {
+        let t_end = (9.0 * d + SPAN) / c + 0.5;
+        passage(n, &loads, c, Some(r), t_end, (1.0 / f1) / 100.0)
+            .iter()
+            .fold(0.0f64, |m, h| m.max(h.2.abs()))
+    };
+    for i in 1..=3usize {
+        let v = reference::resonance_speed(f1, d, i);
+        let step = 0.01 * v;
+        let speeds: Vec<f64> = (-6..=6).map(|k| v + k as f64 * step).collect();
+        let acc: Vec<f64> = speeds.iter().map(|&c| peak_acc(c)).collect();
+        let best = acc
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .map_or(0, |x| x.0);
+        out.push(check(
+            &format!("fem.row_of_forces_resonance_{i}"),
+            &format!("speed of the peak of max midspan acceleration, 10 forces 18.7 m apart, ζ = 2 %, near V = f1 d / {i} ({:.1} m/s), steps of 1 %", v),
+            "V_{1,i} = f1 d / i (paper Eq. 19; Frýba 2001)",
+            speeds[best],
+            v,
+            "m/s",
+            Measure::Absolute,
+            step * 1.01,
+            "within one speed step of the sweep",
+        ));
+    }
+    // Cancellation: one force leaves (almost) no free vibration at v = 2 f1 L / (2k − 1).
+    let free_amplitude = |c: f64| {
+        let t_on = SPAN / c;
+        passage(n, &[(0.0, 100e3)], c, None, t_on + 2.0 / f1, (1.0 / f1) / 200.0)
+            .iter()
+            .filter(|h| h.0 > t_on)
+            .fold(0.0f64, |m, h| m.max(h.1.abs()))
+    };
+    let v2 = reference::cancellation_speed(f1, SPAN, 2);
+    let at = free_amplitude(v2);
+    let around = free_amplitude(0.8 * v2).min(free_amplitude(1.25 * v2));
+    out.push(check(
+        "fem.cancellation_speed",
+        &format!("free-vibration amplitude after one force at v = 2 f1 L / 3 ({v2:.1} m/s), relative to the smaller one at 0.8 v and 1.25 v"),
+        "cancellation of the free vibration of mode 1 (references.md §3)",
+        at / around,
+        0.0,
+        "",
+        Measure::Absolute,
+        0.1,
+        "mode 1 cancels exactly; the small rest is mode 3 (amplitude ~ (f1/f3)² of mode 1)",
+    ));
+}
+
+fn rayleigh(out: &mut Vec<Check>) {
+    let (model, _) = simply_supported(16, SPAN, EI, MASS);
+    let Ok(sys) = assemble(&model) else { return };
+    let modes = dense_modes(sys.k.as_ref(), sys.m.as_ref(), 6).ok();
+    let Some(modes) = modes else { return };
+    let (wi, wj) = (modes.omega[0], modes.omega[3]);
+    let r = Rayleigh::from_two_modes(0.02, wi, 0.02, wj);
+    let (a0, a1) = reference::rayleigh_coefficients(0.02, wi, 0.02, wj);
+    out.push(check(
+        "fem.rayleigh_coefficients",
+        &format!(
+            "α0 = {:.4} 1/s and α1 = {:.4e} s from ζ = 2 % at modes 1 and 4",
+            r.alpha0, r.alpha1
+        ),
+        "paper Eq. 5, α0 = 2ζω_iω_j/(ω_i+ω_j), α1 = 2ζ/(ω_i+ω_j)",
+        (r.alpha0 - a0).abs() / a0 + (r.alpha1 - a1).abs() / a1,
+        0.0,
+        "",
+        Measure::Absolute,
+        1e-14,
+        "the same formula evaluated twice, round-off",
+    ));
+    // Damping of each mode from the complex eigenvalues of the damped system (state space).
+    let c = r.matrix(sys.m.as_ref(), sys.k.as_ref(), sys.c.as_ref());
+    let n = sys.dofs.len();
+    let minv = sys.m.as_ref().partial_piv_lu().inverse();
+    let mk = &minv * &sys.k;
+    let mc = &minv * &c;
+    let a = Mat::<f64>::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+        (true, true) => 0.0,
+        (true, false) => f64::from(u8::from(i == j - n)),
+        (false, true) => -mk[(i - n, j)],
+        (false, false) => -mc[(i - n, j - n)],
+    });
+    let Ok(eigs) = a.eigenvalues() else { return };
+    let mut zetas: Vec<(f64, f64)> = eigs
+        .iter()
+        .filter(|l| l.im > 0.0)
+        .map(|l| {
+            let w = (l.re * l.re + l.im * l.im).sqrt();
+            (w, -l.re / w)
+        })
+        .collect();
+    zetas.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let mut worst = 0.0f64;
+    for &(w, z) in zetas.iter().take(6) {
+        worst = worst.max((z - reference::rayleigh_zeta(a0, a1, w)).abs());
+    }
+    // A backward-stable eigensolver moves each eigenvalue by about ε‖A‖; ζ = −Re λ/|λ| of the
+    // lowest mode moves by that over |λ_1|. Ten times that is the tolerance.
+    let norm_a = a.norm_l2();
+    let lambda1 = zetas.first().map_or(1.0, |x| x.0);
+    let tolerance = 10.0 * f64::EPSILON * norm_a / lambda1;
+    out.push(check(
+        "fem.rayleigh_modal_damping",
+        "damping ratio of the 6 lowest modes from the complex eigenvalues of the damped beam (worst absolute difference)",
+        "ζ(ω) = α0/(2ω) + α1ω/2 (paper Eq. 4): Rayleigh damping leaves the modes uncoupled",
+        worst,
+        0.0,
+        "",
+        Measure::Absolute,
+        tolerance,
+        "10 ε ‖A‖ / |λ_1|: the eigenvalue perturbation of a backward-stable solver on the 2n state matrix",
+    ));
+    let z4 = zetas.get(3).map_or(f64::NAN, |x| x.1);
+    out.push(check(
+        "fem.rayleigh_exact_at_mode_4",
+        "damping ratio of mode 4 from the complex eigenvalues",
+        "ζ = 2 % exactly at the two chosen modes",
+        z4,
+        0.02,
+        "",
+        Measure::Absolute,
+        tolerance,
+        "10 ε ‖A‖ / |λ_1|, as above",
+    ));
+}
+
+fn newmark(out: &mut Vec<Check>) {
+    // A single DOF, m = 1, k = (2π)², free vibration from u = 1: exact cos(2πt), compared at
+    // t = 1.25 T where the phase error shows linearly (at t = T it would show squared).
+    let error_at = |dt: f64| -> f64 {
+        let k = Mat::<f64>::from_fn(1, 1, |_, _| TWO_PI * TWO_PI);
+        let m = Mat::<f64>::from_fn(1, 1, |_, _| 1.0);
+        let c = Mat::<f64>::zeros(1, 1);
+        let f = Col::<f64>::zeros(1);
+        let Ok(mut nm) = Newmark::new(
+            k.as_ref(),
+            m.as_ref(),
+            c.as_ref(),
+            dt,
+            NewmarkParams::default(),
+            Col::from_fn(1, |_| 1.0),
+            Col::zeros(1),
+            &f,
+            Par::Seq,
+        ) else {
+            return f64::NAN;
+        };
+        let steps = (1.25 / dt).round() as usize;
+        for _ in 0..steps {
+            nm.step(&f);
+        }
+        (nm.u[0] - (TWO_PI * nm.time).cos()).abs()
+    };
+    let (e1, e2, e3) = (error_at(0.01), error_at(0.005), error_at(0.0025));
+    let order = ((e1 / e2).log2() + (e2 / e3).log2()) / 2.0;
+    out.push(check(
+        "fem.newmark_order_sdof",
+        &format!("observed order of the displacement error at 1.25 periods, Δt = T/100, T/200, T/400 (errors {e1:.2e}, {e2:.2e}, {e3:.2e})"),
+        "average acceleration is second order (Newmark 1959; Hughes, The FEM, §9.1)",
+        order,
+        2.0,
+        "",
+        Measure::Absolute,
+        0.05,
+        "asymptotic range: the ratio is 4 to within 2 %",
+    ));
+    // The beam: free vibration from a mix of its modes 1 and 3 (1 mm and 0.3 mm at their
+    // peaks), against modal superposition of the same discrete system, exact in time.
+    let (model, nodes) = simply_supported(16, SPAN, EI, MASS);
+    let Ok(sys) = assemble(&model) else { return };
+    let Ok(line) = BeamLine::new(&model, &sys.dofs, &nodes) else {
+        return;
+    };
+    let n = sys.dofs.len();
+    let Ok(modes) = dense_modes(sys.k.as_ref(), sys.m.as_ref(), 3) else {
+        return;
+    };
+    let scale1 = 1e-3 / line.displacement(SPAN / 2.0, &modes.shapes.col(0).to_owned());
+    let scale3 = 0.3e-3 / line.displacement(SPAN / 2.0, &modes.shapes.col(2).to_owned());
+    let u0 = Col::<f64>::from_fn(n, |i| scale1 * modes.shapes[(i, 0)] + scale3 * modes.shapes[(i, 2)]);
+    let t_end = 0.1;
+    // Midspan deflection of the exact solution at time t.
+    let mid1 = line.displacement(SPAN / 2.0, &Col::<f64>::from_fn(n, |i| scale1 * modes.shapes[(i, 0)]));
+    let mid3 = line.displacement(SPAN / 2.0, &Col::<f64>::from_fn(n, |i| scale3 * modes.shapes[(i, 2)]));
+    let exact_mid = |t: f64| mid1 * (modes.omega[0] * t).cos() + mid3 * (modes.omega[2] * t).cos();
+    let zero = Col::<f64>::zeros(n);
+    // The largest error over the history, relative to the initial midspan deflection.
+    let err = |dt: f64| -> f64 {
+        let Ok(mut nm) = Newmark::new(
+            sys.k.as_ref(),
+            sys.m.as_ref(),
+            sys.c.as_ref(),
+            dt,
+            NewmarkParams::default(),
+            u0.clone(),
+            Col::zeros(n),
+            &zero,
+            Par::Seq,
+        ) else {
+            return f64::NAN;
+        };
+        let mut worst = 0.0f64;
+        for _ in 0..(t_end / dt).round() as usize {
+            nm.step(&zero);
+            worst = worst.max((line.displacement(SPAN / 2.0, &nm.u) - exact_mid(nm.time)).abs());
+        }
+        worst / (mid1 + mid3).abs()
+    };
+    let t3 = TWO_PI / modes.omega[2];
+    let (b1, b2, b3) = (err(t3 / 200.0), err(t3 / 400.0), err(t3 / 800.0));
+    let order = ((b1 / b2).log2() + (b2 / b3).log2()) / 2.0;
+    out.push(check(
+        "fem.newmark_order_beam",
+        &format!("observed order on the 16-element beam in free vibration in modes 1 and 3, largest midspan error over 0.1 s, Δt = T3/200, /400, /800 (errors {b1:.2e}, {b2:.2e}, {b3:.2e})"),
+        "modal superposition of the same discrete system, exact in time",
+        order,
+        2.0,
+        "",
+        Measure::Absolute,
+        0.1,
+        "asymptotic range: at 200 steps or more per period of the faster mode the ratio is 4 within 7 %",
+    ));
+    // Energy: undamped free vibration conserves ½vᵀMv + ½uᵀKu exactly (average acceleration).
+    let energy = |u: &Col<f64>, v: &Col<f64>| -> f64 {
+        let ku = &sys.k * u;
+        let mv = &sys.m * v;
+        0.5 * (u.transpose() * &ku + v.transpose() * &mv)
+    };
+    let e0 = energy(&u0, &Col::zeros(n));
+    let drift = Newmark::new(
+        sys.k.as_ref(),
+        sys.m.as_ref(),
+        sys.c.as_ref(),
+        1e-3,
+        NewmarkParams::default(),
+        u0.clone(),
+        Col::zeros(n),
+        &zero,
+        Par::Seq,
+    )
+    .map(|mut nm| {
+        let mut worst = 0.0f64;
+        for _ in 0..2000 {
+            nm.step(&zero);
+            worst = worst.max((energy(&nm.u, &nm.v) - e0).abs() / e0);
+        }
+        worst
+    })
+    .unwrap_or(f64::NAN);
+    out.push(check(
+        "fem.newmark_energy",
+        "largest relative change of the energy over 2000 undamped free steps of the beam",
+        "average acceleration conserves the energy of a linear undamped system exactly",
+        drift,
+        0.0,
+        "",
+        Measure::Absolute,
+        1e-10,
+        "round-off accumulating over 2000 steps",
+    ));
+}
+
+fn winkler(out: &mut Vec<Check>, settings: Settings) {
+    // A rail (UIC60) on a continuous foundation of 50 MN/m², damped; the load moves at half the
+    // critical speed. Springs and dashpots at the nodes (h k, h c) stand for the foundation.
+    let (ei, m, kf, cf) = (6.45e6, 60.3, 5e7, 5e4);
+    let wb = WinklerBeam {
+        ei,
+        mass_per_length: m,
+        foundation: kf,
+        damping: cf,
+    };
+    let v = 0.5 * wb.critical_speed();
+    let h: f64 = if settings.quick { 0.1 } else { 0.05 };
+    let length: f64 = 40.0;
+    let n = (length / h).round() as usize;
+    let (mut model, nodes) = beam_line(n, 0.0, h, ei, m);
+    for (i, &nd) in nodes.iter().enumerate() {
+        let w = if i == 0 || i == n { 0.5 } else { 1.0 };
+        model.springs.push(Spring {
+            a: (nd, 2),
+            b: None,
+            k: w * h * kf,
+            c: w * h * cf,
+        });
+    }
+    let Ok(sys) = assemble(&model) else { return };
+    let Ok(line) = BeamLine::new(&model, &sys.dofs, &nodes) else {
+        return;
+    };
+    let p = 100e3;
+    let x0 = 8.0;
+    let size = sys.dofs.len();
+    let mut f = Col::<f64>::zeros(size);
+    line.add_force(x0, -p, &mut f);
+    // Start from the static deflection, so the transient is only the static-to-moving difference.
+    let u0 = sys.k.as_ref().partial_piv_lu().solve(&f);
+    let dt = h / v / 4.0;
+    let Ok(mut nm) = Newmark::new(
+        sys.k.as_ref(),
+        sys.m.as_ref(),
+        sys.c.as_ref(),
+        dt,
+        NewmarkParams::default(),
+        u0,
+        Col::zeros(size),
+        &f,
+        Par::Seq,
+    ) else {
+        return;
+    };
+    let travel = 22.0;
+    let steps = (travel / v / dt).round() as usize;
+    for s in 1..=steps {
+        f.fill(0.0);
+        line.add_force(x0 + v * s as f64 * dt, -p, &mut f);
+        nm.step(&f);
+    }
+    let x_load = x0 + v * nm.time;
+    let mut worst = 0.0f64;
+    let peak = wb.static_deflection(p, 0.0);
+    for k in -40..=40 {
+        let xi = k as f64 * 0.1;
+        let w = -line.displacement(x_load + xi, &nm.u);
+        worst = worst.max((w - wb.moving(p, v, xi)).abs() / peak);
+    }
+    out.push(check(
+        "fem.winkler_moving_load",
+        &format!("deflection of a damped rail on a Winkler foundation, load at v = v_cr/2 = {v:.0} m/s, ξ in [−4, 4] m after 22 m of travel, elements of {h} m"),
+        "steady state by the inverse Fourier transform of P/(EIκ⁴ − mv²κ² + k − icvκ) (references.md §3)",
+        worst,
+        0.0,
+        "",
+        Measure::Absolute,
+        0.02,
+        "relative to the static peak Pβ/2k: the lumped foundation (O(h²)), Δt = h/4v and the decayed start-up transient",
+    ));
+}
+
+fn partial_eigen(out: &mut Vec<Check>) {
+    // The lowest modes of a 200-element beam by subspace iteration against the dense solver.
+    let (model, _) = simply_supported(200, SPAN, EI, MASS);
+    let Ok(sys) = assemble(&model) else { return };
+    let dense = frequencies(&sys, 10);
+    let partial = lowest_modes(sys.k.as_ref(), sys.m.as_ref(), 10, SubspaceSettings::default()).ok();
+    let (worst, iterations) = partial.map_or((f64::NAN, 0), |(m, it)| {
+        let f = m.frequencies();
+        (
+            f.iter().zip(&dense).map(|(a, b)| (a - b).abs() / b).fold(0.0, f64::max),
+            it,
+        )
+    });
+    out.push(check(
+        "fem.subspace_iteration",
+        &format!("10 lowest frequencies of a 200-element beam (400 DOFs) by shift-invert subspace iteration ({iterations} iterations)"),
+        "the dense Cholesky-reduction solver on the same matrices (a second method)",
+        worst,
+        0.0,
+        "",
+        Measure::Absolute,
+        1e-9,
+        "the iteration stops at a 1e-10 relative change of ω²; both solvers are accurate to round-off relative to the lowest modes",
+    ));
+}
