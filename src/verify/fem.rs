@@ -11,10 +11,11 @@ use super::{Check, Measure, Settings, check};
 use crate::fem::assembly::{System, assemble};
 use crate::fem::beam::Section;
 use crate::fem::damping::Rayleigh;
+use crate::fem::model::PointMass;
 use crate::fem::model::{BeamElement, Model, SolidElement, Spring};
 use crate::fem::modes::{SubspaceSettings, dense_modes, lowest_modes};
 use crate::fem::moving::BeamLine;
-use crate::fem::newmark::{Newmark, NewmarkParams};
+use crate::fem::newmark::{MassAt, Newmark, NewmarkParams};
 
 const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
 /// A deck-like beam: the paper's 12 m span, EI and mass of its slab-on-beams section.
@@ -151,6 +152,7 @@ pub fn checks(settings: Settings) -> Vec<Check> {
     newmark(&mut out);
     winkler(&mut out, settings);
     partial_eigen(&mut out);
+    moving_mass(&mut out);
     out
 }
 
@@ -852,5 +854,82 @@ fn partial_eigen(out: &mut Vec<Check>) {
         Measure::Absolute,
         1e-9,
         "the iteration stops at a 1e-10 relative change of ω²; both solvers are accurate to round-off relative to the lowest modes",
+    ));
+}
+
+fn moving_mass(out: &mut Vec<Check>) {
+    // A 2 t mass with its weight standing at midspan (a node), suddenly loaded: the Woodbury
+    // moving-mass step against a model with the same mass lumped on the node.
+    let (mass, g) = (2000.0, 9.81);
+    let (model, nodes) = simply_supported(16, SPAN, EI, MASS);
+    let mid = nodes[8];
+    let mut lumped = model.clone();
+    lumped.masses.push(PointMass { at: (mid, 2), mass });
+    let (Ok(sys), Ok(sys_l)) = (assemble(&model), assemble(&lumped)) else {
+        return;
+    };
+    let Ok(line) = BeamLine::new(&model, &sys.dofs, &nodes) else {
+        return;
+    };
+    let n = sys.dofs.len();
+    let mut f = Col::<f64>::zeros(n);
+    line.add_force(SPAN / 2.0, -mass * g, &mut f);
+    let mut weights = Vec::new();
+    line.weights(SPAN / 2.0, &mut weights);
+    let masses = [MassAt { mass, weights }];
+    let dt = 1e-3;
+    let zero = Col::<f64>::zeros(n);
+    // Both start at rest with the load on: the moving-mass run gets its initial acceleration
+    // from the beam alone, the lumped one from beam + mass, so start both from the static state.
+    let u_static = sys.k.as_ref().partial_piv_lu().solve(&f);
+    let (Ok(mut a), Ok(mut b)) = (
+        Newmark::new(
+            sys.k.as_ref(),
+            sys.m.as_ref(),
+            sys.c.as_ref(),
+            dt,
+            NewmarkParams::default(),
+            u_static.clone(),
+            zero.clone(),
+            &f,
+            Par::Seq,
+        ),
+        Newmark::new(
+            sys_l.k.as_ref(),
+            sys_l.m.as_ref(),
+            sys_l.c.as_ref(),
+            dt,
+            NewmarkParams::default(),
+            u_static,
+            zero.clone(),
+            &f,
+            Par::Seq,
+        ),
+    ) else {
+        return;
+    };
+    // Then a sudden extra downward force of 10 kN at midspan sets both vibrating.
+    let mut f2 = f.clone();
+    line.add_force(SPAN / 2.0, -1e4, &mut f2);
+    let mut z = Vec::new();
+    let mut worst = 0.0f64;
+    let mut scale = 0.0f64;
+    for _ in 0..500 {
+        a.step_with_masses(&f2, &masses, &mut z);
+        b.step(&f2);
+        let (wa, wb) = (line.displacement(SPAN / 2.0, &a.u), line.displacement(SPAN / 2.0, &b.u));
+        worst = worst.max((wa - wb).abs());
+        scale = scale.max(wb.abs());
+    }
+    out.push(check(
+        "fem.moving_mass_at_rest",
+        "a mass standing at a node, integrated as a moving mass (Woodbury on the stored factor), against the same mass lumped on the node, 500 steps",
+        "the lumped-mass model, factorised directly (a second method)",
+        worst / scale,
+        0.0,
+        "",
+        Measure::Absolute,
+        1e-10,
+        "the same equations solved two ways: round-off of the capacitance solve",
     ));
 }
