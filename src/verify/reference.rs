@@ -556,27 +556,32 @@ fn gauss_legendre<const N: usize>() -> ([f64; N], [f64; N]) {
     (x, w)
 }
 
-fn gl_panel(f: &dyn Fn(f64) -> f64, a: f64, b: f64, x: &[f64; 16], w: &[f64; 16]) -> f64 {
+/// Gauss-Legendre on [a, b]: (integral, integral of |f|).
+fn gl_panel(f: &dyn Fn(f64) -> f64, a: f64, b: f64, x: &[f64; 16], w: &[f64; 16]) -> (f64, f64) {
     let m = 0.5 * (a + b);
     let h = 0.5 * (b - a);
-    let mut s = 0.0;
+    let (mut s, mut sa) = (0.0, 0.0);
     for i in 0..16 {
-        s += w[i] * f(m + h * x[i]);
+        let v = w[i] * f(m + h * x[i]);
+        s += v;
+        sa += v.abs();
     }
-    s * h
+    (s * h, sa * h)
 }
 
 /// Adaptive bisection with the 16-point Gauss-Legendre rule: a panel is accepted when the sum of
-/// its halves differs from the whole by at most its share of the tolerance.
+/// its halves differs from the whole by at most its share of the tolerance (or by no more than
+/// rounding, 100 ε ∫|f|, so that an unreachable tolerance cannot make it subdivide forever).
 fn adaptive_gl(f: &dyn Fn(f64) -> f64, a: f64, b: f64, tol: f64) -> f64 {
     let (x, w) = gauss_legendre16();
-    let mut stack: Vec<(f64, f64, f64, f64, u32)> = vec![(a, b, gl_panel(f, a, b, &x, &w), tol, 0)];
+    let mut stack: Vec<(f64, f64, f64, f64, u32)> = vec![(a, b, gl_panel(f, a, b, &x, &w).0, tol, 0)];
     let mut total = 0.0;
     while let Some((lo, hi, whole, t, depth)) = stack.pop() {
         let mid = 0.5 * (lo + hi);
-        let left = gl_panel(f, lo, mid, &x, &w);
-        let right = gl_panel(f, mid, hi, &x, &w);
-        if (left + right - whole).abs() <= t || depth >= 40 {
+        let (left, la) = gl_panel(f, lo, mid, &x, &w);
+        let (right, ra) = gl_panel(f, mid, hi, &x, &w);
+        let diff = (left + right - whole).abs();
+        if diff <= t || diff <= 100.0 * f64::EPSILON * (la + ra) || depth >= 30 {
             total += left + right;
         } else {
             stack.push((lo, mid, left, 0.5 * t, depth + 1));
@@ -603,6 +608,7 @@ impl C64 {
     fn abs(self) -> f64 {
         self.re.hypot(self.im)
     }
+    #[cfg(test)]
     fn exp(self) -> C64 {
         let e = self.re.exp();
         let (s, c) = self.im.sin_cos();
@@ -797,8 +803,8 @@ mod tests {
         // Exact undamped resonance: q = (sin ωt − ωt cos ωt)/(2ω²).
         let m = Mode::from_parameters(10.0, 0.0, 10.0, 2.0);
         assert!(matches!(m.on, OnSpan::Duhamel));
-        for &t in &[0.01, 0.3, 1.7] {
-            let exact = ((10.0 * t as f64).sin() - 10.0 * t * (10.0 * t as f64).cos()) / 200.0;
+        for &t in &[0.01f64, 0.3, 1.7] {
+            let exact = ((10.0 * t).sin() - 10.0 * t * (10.0 * t).cos()) / 200.0;
             assert!((m.on_span(t).0 - exact).abs() < 1e-15, "t = {t}");
         }
     }
@@ -1100,9 +1106,12 @@ mod tests {
                 assert!(res.abs() < 1e-3, "alpha {alpha} u {u}: residual {res}");
                 assert!((big_w(u) - big_w(-u)).abs() < 1e-15);
             }
+            // One-sided third derivatives at 0+ and 0-: centred differences at 4h and 8h from
+            // the load, extrapolated linearly to 0.
             let hh = 1e-3;
-            let jump = d3(&big_w, 4.0 * hh, hh) - d3(&big_w, -4.0 * hh, hh);
-            assert!((jump - 8.0).abs() < 0.05, "alpha {alpha}: jump {jump}");
+            let side = |sg: f64| 2.0 * d3(&big_w, sg * 4.0 * hh, hh) - d3(&big_w, sg * 8.0 * hh, hh);
+            let jump = side(1.0) - side(-1.0);
+            assert!((jump - 8.0).abs() < 1e-3, "alpha {alpha}: jump {jump}");
         }
         assert!(t.moving_undamped(p, vcr, 0.0).is_none());
         assert!(t.moving_undamped(p, 1.2 * vcr, 0.0).is_none());
