@@ -8,5 +8,6 @@ pub mod case;
 pub mod cli;
 pub mod dsl;
 pub mod fem;
+pub mod signal;
 pub mod train;
 pub mod verify;

@@ -16,6 +16,7 @@ use crate::fem::model::{BeamElement, Model, SolidElement, Spring};
 use crate::fem::modes::{SubspaceSettings, dense_modes, lowest_modes};
 use crate::fem::moving::BeamLine;
 use crate::fem::newmark::{MassAt, Newmark, NewmarkParams};
+use crate::signal::filter::lowpass_zero_phase;
 
 const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
 /// A deck-like beam: the paper's 12 m span, EI and mass of its slab-on-beams section.
@@ -424,23 +425,44 @@ fn moving_force(out: &mut Vec<Check>, settings: Settings) {
             let (r, exact) = beam_zeta(zeta);
             let t_on = SPAN / c;
             let t_end = t_on + 2.0 / f1;
-            let dt = (1.0 / f1) / 400.0;
+            let dt = (1.0 / f1) / 2000.0;
             let hist = passage(n, &[(0.0, p)], c, (zeta > 0.0).then_some(r), t_end, dt);
             let w_ref: Vec<f64> = hist
                 .iter()
                 .map(|h| exact.moving_force(p, c, SPAN / 2.0, h.0).0)
                 .collect();
             let w: Vec<f64> = hist.iter().map(|h| h.1).collect();
+            // Accelerations up to max(30 Hz, 1.5 f1, f3) (EN 1991-2 §6.4.6.3), both low-passed
+            // alike (zero-phase Butterworth): above it the mesh's modes are not the beam's.
+            let cutoff = 30f64.max(1.5 * f1).max(9.0 * f1);
+            let a_ref: Vec<f64> = hist
+                .iter()
+                .map(|h| exact.moving_force(p, c, SPAN / 2.0, h.0).2)
+                .collect();
+            let a: Vec<f64> = hist.iter().map(|h| h.2).collect();
+            let a_ref = lowpass_zero_phase(&a_ref, dt, cutoff, 4);
+            let a = lowpass_zero_phase(&a, dt, cutoff, 4);
             out.push(check(
                 &format!("fem.fryba_deflection_alpha{alpha}_zeta{zeta}"),
-                &format!("midspan deflection history, one moving force, α = {alpha}, ζ = {zeta} ({n} elements, T1/400 steps, on the span and 2 periods after)"),
-                "Frýba (1972) modal closed form, 60 modes, the FE's Rayleigh ζ(ω_j) per mode",
+                &format!("midspan deflection history, one moving force, α = {alpha}, ζ = {zeta} ({n} elements, T1/2000 steps, on the span and 2 periods after)"),
+                "Frýba (1972) modal closed form, 60 modes (fewer where Rayleigh damping makes them overdamped), the FE's Rayleigh ζ(ω_j) per mode",
                 history_error(&w, &w_ref),
                 0.0,
                 "",
                 Measure::Absolute,
+                5e-4,
+                "max |w − w_ref| / max |w_ref|: Newmark's period error (ωΔt)²/12 at T1/2000 is 1e-5 for mode 1 and 8e-4 for mode 3 per radian, whose share of the deflection is about 1 %",
+            ));
+            out.push(check(
+                &format!("fem.fryba_acceleration_alpha{alpha}_zeta{zeta}"),
+                &format!("midspan acceleration history, the same passage, both low-passed at max(30 Hz, 1.5 f1, f3) = {cutoff:.0} Hz"),
+                "Frýba (1972) modal closed form, as above, filtered alike (zero-phase Butterworth, order 4)",
+                history_error(&a, &a_ref),
+                0.0,
+                "",
+                Measure::Absolute,
                 5e-3,
-                "max |w − w_ref| / max |w_ref|: Newmark's period error at T1/400 (≈ 2e-5 per period) and the mesh's frequency error accumulate to a few 1e-3 after three periods",
+                "max |a − a_ref| / max |a_ref|: mode 3's Newmark phase drift ω3 t (ω3Δt)²/12 reaches about 1e-3 by the end; the filter treats both alike",
             ));
         }
     }

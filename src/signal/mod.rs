@@ -1,0 +1,3 @@
+//! Signal processing of computed histories.
+
+pub mod filter;
