@@ -8,52 +8,24 @@ use std::time::Duration;
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use faer::{Col, Mat, Par, Side};
 use hst::fem::assembly::assemble;
-use hst::fem::model::{Model, SolidElement};
+use hst::fem::mesh::{Solid, add_box};
+use hst::fem::model::Model;
 use hst::fem::modes::{SubspaceSettings, lowest_modes};
 use hst::fem::newmark::{Newmark, NewmarkParams};
 
-/// A box of hexahedra, clamped at x = 0: a deck-like slab of concrete.
+/// A deck-like slab of concrete, 12 × 7 × 1 m, clamped at both ends.
 fn solid_model(nx: usize, ny: usize, nz: usize) -> Model {
     let mut model = Model::default();
-    let (lx, ly, lz) = (12.0, 7.0, 1.0);
-    let id = |i: usize, j: usize, k: usize| (k * (ny + 1) + j) * (nx + 1) + i;
+    let solid = Solid {
+        young: 3.1e10,
+        poisson: 0.2,
+        density: 2500.0,
+    };
+    let grid = add_box(&mut model, [0.0; 3], [12.0, 7.0, 1.0], [nx, ny, nz], solid);
     for k in 0..=nz {
         for j in 0..=ny {
-            for i in 0..=nx {
-                model.add_node([
-                    lx * i as f64 / nx as f64,
-                    ly * j as f64 / ny as f64,
-                    lz * k as f64 / nz as f64,
-                ]);
-            }
-        }
-    }
-    for k in 0..nz {
-        for j in 0..ny {
-            for i in 0..nx {
-                let nodes = [
-                    id(i, j, k),
-                    id(i + 1, j, k),
-                    id(i + 1, j + 1, k),
-                    id(i, j + 1, k),
-                    id(i, j, k + 1),
-                    id(i + 1, j, k + 1),
-                    id(i + 1, j + 1, k + 1),
-                    id(i, j + 1, k + 1),
-                ];
-                model.solids.push(SolidElement {
-                    nodes,
-                    young: 3.1e10,
-                    poisson: 0.2,
-                    density: 2500.0,
-                });
-            }
-        }
-    }
-    for k in 0..=nz {
-        for j in 0..=ny {
-            model.fix_node(id(0, j, k));
-            model.fix_node(id(nx, j, k));
+            model.fix_node(grid.node(0, j, k));
+            model.fix_node(grid.node(nx, j, k));
         }
     }
     model

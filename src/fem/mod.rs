@@ -5,6 +5,7 @@ pub mod assembly;
 pub mod beam;
 pub mod damping;
 pub mod hex8;
+pub mod mesh;
 pub mod model;
 pub mod modes;
 pub mod moving;

@@ -11,8 +11,9 @@ use super::{Check, Measure, Settings, check};
 use crate::fem::assembly::{System, assemble};
 use crate::fem::beam::Section;
 use crate::fem::damping::Rayleigh;
+use crate::fem::mesh::{Solid, add_box};
 use crate::fem::model::PointMass;
-use crate::fem::model::{BeamElement, Model, SolidElement, Spring};
+use crate::fem::model::{BeamElement, Model, Spring};
 use crate::fem::modes::{SubspaceSettings, dense_modes, lowest_modes};
 use crate::fem::moving::BeamLine;
 use crate::fem::newmark::{MassAt, Newmark, NewmarkParams};
@@ -205,7 +206,7 @@ fn beam_frequencies(out: &mut Vec<Check>) {
     ));
 }
 
-/// A box of hexahedra `nx × ny × nz` over [0, lx] × [0, ly] × [0, lz].
+/// A box of hexahedra `nx × ny × nz` over [0, lx] × [0, ly] × [0, lz], alone in a model.
 fn solid_box(
     nx: usize,
     ny: usize,
@@ -216,41 +217,18 @@ fn solid_box(
     density: f64,
 ) -> (Model, impl Fn(usize, usize, usize) -> usize) {
     let mut model = Model::default();
-    let id = move |i: usize, j: usize, k: usize| (k * (ny + 1) + j) * (nx + 1) + i;
-    for k in 0..=nz {
-        for j in 0..=ny {
-            for i in 0..=nx {
-                model.add_node([
-                    l[0] * i as f64 / nx as f64,
-                    l[1] * j as f64 / ny as f64,
-                    l[2] * k as f64 / nz as f64,
-                ]);
-            }
-        }
-    }
-    for k in 0..nz {
-        for j in 0..ny {
-            for i in 0..nx {
-                let nodes = [
-                    id(i, j, k),
-                    id(i + 1, j, k),
-                    id(i + 1, j + 1, k),
-                    id(i, j + 1, k),
-                    id(i, j, k + 1),
-                    id(i + 1, j, k + 1),
-                    id(i + 1, j + 1, k + 1),
-                    id(i, j + 1, k + 1),
-                ];
-                model.solids.push(SolidElement {
-                    nodes,
-                    young,
-                    poisson,
-                    density,
-                });
-            }
-        }
-    }
-    (model, id)
+    let grid = add_box(
+        &mut model,
+        [0.0; 3],
+        l,
+        [nx, ny, nz],
+        Solid {
+            young,
+            poisson,
+            density,
+        },
+    );
+    (model, move |i, j, k| grid.node(i, j, k))
 }
 
 fn solid_checks(out: &mut Vec<Check>, settings: Settings) {
