@@ -1,0 +1,242 @@
+//! The deck of a case as solid elements: the slab and the beams under it, meshed together so
+//! that they share nodes where they meet.
+//!
+//! Axes: x along the track from the deck's start (the first bearing line is at x = overhang),
+//! y across (0 on the centreline, positive to the left), z up (0 at the top of the slab).
+//! The cross-section grid has lines at the slab's edges and at every beam's faces, and the gaps
+//! between are divided into elements of at most `mesh.across`; along x elements of at most
+//! `mesh.element_size`, with lines at both bearing lines.
+
+use std::collections::HashMap;
+
+use crate::case::Bridge;
+use crate::fem::model::{Model, SolidElement};
+
+/// The deck added to a model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Deck {
+    /// Grid lines along x, y and z, m.
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    pub z: Vec<f64>,
+    /// Node of each grid point that is inside the deck.
+    nodes: HashMap<(usize, usize, usize), usize>,
+    /// Index in `x` of the two bearing lines.
+    pub bearing_lines: [usize; 2],
+    /// The beams' centre y and the grid columns (j range) of their bottoms.
+    pub beam_columns: Vec<(f64, std::ops::RangeInclusive<usize>)>,
+}
+
+impl Deck {
+    /// The node at grid point (i, j, k), if the deck has one there.
+    pub fn node(&self, i: usize, j: usize, k: usize) -> Option<usize> {
+        self.nodes.get(&(i, j, k)).copied()
+    }
+
+    /// Number of nodes of the deck.
+    pub fn node_count(&self) -> usize {
+        self.nodes.len()
+    }
+}
+
+/// Points from a to b, at most `h` apart, including both ends.
+fn divide(a: f64, b: f64, h: f64) -> Vec<f64> {
+    let n = ((b - a) / h).ceil().max(1.0) as usize;
+    (0..=n).map(|i| a + (b - a) * i as f64 / n as f64).collect()
+}
+
+/// Sorted breakpoints, each gap divided to at most `h`.
+fn grid(mut breaks: Vec<f64>, h: f64) -> Vec<f64> {
+    breaks.sort_by(f64::total_cmp);
+    breaks.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    let mut out = vec![breaks[0]];
+    for w in breaks.windows(2) {
+        out.extend(divide(w[0], w[1], h).into_iter().skip(1));
+    }
+    out
+}
+
+fn position(lines: &[f64], x: f64) -> usize {
+    lines.iter().position(|v| (v - x).abs() < 1e-9).unwrap_or(0)
+}
+
+/// Adds the deck of `bridge` to `model`.
+pub fn add_deck(model: &mut Model, bridge: &Bridge) -> Deck {
+    let (slab, beams, mesh) = (&bridge.slab, &bridge.beams, &bridge.mesh);
+    let length = bridge.span + 2.0 * bridge.overhang;
+    let x = grid(
+        vec![0.0, bridge.overhang, bridge.overhang + bridge.span, length],
+        mesh.element_size,
+    );
+    let half = slab.width / 2.0;
+    let centres: Vec<f64> = (0..beams.count)
+        .map(|b| (b as f64 - (beams.count as f64 - 1.0) / 2.0) * beams.spacing)
+        .collect();
+    let mut breaks = vec![-half, half];
+    for c in &centres {
+        breaks.push(c - beams.width / 2.0);
+        breaks.push(c + beams.width / 2.0);
+    }
+    let y = grid(breaks, mesh.across);
+    let bottom = -slab.thickness - beams.depth;
+    let mut z = divide(bottom, -slab.thickness, beams.depth / mesh.beam_layers as f64);
+    z.extend(
+        divide(-slab.thickness, 0.0, slab.thickness / mesh.slab_layers as f64)
+            .into_iter()
+            .skip(1),
+    );
+    let k_slab = mesh.beam_layers;
+    let beam_columns: Vec<(f64, std::ops::RangeInclusive<usize>)> = centres
+        .iter()
+        .map(|c| {
+            (
+                *c,
+                position(&y, c - beams.width / 2.0)..=position(&y, c + beams.width / 2.0),
+            )
+        })
+        .collect();
+    let in_beam = |j: usize| beam_columns.iter().any(|(_, r)| r.contains(&j));
+    // A cell column j (between y[j] and y[j+1]) is a beam column if both its lines are in one beam.
+    let beam_cell = |j: usize| beam_columns.iter().any(|(_, r)| r.contains(&j) && r.contains(&(j + 1)));
+
+    let mut nodes = HashMap::new();
+    for (i, &xi) in x.iter().enumerate() {
+        for (j, &yj) in y.iter().enumerate() {
+            for (k, &zk) in z.iter().enumerate() {
+                let inside = k >= k_slab || in_beam(j);
+                if inside {
+                    nodes.insert((i, j, k), model.add_node([xi, yj, zk]));
+                }
+            }
+        }
+    }
+    let mut add = |i: usize, j: usize, k: usize, young: f64, poisson: f64, density: f64| {
+        let g = |a: usize, b: usize, c: usize| nodes.get(&(i + a, j + b, k + c)).copied();
+        let corners = [
+            g(0, 0, 0),
+            g(1, 0, 0),
+            g(1, 1, 0),
+            g(0, 1, 0),
+            g(0, 0, 1),
+            g(1, 0, 1),
+            g(1, 1, 1),
+            g(0, 1, 1),
+        ];
+        if corners.iter().all(Option::is_some) {
+            let nodes = corners.map(|c| c.unwrap_or(0));
+            model.solids.push(SolidElement {
+                nodes,
+                young,
+                poisson,
+                density,
+            });
+        }
+    };
+    for i in 0..x.len() - 1 {
+        for j in 0..y.len() - 1 {
+            for k in 0..z.len() - 1 {
+                let m = if k >= k_slab {
+                    &slab.material
+                } else if beam_cell(j) {
+                    &beams.material
+                } else {
+                    continue;
+                };
+                add(i, j, k, m.e, m.nu, m.rho);
+            }
+        }
+    }
+    let bearing_lines = [
+        position(&x, bridge.overhang),
+        position(&x, bridge.overhang + bridge.span),
+    ];
+    Deck {
+        x,
+        y,
+        z,
+        nodes,
+        bearing_lines,
+        beam_columns,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grids_keep_breakpoints_and_sizes() {
+        let g = grid(vec![0.0, 1.0, 0.3, 0.3], 0.25);
+        assert!(g.contains(&0.3));
+        assert!(g.windows(2).all(|w| w[1] > w[0] && w[1] - w[0] <= 0.25 + 1e-12));
+        assert_eq!(g.first(), Some(&0.0));
+        assert_eq!(g.last(), Some(&1.0));
+    }
+}
+
+#[cfg(test)]
+mod paper_deck {
+    use super::*;
+    use crate::case::derived::{deck_section, simply_supported_frequency};
+    use crate::fem::assembly::assemble;
+    use crate::fem::modes::{SubspaceSettings, lowest_modes};
+
+    fn paper_bridge() -> Bridge {
+        let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/paper-12m.hst")).unwrap();
+        crate::case::load(&text).unwrap().case.bridge
+    }
+
+    #[test]
+    fn deck_mass_and_first_bending_frequency() {
+        let mut bridge = paper_bridge();
+        bridge.mesh.element_size = 0.5;
+        bridge.mesh.across = 0.35;
+        let mut model = Model::default();
+        let deck = add_deck(&mut model, &bridge);
+        // Rigid simple supports on the beams' bottom lines at both bearing lines.
+        for (n, &line) in deck.bearing_lines.iter().enumerate() {
+            for (_, cols) in &deck.beam_columns {
+                for j in cols.clone() {
+                    if let Some(node) = deck.node(line, j, 0) {
+                        model.fix(node, 2);
+                        model.fix(node, 1);
+                        if n == 0 {
+                            model.fix(node, 0);
+                        }
+                    }
+                }
+            }
+        }
+        let sys = assemble(&model).unwrap();
+        // Mass: the sum of a rigid vertical translation's inertia.
+        let total: f64 = model
+            .solids
+            .iter()
+            .map(|s| {
+                let c = s.nodes.map(|n| model.nodes[n].x);
+                crate::fem::hex8::volume(&c) * s.density
+            })
+            .sum();
+        let b = &bridge;
+        let hand = b.slab.material.rho * b.slab.width * b.slab.thickness * b.span
+            + b.beams.material.rho * b.beams.count as f64 * b.beams.width * b.beams.depth * b.span;
+        assert!((total - hand).abs() < 1e-9 * hand, "{total} {hand}");
+        let (modes, _) = lowest_modes(sys.k.as_ref(), sys.m.as_ref(), 6, SubspaceSettings::default()).unwrap();
+        let sec = deck_section(
+            b.slab.width,
+            b.slab.thickness,
+            b.beams.count,
+            b.beams.width,
+            b.beams.depth,
+        );
+        let f_beam = simply_supported_frequency(1, b.span, b.slab.material.e * sec.second_moment, hand / b.span);
+        // A first look, not yet the issue-5 check: the 3D deck on rigid supports at the beams'
+        // bottoms comes out at 10.41 Hz against 10.95 Hz for an Euler-Bernoulli beam of the
+        // section (−4.9 %; Timoshenko shear alone explains about −2 %). Until the rest is
+        // explained (support eccentricity, the section's shear area), only a loose band is asserted.
+        let f1 = modes.frequencies()[0];
+        assert!((f1 - f_beam).abs() < 0.1 * f_beam, "f1 = {f1} Hz, beam {f_beam} Hz");
+        assert_eq!(deck.node_count(), 1800);
+        assert_eq!(model.solids.len(), 840);
+    }
+}
