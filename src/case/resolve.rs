@@ -161,23 +161,17 @@ impl<'a> Reader<'a> {
                 ItemKind::Assign(a) => {
                     let key = a.key.name.as_str();
                     if schema.field(key).is_none() {
-                        let help = if block_kinds.contains(&key) {
-                            format!("`{key}` is a block here: write `{key} {{ … }}`")
-                        } else if field_keys.is_empty() {
-                            format!("`{path}` takes no keys, only blocks: {}", list_names(&block_kinds))
-                        } else {
-                            suggested.extend(did_you_mean(key, field_keys.iter().copied()));
-                            suggestion_help(key, &field_keys)
-                        };
-                        ctx.error(
-                            Diagnostic::new(
-                                Kind::UnknownKey,
-                                format!("unknown key `{key}` {place}"),
-                                a.key.span.clone(),
-                                "unknown key",
-                            )
-                            .with_help(help),
+                        let d = unknown_item(
+                            Unknown::Key,
+                            key,
+                            &a.key.span,
+                            &place,
+                            &path,
+                            &field_keys,
+                            &block_kinds,
+                            &mut suggested,
                         );
+                        ctx.error(d);
                         continue;
                     }
                     if let Some(first) = assigns.get(key) {
@@ -199,23 +193,17 @@ impl<'a> Reader<'a> {
                     let kind = b.kind.name.as_str();
                     let mut candidates = schema.children(kind).peekable();
                     if candidates.peek().is_none() {
-                        let help = if field_keys.contains(&kind) {
-                            format!("`{kind}` is a key here: write `{kind} = …`")
-                        } else if block_kinds.is_empty() {
-                            format!("`{path}` holds no blocks, only keys: {}", list_names(&field_keys))
-                        } else {
-                            suggested.extend(did_you_mean(kind, block_kinds.iter().copied()));
-                            suggestion_help(kind, &block_kinds)
-                        };
-                        ctx.error(
-                            Diagnostic::new(
-                                Kind::UnknownBlock,
-                                format!("unknown block `{kind}` {place}"),
-                                b.kind.span.clone(),
-                                "unknown block",
-                            )
-                            .with_help(help),
+                        let d = unknown_item(
+                            Unknown::Block,
+                            kind,
+                            &b.kind.span,
+                            &place,
+                            &path,
+                            &block_kinds,
+                            &field_keys,
+                            &mut suggested,
                         );
+                        ctx.error(d);
                         continue;
                     }
                     let variants: Vec<&'static BlockSchema> = candidates.collect();
@@ -976,6 +964,54 @@ impl<'a> Reader<'a> {
         }
         out
     }
+}
+
+/// What an unknown word stood for.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Unknown {
+    Key,
+    Block,
+}
+
+/// "unknown key" or "unknown block", with the hint that fits: the word is the other kind of item
+/// here, this place takes only the other kind, or the closest word of its own kind (which is then
+/// remembered in `suggested`, so that its absence is not reported too).
+#[allow(clippy::too_many_arguments)]
+fn unknown_item(
+    what: Unknown,
+    word: &str,
+    span: &Span,
+    place: &str,
+    path: &str,
+    own: &[&'static str],
+    other: &[&'static str],
+    suggested: &mut Vec<&'static str>,
+) -> Diagnostic {
+    let (noun, kind) = match what {
+        Unknown::Key => ("key", Kind::UnknownKey),
+        Unknown::Block => ("block", Kind::UnknownBlock),
+    };
+    let help = if other.contains(&word) {
+        match what {
+            Unknown::Key => format!("`{word}` is a block here: write `{word} {{ … }}`"),
+            Unknown::Block => format!("`{word}` is a key here: write `{word} = …`"),
+        }
+    } else if own.is_empty() {
+        match what {
+            Unknown::Key => format!("`{path}` takes no keys, only blocks: {}", list_names(other)),
+            Unknown::Block => format!("`{path}` holds no blocks, only keys: {}", list_names(other)),
+        }
+    } else {
+        suggested.extend(did_you_mean(word, own.iter().copied()));
+        suggestion_help(word, own)
+    };
+    Diagnostic::new(
+        kind,
+        format!("unknown {noun} `{word}` {place}"),
+        span.clone(),
+        format!("unknown {noun}"),
+    )
+    .with_help(help)
 }
 
 static UNKNOWN_FIELD: Field = Field {
