@@ -42,7 +42,10 @@ impl Deck {
 /// Points from a to b, at most `h` apart, including both ends.
 fn divide(a: f64, b: f64, h: f64) -> Vec<f64> {
     let n = ((b - a) / h).ceil().max(1.0) as usize;
-    (0..=n).map(|i| a + (b - a) * i as f64 / n as f64).collect()
+    // The last point is b itself, not a + (b − a) with its round-off.
+    (0..=n)
+        .map(|i| if i == n { b } else { a + (b - a) * i as f64 / n as f64 })
+        .collect()
 }
 
 /// Sorted breakpoints, each gap divided to at most `h`.
