@@ -235,8 +235,12 @@ mod paper_deck {
         let f_beam = simply_supported_frequency(1, b.span, b.slab.material.e * sec.second_moment, hand / b.span);
         // A first look, not yet the issue-5 check: the 3D deck on rigid supports at the beams'
         // bottoms comes out at 10.41 Hz against 10.95 Hz for an Euler-Bernoulli beam of the
-        // section (−4.9 %; Timoshenko shear alone explains about −2 %). Until the rest is
-        // explained (support eccentricity, the section's shear area), only a loose band is asserted.
+        // section (−4.9 %). Refining to 0.25 m and 2/4 layers moves it by −0.5 % only; ν = 0
+        // changes it by +0.2 %. Supporting the beams at mid-depth instead gives 10.71 Hz, close to
+        // Timoshenko's 10.74 Hz: the rest is the supports' eccentricity below the centroid, with
+        // one end free to slide. Mode 4 (antisymmetric bending) moves most: 29.6 Hz at the
+        // bottom, 39.9 Hz at mid-depth. Until issue 5 turns this into a check with a derived
+        // tolerance, only a loose band is asserted.
         let f1 = modes.frequencies()[0];
         assert!((f1 - f_beam).abs() < 0.1 * f_beam, "f1 = {f1} Hz, beam {f_beam} Hz");
         assert_eq!(deck.node_count(), 1800);
