@@ -10,6 +10,7 @@
 use std::collections::HashMap;
 
 use crate::case::Bridge;
+use crate::fem::mesh::hex_corners;
 use crate::fem::model::{Model, SolidElement};
 
 /// The deck added to a model.
@@ -114,17 +115,7 @@ pub fn add_deck(model: &mut Model, bridge: &Bridge) -> Deck {
         }
     }
     let mut add = |i: usize, j: usize, k: usize, young: f64, poisson: f64, density: f64| {
-        let g = |a: usize, b: usize, c: usize| nodes.get(&(i + a, j + b, k + c)).copied();
-        let corners = [
-            g(0, 0, 0),
-            g(1, 0, 0),
-            g(1, 1, 0),
-            g(0, 1, 0),
-            g(0, 0, 1),
-            g(1, 0, 1),
-            g(1, 1, 1),
-            g(0, 1, 1),
-        ];
+        let corners = hex_corners(|a, b, c| nodes.get(&(i + a, j + b, k + c)).copied());
         if corners.iter().all(Option::is_some) {
             let nodes = corners.map(|c| c.unwrap_or(0));
             model.solids.push(SolidElement {

@@ -422,18 +422,7 @@ impl<'a> Reader<'a> {
         match self.value(key) {
             Some(v) => match integer_of(v) {
                 Some(n) => {
-                    if let Check::AtLeast(min) = field.check
-                        && n < min
-                    {
-                        ctx.error(
-                            Diagnostic::new(
-                                Kind::OutOfRange,
-                                format!("`{key}` must be at least {min}, got {n}"),
-                                v.span.clone(),
-                                format!("must be ≥ {min}"),
-                            )
-                            .with_help(field_doc_hint(field)),
-                        );
+                    if let Some(min) = below_minimum(ctx, field, n, &v.span, "") {
                         return min;
                     }
                     ctx.record(path, n.to_string(), Source::Given(n.to_string()));
@@ -720,18 +709,7 @@ impl<'a> Reader<'a> {
         for item in items {
             match integer_of(item) {
                 Some(n) => {
-                    if let Check::AtLeast(min) = field.check
-                        && n < min
-                    {
-                        ctx.error(
-                            Diagnostic::new(
-                                Kind::OutOfRange,
-                                format!("`{key}` entries must be at least {min}, got {n}"),
-                                item.span.clone(),
-                                format!("must be ≥ {min}"),
-                            )
-                            .with_help(field_doc_hint(field)),
-                        );
+                    if below_minimum(ctx, field, n, &item.span, " entries").is_some() {
                         return None;
                     }
                     out.push(n);
@@ -964,6 +942,25 @@ impl<'a> Reader<'a> {
         }
         out
     }
+}
+
+/// Reports a whole number below the field's `AtLeast` bound; returns the bound if it was.
+/// `what` follows the key in the message (`" entries"` for lists).
+fn below_minimum(ctx: &mut Ctx, field: &Field, n: i64, span: &Span, what: &str) -> Option<i64> {
+    let Check::AtLeast(min) = field.check else { return None };
+    if n >= min {
+        return None;
+    }
+    ctx.error(
+        Diagnostic::new(
+            Kind::OutOfRange,
+            format!("`{}`{what} must be at least {min}, got {n}", field.key),
+            span.clone(),
+            format!("must be ≥ {min}"),
+        )
+        .with_help(field_doc_hint(field)),
+    );
+    Some(min)
 }
 
 /// What an unknown word stood for.

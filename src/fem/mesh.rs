@@ -20,6 +20,21 @@ impl BoxGrid {
     }
 }
 
+/// The eight corners of grid cell (i, j, k) in `hex8`'s node order, from a function of the
+/// offsets (0 or 1 along each axis): the bottom face counter-clockwise, then the top face.
+pub fn hex_corners<T>(corner: impl Fn(usize, usize, usize) -> T) -> [T; 8] {
+    [
+        corner(0, 0, 0),
+        corner(1, 0, 0),
+        corner(1, 1, 0),
+        corner(0, 1, 0),
+        corner(0, 0, 1),
+        corner(1, 0, 1),
+        corner(1, 1, 1),
+        corner(0, 1, 1),
+    ]
+}
+
 /// Material of the elements of a box.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Solid {
@@ -54,17 +69,7 @@ pub fn add_box(model: &mut Model, origin: [f64; 3], size: [f64; 3], divisions: [
     for k in 0..nz {
         for j in 0..ny {
             for i in 0..nx {
-                let g = |a: usize, b: usize, c: usize| grid.node(i + a, j + b, k + c);
-                let nodes = [
-                    g(0, 0, 0),
-                    g(1, 0, 0),
-                    g(1, 1, 0),
-                    g(0, 1, 0),
-                    g(0, 0, 1),
-                    g(1, 0, 1),
-                    g(1, 1, 1),
-                    g(0, 1, 1),
-                ];
+                let nodes = hex_corners(|a, b, c| grid.node(i + a, j + b, k + c));
                 model.solids.push(SolidElement {
                     nodes,
                     young: solid.young,
