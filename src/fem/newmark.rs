@@ -16,7 +16,6 @@
 //! refactorised.
 
 use faer::linalg::matmul::matmul;
-use faer::linalg::solvers::Solve;
 use faer::linalg::triangular_solve::{solve_lower_triangular_in_place, solve_upper_triangular_in_place};
 use faer::{Accum, Col, Mat, MatRef, Par, Side};
 
@@ -185,9 +184,9 @@ impl<'a> Newmark<'a> {
 
     /// One step with moving masses at their positions at t + Δt: the effective matrix is
     /// K̂ + Σ a0 m_i N_i N_iᵀ, and the right-hand side gains Σ m_i N_i N_iᵀ(a0 u + a2 v + a3 a).
-    /// Solved by Woodbury with `z` (one column per mass, reused between steps) as workspace; the
-    /// p×p capacitance system (p masses) is small and formed each step.
-    pub fn step_with_masses(&mut self, f_next: &Col<f64>, masses: &[MassAt], z: &mut Vec<Col<f64>>) {
+    /// Solved by Woodbury with the buffers of `work` (one column per mass and the p×p capacitance
+    /// system), reused between steps.
+    pub fn step_with_masses(&mut self, f_next: &Col<f64>, masses: &[MassAt], work: &mut MassWorkspace) {
         self.form_rhs(f_next);
         let a = self.a;
         for mass in masses {
@@ -205,7 +204,10 @@ impl<'a> Newmark<'a> {
         let p = masses.len();
         if p > 0 {
             let n = rhs.nrows();
+            let MassWorkspace { z, s, t } = work;
             z.resize_with(p, || Col::zeros(n));
+            s.resize(p * p, 0.0);
+            t.resize(p, 0.0);
             for (zi, mass) in z.iter_mut().zip(masses) {
                 if zi.nrows() != n {
                     *zi = Col::zeros(n);
@@ -216,17 +218,16 @@ impl<'a> Newmark<'a> {
                 }
                 solve_factored(self.l.as_ref(), self.par, zi);
             }
-            // (D⁻¹ + Uᵀ Z) t = Uᵀ y, then x = y − Z t, with D = diag(a0 m_i).
-            let mut s = Mat::<f64>::zeros(p, p);
-            let mut uty = Col::<f64>::zeros(p);
+            // (D⁻¹ + Uᵀ Z) t = Uᵀ y, then x = y − Z t, with D = diag(a0 m_i). The capacitance
+            // matrix is symmetric positive definite (K̂⁻¹ is, and D⁻¹ > 0): Cholesky in place.
             for (r, mr) in masses.iter().enumerate() {
-                uty[r] = mr.weights.iter().map(|&(i, w)| w * rhs[i]).sum();
+                t[r] = mr.weights.iter().map(|&(i, w)| w * rhs[i]).sum();
                 for (cix, zc) in z.iter().enumerate() {
-                    s[(r, cix)] = mr.weights.iter().map(|&(i, w)| w * zc[i]).sum();
+                    s[r * p + cix] = mr.weights.iter().map(|&(i, w)| w * zc[i]).sum();
                 }
-                s[(r, r)] += 1.0 / (a[0] * mr.mass);
+                s[r * p + r] += 1.0 / (a[0] * mr.mass);
             }
-            let t = s.partial_piv_lu().solve(&uty);
+            cholesky_solve_in_place(s, p, t);
             for (zc, tc) in z.iter().zip(t.iter()) {
                 for i in 0..n {
                     rhs[i] -= zc[i] * tc;
@@ -234,6 +235,49 @@ impl<'a> Newmark<'a> {
             }
         }
         self.finish();
+    }
+}
+
+/// Reusable buffers of [`Newmark::step_with_masses`]: they grow to the number of masses once and
+/// are then reused, so the step allocates nothing.
+#[derive(Clone, Debug, Default)]
+pub struct MassWorkspace {
+    z: Vec<Col<f64>>,
+    s: Vec<f64>,
+    t: Vec<f64>,
+}
+
+/// Solves the small symmetric positive definite system `a x = b` (a row-major p×p) in place:
+/// `a` is overwritten by its Cholesky factor, `b` by x.
+fn cholesky_solve_in_place(a: &mut [f64], p: usize, b: &mut [f64]) {
+    for j in 0..p {
+        let mut d = a[j * p + j];
+        for k in 0..j {
+            d -= a[j * p + k] * a[j * p + k];
+        }
+        let d = d.max(f64::MIN_POSITIVE).sqrt();
+        a[j * p + j] = d;
+        for i in j + 1..p {
+            let mut v = a[i * p + j];
+            for k in 0..j {
+                v -= a[i * p + k] * a[j * p + k];
+            }
+            a[i * p + j] = v / d;
+        }
+    }
+    for i in 0..p {
+        let mut v = b[i];
+        for k in 0..i {
+            v -= a[i * p + k] * b[k];
+        }
+        b[i] = v / a[i * p + i];
+    }
+    for i in (0..p).rev() {
+        let mut v = b[i];
+        for k in i + 1..p {
+            v -= a[k * p + i] * b[k];
+        }
+        b[i] = v / a[i * p + i];
     }
 }
 

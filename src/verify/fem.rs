@@ -16,7 +16,7 @@ use crate::fem::model::PointMass;
 use crate::fem::model::{BeamElement, Model, Spring};
 use crate::fem::modes::{SubspaceSettings, dense_modes, lowest_modes};
 use crate::fem::moving::BeamLine;
-use crate::fem::newmark::{MassAt, Newmark, NewmarkParams};
+use crate::fem::newmark::{MassAt, MassWorkspace, Newmark, NewmarkParams};
 use crate::signal::filter::lowpass_zero_phase;
 
 const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
@@ -911,7 +911,7 @@ fn moving_mass(out: &mut Vec<Check>) {
     // Then a sudden extra downward force of 10 kN at midspan sets both vibrating.
     let mut f2 = f.clone();
     line.add_force(SPAN / 2.0, -1e4, &mut f2);
-    let mut z = Vec::new();
+    let mut z = MassWorkspace::default();
     let mut worst = 0.0f64;
     let mut scale = 0.0f64;
     for _ in 0..500 {
