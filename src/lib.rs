@@ -12,6 +12,7 @@ pub mod cli;
 pub mod dsl;
 pub mod excitation;
 pub mod fem;
+pub mod interaction;
 pub mod output;
 pub mod signal;
 pub mod train;

@@ -24,7 +24,7 @@ fn every_family_is_tested() {
     let names: Vec<&str> = verify::FAMILIES.iter().map(|f| f.name).collect();
     assert_eq!(
         names,
-        ["train", "fem", "bridge", "lamb", "soil"],
+        ["train", "fem", "bridge", "lamb", "soil", "unevenness"],
         "add a test below for each new family"
     );
 }
@@ -52,4 +52,9 @@ fn lamb() {
 #[test]
 fn soil() {
     run_family("soil");
+}
+
+#[test]
+fn unevenness() {
+    run_family("unevenness");
 }

@@ -3,6 +3,8 @@
 //! file is written, so a failing analysis leaves no partial output.
 
 pub mod modal;
+pub mod passage;
+mod passage_output;
 pub mod receptance;
 pub mod soil;
 
@@ -47,15 +49,8 @@ const PICTURES: usize = 4;
 /// Runs every analysis of a case. `log` receives progress lines as the work goes on.
 pub fn run_case(case: &Case, log: &mut dyn FnMut(&str)) -> Result<RunOutput, AnalysisError> {
     let mut out = RunOutput::default();
-    let needs_model = case
-        .analyses
-        .iter()
-        .any(|a| matches!(a, Analysis::Modes { .. } | Analysis::Receptance { .. }));
-    if !needs_model {
-        let _ = writeln!(
-            out.text,
-            "nothing to run in this version: the case has no modes or receptance analysis"
-        );
+    if case.analyses.is_empty() {
+        let _ = writeln!(out.text, "nothing to run: the case declares no analysis");
     }
     let mut assembled = None;
     let mut modal_cache: Option<modal::ModalSolution> = None;
@@ -130,12 +125,30 @@ pub fn run_case(case: &Case, log: &mut dyn FnMut(&str)) -> Result<RunOutput, Ana
                     }
                 }
             }
-            Analysis::Passage { label, .. } | Analysis::Sweep { label, .. } => {
-                let _ = writeln!(
-                    out.text,
-                    "\nanalysis {label}: skipped; train passages need the vehicle-track coupling, which is not \
-                     implemented yet"
-                );
+            Analysis::Passage { label, speeds, options } => {
+                let a = get_model(case, &mut assembled, log)?;
+                if modal_cache.is_none() {
+                    log("passage: solving for the modes that set the damping");
+                    modal_cache = Some(modal::solve_until_deck_mode(a, 12, case.bridge.damping.modes[1], 96)?);
+                }
+                let s = modal_cache.as_ref().ok_or_else(|| AnalysisError("no modes".into()))?;
+                let fit = modal::damping_fit(&case.bridge, s)?;
+                passage_output::passage_analysis(case, label, speeds, options, a, s, &fit, log, &mut out)?;
+            }
+            Analysis::Sweep {
+                label,
+                speeds,
+                options,
+                limit,
+            } => {
+                let a = get_model(case, &mut assembled, log)?;
+                if modal_cache.is_none() {
+                    log("sweep: solving for the modes that set the damping");
+                    modal_cache = Some(modal::solve_until_deck_mode(a, 12, case.bridge.damping.modes[1], 96)?);
+                }
+                let s = modal_cache.as_ref().ok_or_else(|| AnalysisError("no modes".into()))?;
+                let fit = modal::damping_fit(&case.bridge, s)?;
+                passage_output::sweep_analysis(case, label, *speeds, options, *limit, a, s, &fit, log, &mut out)?;
             }
         }
     }

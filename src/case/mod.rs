@@ -370,6 +370,13 @@ pub enum Contact {
     Hertz,
 }
 
+/// The structure path of a passage.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SolverChoice {
+    Full,
+    Modal,
+}
+
 /// Options shared by passages and sweeps.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PassageOptions {
@@ -377,10 +384,15 @@ pub struct PassageOptions {
     pub soil: SoilSetting,
     pub unevenness: bool,
     pub contact: Contact,
+    /// k_H per wheel, N/m.
+    pub contact_stiffness: f64,
     /// s
     pub dt: f64,
     /// s
     pub free_vibration: f64,
+    pub solver: SolverChoice,
+    /// Hz
+    pub modal_cutoff: f64,
     pub points: Vec<Point>,
 }
 

@@ -2419,8 +2419,15 @@ fn resolve_analyses(
                 } else {
                     Contact::Linear
                 },
+                contact_stiffness: r.quantity(ctx, "contact_stiffness"),
                 dt: r.quantity(ctx, "dt"),
                 free_vibration: r.quantity(ctx, "free_vibration"),
+                solver: if r.choice(ctx, "solver") == "modal" {
+                    SolverChoice::Modal
+                } else {
+                    SolverChoice::Full
+                },
+                modal_cutoff: r.quantity(ctx, "modal_cutoff"),
                 points: point_list(ctx),
             }
         };

@@ -1055,6 +1055,34 @@ const CONTACT: Field = f(
     Any,
     "Linear contact spring (Eq. 15) or nonlinear Hertz law with loss of contact.",
 );
+const SOLVER_FULL: Field = f(
+    "solver",
+    Choice(&["full", "modal"]),
+    Word("full"),
+    Any,
+    "Structure path: `full`, the physical-coordinate reference (one sparse solve a step), or `modal`, the reduced path (modes up to `modal_cutoff` with the rails' residual flexibility).",
+);
+const SOLVER_MODAL: Field = f(
+    "solver",
+    Choice(&["full", "modal"]),
+    Word("modal"),
+    Any,
+    "Structure path: `modal`, the reduced path (modes up to `modal_cutoff` with the rails' residual flexibility), or `full`, the physical-coordinate reference (one sparse solve a step).",
+);
+const MODAL_CUTOFF: Field = f(
+    "modal_cutoff",
+    Quantity(Dim::FREQUENCY),
+    Si(150.0),
+    Positive,
+    "Highest mode kept on the modal path.",
+);
+const CONTACT_STIFFNESS: Field = f(
+    "contact_stiffness",
+    Quantity(Dim::STIFFNESS),
+    Si(1.4e9),
+    Positive,
+    "Hertzian contact spring k_H of one wheel (Eq. 15; 2 k_H per axle). With `contact = hertz`, the tangent of the Hertz law at the static wheel load.",
+);
 const FREE_VIBRATION: Field = f(
     "free_vibration",
     Quantity(Dim::TIME),
@@ -1135,8 +1163,11 @@ pub static PASSAGE: BlockSchema = analysis(
         SOIL_SETTING,
         UNEVENNESS_ON,
         CONTACT,
+        CONTACT_STIFFNESS,
         DT,
         FREE_VIBRATION,
+        SOLVER_FULL,
+        MODAL_CUTOFF,
         POINTS,
     ],
 );
@@ -1157,8 +1188,11 @@ pub static SWEEP: BlockSchema = analysis(
         SOIL_SETTING,
         UNEVENNESS_ON,
         CONTACT,
+        CONTACT_STIFFNESS,
         DT,
         FREE_VIBRATION,
+        SOLVER_MODAL,
+        MODAL_CUTOFF,
         POINTS,
         f(
             "limit",

@@ -74,6 +74,25 @@ impl BeamLine {
         }
     }
 
+    /// The free DOF indices of the line (u_z and θ_y of its nodes, where free), in node order.
+    pub fn free_dofs(&self) -> Vec<usize> {
+        self.dofs.iter().flatten().flatten().copied().collect()
+    }
+
+    /// The weights of the slope dw/dx at `x`: (free index, weight) pairs, at most four.
+    pub fn slope_weights(&self, x: f64, out: &mut Vec<(usize, f64)>) {
+        out.clear();
+        let Some((i, s, l)) = self.locate(x) else { return };
+        let d = beam::hermite_d1(s / l, l);
+        // w = N1 u_z1 − N2 θ_y1 + N3 u_z2 − N4 θ_y2 (θ_y = −dw/dx).
+        let slots = [(i, 0, d[0]), (i, 1, -d[1]), (i + 1, 0, d[2]), (i + 1, 1, -d[3])];
+        for (node, which, w) in slots {
+            if let Some(dof) = self.dofs[node][which] {
+                out.push((dof, w));
+            }
+        }
+    }
+
     /// Adds a vertical force `force_z` (N, positive upwards) at `x` into `f` (consistent load).
     pub fn add_force(&self, x: f64, force_z: f64, f: &mut Col<f64>) {
         let Some((i, s, l)) = self.locate(x) else { return };

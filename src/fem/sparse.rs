@@ -285,14 +285,14 @@ pub fn sparse_mul_mat(a: &SparseMatrix, x: MatRef<'_, f64>, out: MatMut<'_, f64>
 }
 
 /// The contiguous storage of an owned column.
-fn col_slice(c: &Col<f64>) -> &[f64] {
+pub(crate) fn col_slice(c: &Col<f64>) -> &[f64] {
     c.as_ref()
         .try_as_col_major()
         .expect("an owned column is contiguous")
         .as_slice()
 }
 
-fn col_slice_mut(c: &mut Col<f64>) -> &mut [f64] {
+pub(crate) fn col_slice_mut(c: &mut Col<f64>) -> &mut [f64] {
     c.as_mut()
         .try_as_col_major_mut()
         .expect("an owned column is contiguous")

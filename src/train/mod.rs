@@ -67,6 +67,55 @@ impl Train {
         layout::axle_span(&self.axles.iter().map(|a| a.position).collect::<Vec<_>>())
     }
 
+    /// The train's characteristic distance d of the resonance speeds V = f d / i (paper Eq. 19):
+    /// the wavelength λ in [`CHARACTERISTIC_RANGE`] at which the axle loads add up best,
+    /// max |Σ_k P_k e^{2πi s_k/λ}| (the train's spectrum, as in the signature of EN 1991-2 Annex
+    /// E), scanned every 1 cm and refined by a parabola. For a train of identical coaches it is
+    /// the coach length (the distance between bogies of an articulated train): 18.7 m for the
+    /// paper's HST, D for an HSLM-A train.
+    pub fn characteristic_distance(&self) -> f64 {
+        let amplitude = |lambda: f64| {
+            let (mut re, mut im) = (0.0, 0.0);
+            for a in &self.axles {
+                let phase = std::f64::consts::TAU * a.position / lambda;
+                re += a.static_load * phase.cos();
+                im += a.static_load * phase.sin();
+            }
+            (re * re + im * im).sqrt()
+        };
+        let [lo, hi] = CHARACTERISTIC_RANGE;
+        let step = 0.01;
+        let n = ((hi - lo) / step).round() as usize;
+        let values: Vec<f64> = (0..=n).map(|i| amplitude(lo + i as f64 * step)).collect();
+        let best = (0..=n).max_by(|&a, &b| values[a].total_cmp(&values[b])).unwrap_or(0);
+        let x = lo + best as f64 * step;
+        if best == 0 || best == n {
+            return x;
+        }
+        let (a, b, c) = (values[best - 1], values[best], values[best + 1]);
+        let denom = a - 2.0 * b + c;
+        if denom.abs() > 0.0 { x + 0.5 * step * (a - c) / denom } else { x }
+    }
+
+    /// The lengths of the bogie and axle passing frequencies f_b = v/l_b and f_a = v/l_a (paper
+    /// §4.2): l_b the characteristic distance, l_a the most common bogie wheelbase. None for a
+    /// point-force train.
+    pub fn layout_lengths(&self) -> Option<(f64, f64)> {
+        let mb = self.multibody.as_ref()?;
+        let mut wheelbases: Vec<f64> = mb.layout.bogies.iter().map(|b| b.kind.wheelbase).collect();
+        wheelbases.sort_by(f64::total_cmp);
+        let mut best = (0usize, *wheelbases.first()?);
+        let mut i = 0;
+        while i < wheelbases.len() {
+            let j = wheelbases[i..].iter().take_while(|w| (**w - wheelbases[i]).abs() < 1e-6).count();
+            if j > best.0 {
+                best = (j, wheelbases[i]);
+            }
+            i += j;
+        }
+        Some((self.characteristic_distance(), best.1))
+    }
+
     /// Moving masses: (position, static load, wheelset mass) per axle.
     pub fn moving_masses(&self) -> Vec<(f64, f64, f64)> {
         self.axles
@@ -80,6 +129,10 @@ impl Train {
         self.axles.iter().map(|a| (a.position, a.static_load)).collect()
     }
 }
+
+/// The wavelengths searched for the characteristic distance, m: coaches of high-speed trains are
+/// 13-27 m long (EN 1991-2 Table E.1 spans D = 18-27 m).
+pub const CHARACTERISTIC_RANGE: [f64; 2] = [10.0, 30.0];
 
 /// Builds a train from a laid-out set of cars.
 pub fn from_cars(name: &str, source: &str, assumptions: Vec<String>, cars: &[Car]) -> Result<Train, TrainError> {
@@ -164,5 +217,25 @@ pub fn is_point_force(spec: &TrainSpec) -> bool {
         ),
         TrainSpec::Vehicles(_) => false,
         TrainSpec::PointForces { .. } => true,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::case::TrainSpec;
+
+    #[test]
+    fn characteristic_distance_is_the_coach_length() {
+        // EN 1991-2 Table E.1: D of HSLM-A1 … A10 is 18, 19, …, 27 m.
+        for n in 1..=10 {
+            let t = build(&TrainSpec::Library(format!("hslm_a{n}"))).unwrap();
+            let d = t.characteristic_distance();
+            assert!((d - (17.0 + n as f64)).abs() < 0.02, "A{n}: {d}");
+        }
+        // The paper's HST: Jacobs bogies 18.7 m apart (paper §4.3).
+        let t = build(&TrainSpec::Library("paper_hst".into())).unwrap();
+        let d = t.characteristic_distance();
+        assert!((d - 18.7).abs() < 0.05, "{d}");
     }
 }

@@ -13,6 +13,7 @@ pub mod reference;
 pub mod rigid_footing;
 pub mod soil;
 pub mod train;
+pub mod unevenness;
 
 use std::time::Instant;
 
@@ -135,6 +136,11 @@ pub const FAMILIES: &[Family] = &[
         name: "soil",
         doc: "the boundary-element soil under prescribed footprints and coupled to finite elements (paper Eq. 1, §2): rigid footing stiffness, stability over β, an FE block on the soil",
         run: soil::checks,
+    },
+    Family {
+        name: "unevenness",
+        doc: "track unevenness (paper Eqs. 17-18): variance and mean over a period, Welch PSD against χ² bands, Gaussianity of the ensemble as harmonics grow",
+        run: unevenness::checks,
     },
 ];
 

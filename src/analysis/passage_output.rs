@@ -1,0 +1,580 @@
+//! The passage and sweep analyses of a case: what they print and write.
+//!
+//! - `analysis passage`: per speed, the deck response at the points (displacement, acceleration;
+//!   with unevenness the total and the quasi-static part of a smooth-track run, Fig. 11), the
+//!   contact force of every axle, the vehicle's wheel, bogie and body (Fig. 10), their one-third
+//!   octave band spectra, and the load transmitted at midspan by the train at its level against
+//!   the moving force model (Fig. 9).
+//! - `analysis sweep`: max |a| (raw and in the EN 1990 A2 band) and max |u| at each point against
+//!   speed; the resonance speeds V_{n,i} = f_n d / i of the model's deck modes and the train's
+//!   characteristic distance, against the observed peaks; the speeds above the limit (Fig. 12).
+
+use std::fmt::Write as _;
+
+use serde_json::json;
+
+use crate::case::{Case, PassageOptions, SoilSetting, SolverChoice, VehicleModel};
+use crate::excitation::unevenness::Profile;
+use crate::output::{csv, svg};
+use crate::signal::octave::third_octave;
+use crate::train::Train;
+
+use super::modal::{Assembled, DampingFit, ModalSolution};
+use super::passage::{Passage, Prepared, Solver};
+use super::{AnalysisError, RunOutput};
+
+/// The band of the one-third octave spectra, Hz.
+const OCTAVE_RANGE: [f64; 2] = [1.0, 250.0];
+
+fn solver(options: &PassageOptions) -> Solver {
+    match options.solver {
+        SolverChoice::Full => Solver::Full,
+        SolverChoice::Modal => Solver::Modal {
+            cutoff: options.modal_cutoff,
+        },
+    }
+}
+
+fn train_of(case: &Case) -> Result<Train, AnalysisError> {
+    let spec = case
+        .train
+        .as_ref()
+        .ok_or_else(|| AnalysisError("a passage needs a train: add `train = library.paper_hst`".into()))?;
+    crate::train::build(spec).map_err(|e| AnalysisError(format!("the train cannot be built: {e:?}")))
+}
+
+fn soil_note(options: &PassageOptions, out: &mut RunOutput, label: &str) {
+    if options.soil != SoilSetting::Off {
+        let _ = writeln!(
+            out.text,
+            "  note: `soil = {}` asked, but passages on the soil are not implemented yet; {label} runs on the fixed base only",
+            if options.soil == SoilSetting::On { "on" } else { "both" }
+        );
+    }
+}
+
+fn speed_tag(v: f64) -> String {
+    let s = format!("{v:.1}");
+    format!("{}ms", s.trim_end_matches(".0").replace('.', "p"))
+}
+
+/// The load transmitted at a fixed section `x` (model x): Σ_a F_a(t) h(x_a(t) − x), h the hat
+/// function of half-width `s` (one sleeper spacing): the axle loads passing one sleeper bay.
+fn transmitted(p: &Passage, prepared: &Prepared, offsets: &[f64], x: f64, s: f64) -> Vec<f64> {
+    let h = &p.history;
+    (0..h.time.len())
+        .map(|n| {
+            let front = prepared.start + p.speed * h.time[n];
+            offsets
+                .iter()
+                .zip(&h.axle_forces)
+                .map(|(o, f)| {
+                    let xi = (front - o - x).abs();
+                    if xi < s { f[n] * (1.0 - xi / s) } else { 0.0 }
+                })
+                .sum()
+        })
+        .collect()
+}
+
+#[allow(clippy::too_many_arguments)]
+pub(super) fn passage_analysis(
+    case: &Case,
+    label: &str,
+    speeds: &[f64],
+    options: &PassageOptions,
+    a: &Assembled,
+    modes: &ModalSolution,
+    fit: &DampingFit,
+    log: &mut dyn FnMut(&str),
+    out: &mut RunOutput,
+) -> Result<(), AnalysisError> {
+    let train = train_of(case)?;
+    log(&format!("passage: preparing the {} path", if options.solver == SolverChoice::Full { "full" } else { "modal" }));
+    let prepared = Prepared::new(a, modes, fit, &train, options, solver(options))?;
+    let profile = match (&case.unevenness, options.unevenness) {
+        (Some(u), true) => Some(Profile::new(u)),
+        _ => None,
+    };
+    let comparison = if options.model != VehicleModel::Force {
+        prepared.other_level(&train, VehicleModel::Force)
+    } else {
+        None
+    };
+    let offsets: Vec<f64> = prepared.vehicle.axles.iter().map(|x| x.offset).collect();
+    let midspan = a.bridge.model_x(a.bridge.span / 2.0);
+    let sleeper = case.track.sleeper.spacing;
+    let _ = writeln!(
+        out.text,
+        "\nanalysis {label}: {} at {} speed(s), {:?} train model, {} contact, solver {}, dt = {} s",
+        train.name,
+        speeds.len(),
+        options.model,
+        if options.contact == crate::case::Contact::Hertz { "Hertz" } else { "linear" },
+        prepared.solver_name(),
+        options.dt
+    );
+    soil_note(options, out, "the passage");
+    let _ = writeln!(
+        out.text,
+        "  acceleration band (EN 1990 A2.4.4.2.1): up to {:.1} Hz; the first axle starts at x = {:.1} m",
+        prepared.cutoff,
+        prepared.start - a.bridge.overhang
+    );
+    let mut summary = Vec::new();
+    for &v in speeds {
+        log(&format!("passage: {v} m/s, {} steps", prepared.steps(v)));
+        let smooth = prepared.run(v, None)?;
+        let total = match &profile {
+            Some(p) => Some(prepared.run(v, Some(p))?),
+            None => None,
+        };
+        let main = total.as_ref().unwrap_or(&smooth);
+        let tag = format!("{label}-{}", speed_tag(v));
+        let h = &main.history;
+        let dt = prepared.dt;
+        // Histories at the points.
+        let mut headers = vec!["time_s".to_string()];
+        let mut cols: Vec<&[f64]> = vec![&h.time];
+        for (k, pnt) in prepared.points.iter().enumerate() {
+            headers.push(format!("{}_uz_m", pnt.name));
+            headers.push(format!("{}_az_m_s2", pnt.name));
+            cols.push(&h.outputs[k][0]);
+            cols.push(&h.outputs[k][2]);
+            if total.is_some() {
+                headers.push(format!("{}_az_quasi_static_m_s2", pnt.name));
+                cols.push(&smooth.history.outputs[k][2]);
+            }
+        }
+        let header_refs: Vec<&str> = headers.iter().map(String::as_str).collect();
+        out.file(format!("{tag}.csv"), csv::table(&header_refs, &cols));
+        // Axle forces.
+        let mut fh = vec!["time_s".to_string()];
+        fh.extend((1..=h.axle_forces.len()).map(|i| format!("axle_{i}_n")));
+        let fh_refs: Vec<&str> = fh.iter().map(String::as_str).collect();
+        let mut fc: Vec<&[f64]> = vec![&h.time];
+        fc.extend(h.axle_forces.iter().map(Vec::as_slice));
+        out.file(format!("{tag}-forces.csv"), csv::table(&fh_refs, &fc));
+        // Vehicle and the unevenness under the first axle.
+        let under: Vec<f64> = h
+            .time
+            .iter()
+            .map(|t| profile.as_ref().map_or(0.0, |p| p.at(prepared.start + v * t)))
+            .collect();
+        if !prepared.recorded.is_empty() {
+            let mut vh = vec!["time_s".to_string()];
+            vh.extend(prepared.recorded.iter().map(|(n, _)| format!("{n}_m")));
+            vh.push("unevenness_axle_1_m".into());
+            let vh_refs: Vec<&str> = vh.iter().map(String::as_str).collect();
+            let mut vc: Vec<&[f64]> = vec![&h.time];
+            vc.extend(h.vehicle.iter().map(Vec::as_slice));
+            vc.push(&under);
+            out.file(format!("{tag}-vehicle.csv"), csv::table(&vh_refs, &vc));
+        }
+        // One-third octave bands.
+        let [lo, hi] = OCTAVE_RANGE;
+        let octave = |x: &[f64]| third_octave(x, dt, lo, hi);
+        let deck = octave(&h.outputs[0][2]);
+        let centres: Vec<f64> = deck.bands.iter().map(|b| b.centre).collect();
+        let mut oh = vec!["centre_hz".to_string(), format!("{}_az_rms_m_s2", prepared.points[0].name)];
+        let mut oc: Vec<Vec<f64>> = vec![centres.clone(), deck.rms.clone()];
+        let quasi = total.as_ref().map(|_| octave(&smooth.history.outputs[0][2]));
+        if let Some(q) = &quasi {
+            oh.push(format!("{}_az_quasi_static_rms_m_s2", prepared.points[0].name));
+            oc.push(q.rms.clone());
+        }
+        let load = octave(&transmitted(main, &prepared, &offsets, midspan, sleeper));
+        oh.push("load_midspan_rms_n".into());
+        oc.push(load.rms.clone());
+        let force_run = match &comparison {
+            Some((veh, st)) => Some(prepared.run_vehicle(veh, st, &[], v, None)?),
+            None => None,
+        };
+        let force_load = force_run
+            .as_ref()
+            .map(|r| octave(&transmitted(r, &prepared, &offsets, midspan, sleeper)));
+        if let Some(f) = &force_load {
+            oh.push("load_midspan_moving_force_rms_n".into());
+            oc.push(f.rms.clone());
+        }
+        let vehicle_bands: Vec<(String, Vec<f64>)> = prepared
+            .recorded
+            .iter()
+            .zip(&h.vehicle)
+            .map(|((n, _), x)| (n.clone(), octave(x).rms))
+            .collect();
+        for (n, b) in &vehicle_bands {
+            oh.push(format!("{n}_rms_m"));
+            oc.push(b.clone());
+        }
+        if profile.is_some() {
+            oh.push("unevenness_axle_1_rms_m".into());
+            oc.push(octave(&under).rms);
+        }
+        let oh_refs: Vec<&str> = oh.iter().map(String::as_str).collect();
+        let oc_refs: Vec<&[f64]> = oc.iter().map(Vec::as_slice).collect();
+        out.file(format!("{tag}-octave.csv"), csv::table(&oh_refs, &oc_refs));
+        // Plots.
+        let mut plot = svg::Plot::new(
+            format!("Deck acceleration at {}, {v} m/s", prepared.points[0].name),
+            "time (s)",
+            "vertical acceleration (m/s²)",
+        );
+        plot.series.push(svg::Series::line(
+            if total.is_some() { "total" } else { "smooth track" },
+            h.time.clone(),
+            h.outputs[0][2].clone(),
+        ));
+        if total.is_some() {
+            plot.series.push(svg::Series::line(
+                "quasi-static (smooth track)",
+                smooth.history.time.clone(),
+                smooth.history.outputs[0][2].clone(),
+            ));
+        }
+        out.file(format!("{tag}.svg"), svg::render(&plot));
+        let mut bands = svg::Plot::new(
+            format!("One-third octave bands of the deck acceleration at {}, {v} m/s (Fig. 11)", prepared.points[0].name),
+            "frequency (Hz)",
+            "rms acceleration (m/s²)",
+        );
+        bands.x_log = true;
+        bands.y_log = true;
+        bands.series.push(svg::Series::line("total", centres.clone(), deck.rms.clone()));
+        if let Some(q) = &quasi {
+            bands.series.push(svg::Series::line("quasi-static", centres.clone(), q.rms.clone()));
+        }
+        out.file(format!("{tag}-octave.svg"), svg::render(&bands));
+        if let Some(f) = &force_load {
+            let mut lp = svg::Plot::new(
+                format!("Load transmitted at midspan, {v} m/s (Fig. 9)"),
+                "frequency (Hz)",
+                "rms force (N)",
+            );
+            lp.x_log = true;
+            lp.y_log = true;
+            lp.series.push(svg::Series::line(format!("{:?}", options.model), centres.clone(), load.rms.clone()));
+            lp.series.push(svg::Series::line("moving forces", centres.clone(), f.rms.clone()));
+            let lb = train.layout_lengths();
+            if let Some((bogie, axle)) = lb {
+                lp.vlines.push((v / bogie, format!("f_b = v/{bogie:.1} m")));
+                lp.vlines.push((v / axle, format!("f_a = v/{axle:.1} m")));
+            }
+            out.file(format!("{tag}-load.svg"), svg::render(&lp));
+        }
+        if !vehicle_bands.is_empty() {
+            let mut vp = svg::Plot::new(
+                format!("One-third octave bands of the vehicle's displacement, {v} m/s (Fig. 10)"),
+                "frequency (Hz)",
+                "rms displacement (m)",
+            );
+            vp.x_log = true;
+            vp.y_log = true;
+            for (n, b) in &vehicle_bands {
+                vp.series.push(svg::Series::line(n.clone(), centres.clone(), b.clone()));
+            }
+            if profile.is_some() {
+                vp.series
+                    .push(svg::Series::line("unevenness", centres.clone(), octave(&under).rms));
+            }
+            out.file(format!("{tag}-vehicle.svg"), svg::render(&vp));
+        }
+        // Text and summary.
+        let _ = writeln!(out.text, "  {v} m/s ({} steps):", h.time.len() - 1);
+        for (k, pnt) in prepared.points.iter().enumerate() {
+            let pk = main.peaks[k];
+            let qs = if total.is_some() {
+                format!(", quasi-static {:.3} m/s²", smooth.peaks[k].acceleration_filtered)
+            } else {
+                String::new()
+            };
+            let _ = writeln!(
+                out.text,
+                "    {:<24} max |a| {:.3} m/s² in band ({:.3} raw){qs}   max |u| {:.3} mm",
+                pnt.name,
+                pk.acceleration_filtered,
+                pk.acceleration,
+                1e3 * pk.displacement
+            );
+        }
+        let (fmin, fmax) = h
+            .axle_forces
+            .iter()
+            .flatten()
+            .fold((f64::MAX, f64::MIN), |(lo, hi), &f| (lo.min(f), hi.max(f)));
+        let _ = writeln!(
+            out.text,
+            "    contact forces per axle: {:.1} … {:.1} kN (static {:.1} … {:.1} kN)",
+            fmin / 1e3,
+            fmax / 1e3,
+            prepared.vehicle.axles.iter().map(|x| x.static_load).fold(f64::MAX, f64::min) / 1e3,
+            prepared.vehicle.axles.iter().map(|x| x.static_load).fold(0.0, f64::max) / 1e3,
+        );
+        if h.lost_steps > 0 {
+            let _ = writeln!(
+                out.text,
+                "    warning: a wheel {} in {} steps, first at t = {:.3} s{}",
+                if options.contact == crate::case::Contact::Hertz {
+                    "lost contact"
+                } else {
+                    "pulled on the rail (the linear contact went into tension)"
+                },
+                h.lost_steps,
+                h.first_loss.unwrap_or(0.0),
+                if options.contact == crate::case::Contact::Linear {
+                    "; `contact = hertz` lets it lift"
+                } else {
+                    ""
+                }
+            );
+        }
+        summary.push(json!({
+            "speed_m_s": v,
+            "steps": h.time.len() - 1,
+            "peaks": prepared.points.iter().zip(&main.peaks).map(|(p, k)| json!({"point": p.name, "peaks": k})).collect::<Vec<_>>(),
+            "quasi_static_peaks": total.as_ref().map(|_| smooth.peaks.clone()),
+            "axle_force_min_n": fmin,
+            "axle_force_max_n": fmax,
+            "lost_contact_steps": h.lost_steps,
+        }));
+    }
+    out.summary.insert(
+        label.to_string(),
+        json!({
+            "kind": "passage",
+            "train": train.name,
+            "model": format!("{:?}", options.model),
+            "solver": prepared.solver_name(),
+            "acceleration_band_hz": prepared.cutoff,
+            "speeds": summary,
+        }),
+    );
+    Ok(())
+}
+
+/// Local maxima of `y` above `floor`, as indices.
+fn local_peaks(y: &[f64], floor: f64) -> Vec<usize> {
+    (0..y.len())
+        .filter(|&i| {
+            y[i] >= floor
+                && (i == 0 || y[i] >= y[i - 1])
+                && (i + 1 == y.len() || y[i] > y[i + 1])
+                && i > 0
+                && i + 1 < y.len()
+        })
+        .collect()
+}
+
+/// The resonance speeds V_{n,i} = f d / i within [lo, hi].
+pub fn resonance_speeds(f: f64, d: f64, lo: f64, hi: f64) -> Vec<(usize, f64)> {
+    (1..200)
+        .map(|i| (i, f * d / i as f64))
+        .filter(|&(_, v)| v >= lo && v <= hi)
+        .collect()
+}
+
+#[allow(clippy::too_many_arguments)]
+pub(super) fn sweep_analysis(
+    case: &Case,
+    label: &str,
+    range: [f64; 3],
+    options: &PassageOptions,
+    limit: f64,
+    a: &Assembled,
+    modes: &ModalSolution,
+    fit: &DampingFit,
+    log: &mut dyn FnMut(&str),
+    out: &mut RunOutput,
+) -> Result<(), AnalysisError> {
+    let train = train_of(case)?;
+    let speeds = crate::case::sweep_speeds(range);
+    log(&format!(
+        "sweep: preparing the {} path",
+        if options.solver == SolverChoice::Full { "full" } else { "modal" }
+    ));
+    let started = std::time::Instant::now();
+    let prepared = Prepared::new(a, modes, fit, &train, options, solver(options))?;
+    let prepare_seconds = started.elapsed().as_secs_f64();
+    let profile = match (&case.unevenness, options.unevenness) {
+        (Some(u), true) => Some(Profile::new(u)),
+        _ => None,
+    };
+    log(&format!("sweep: {} passages on {} threads", speeds.len(), rayon::current_num_threads()));
+    let total = speeds.len();
+    let terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let progress = move |done: usize| {
+        if terminal {
+            eprint!("\r  sweep: {done}/{total} passages");
+            if done == total {
+                eprintln!();
+            }
+        }
+    };
+    let started = std::time::Instant::now();
+    let results = prepared.sweep(&speeds, profile.as_ref(), &progress)?;
+    let sweep_seconds = started.elapsed().as_secs_f64();
+    let n_points = prepared.points.len();
+    let column = |k: usize, f: fn(&super::passage::Peaks) -> f64| -> Vec<f64> {
+        results.iter().map(|r| f(&r.peaks[k])).collect()
+    };
+    // Resonance speeds from the model's deck modes and the train's characteristic distance.
+    let d = train.characteristic_distance();
+    let (lo, hi) = (range[0], range[1]);
+    let deck_f: Vec<(usize, f64)> = (1..=4)
+        .filter_map(|n| modes.deck_mode(n).map(|i| (n, modes.frequencies[i])))
+        .collect();
+    let f1 = deck_f.first().map_or(0.0, |x| x.1);
+    let v1 = resonance_speeds(f1, d, lo, hi);
+    let a0 = column(0, |p| p.acceleration_filtered);
+    let amax = a0.iter().cloned().fold(0.0, f64::max);
+    let observed: Vec<usize> = local_peaks(&a0, 0.1 * amax);
+    let _ = writeln!(
+        out.text,
+        "\nanalysis {label}: {} from {lo} to {hi} m/s every {} m/s ({} passages), {:?} train model{}, solver {}",
+        train.name,
+        range[2],
+        speeds.len(),
+        options.model,
+        if profile.is_some() { ", with unevenness" } else { ", smooth track" },
+        prepared.solver_name()
+    );
+    soil_note(options, out, "the sweep");
+    let _ = writeln!(
+        out.text,
+        "  {:.1} s to prepare, {:.1} s for the passages ({:.2} s each on {} threads)",
+        prepare_seconds,
+        sweep_seconds,
+        sweep_seconds * rayon::current_num_threads() as f64 / speeds.len().max(1) as f64,
+        rayon::current_num_threads()
+    );
+    let _ = writeln!(
+        out.text,
+        "  characteristic distance d = {d:.2} m (the train's spectrum); f1 = {f1:.3} Hz; acceleration band up to {:.1} Hz",
+        prepared.cutoff
+    );
+    let _ = writeln!(out.text, "  {:<10} {:>10}  {:>16}", "resonance", "V (m/s)", "nearest peak");
+    for &(i, v) in &v1 {
+        let near = observed
+            .iter()
+            .min_by(|&&x, &&y| (speeds[x] - v).abs().total_cmp(&(speeds[y] - v).abs()));
+        let text = near.map_or("-".to_string(), |&k| format!("{:.1} m/s: {:.3} m/s²", speeds[k], a0[k]));
+        let _ = writeln!(out.text, "  V_1,{i:<5} {v:>10.2}  {text:>16}");
+    }
+    let peak_index = (0..a0.len()).max_by(|&x, &y| a0[x].total_cmp(&a0[y]));
+    if let Some(k) = peak_index {
+        let _ = writeln!(
+            out.text,
+            "  largest: {:.3} m/s² at {:.1} m/s ({} in the band up to {:.1} Hz)",
+            a0[k],
+            speeds[k],
+            prepared.points[0].name,
+            prepared.cutoff
+        );
+    }
+    let over: Vec<f64> = speeds.iter().zip(&a0).filter(|(_, a)| **a > limit).map(|(v, _)| *v).collect();
+    if over.is_empty() {
+        let _ = writeln!(out.text, "  the limit {limit} m/s² is not exceeded at any speed");
+    } else {
+        let _ = writeln!(
+            out.text,
+            "  the limit {limit} m/s² is exceeded at {} speed(s): {}",
+            over.len(),
+            ranges(&over, range[2])
+        );
+    }
+    // Files.
+    let mut headers = vec!["speed_m_s".to_string()];
+    let mut cols: Vec<Vec<f64>> = vec![speeds.clone()];
+    for (k, p) in prepared.points.iter().enumerate() {
+        headers.push(format!("{}_max_az_band_m_s2", p.name));
+        cols.push(column(k, |x| x.acceleration_filtered));
+        headers.push(format!("{}_max_az_raw_m_s2", p.name));
+        cols.push(column(k, |x| x.acceleration));
+        headers.push(format!("{}_max_uz_m", p.name));
+        cols.push(column(k, |x| x.displacement));
+    }
+    let h_refs: Vec<&str> = headers.iter().map(String::as_str).collect();
+    let c_refs: Vec<&[f64]> = cols.iter().map(Vec::as_slice).collect();
+    out.file(format!("{label}.csv"), csv::table(&h_refs, &c_refs));
+    let mut plot = svg::Plot::new(
+        format!("Maximum deck acceleration against speed ({})", train.name),
+        "train speed (m/s)",
+        "max |a| (m/s²)",
+    );
+    for (k, p) in prepared.points.iter().enumerate().take(n_points) {
+        plot.series.push(svg::Series::line(
+            format!("{} (band up to {:.0} Hz)", p.name, prepared.cutoff),
+            speeds.clone(),
+            column(k, |x| x.acceleration_filtered),
+        ));
+    }
+    plot.hlines.push((limit, format!("limit {limit} m/s²")));
+    for &(i, v) in &v1 {
+        plot.vlines.push((v, format!("V1,{i}")));
+    }
+    out.file(format!("{label}.svg"), svg::render(&plot));
+    out.summary.insert(
+        label.to_string(),
+        json!({
+            "kind": "sweep",
+            "train": train.name,
+            "model": format!("{:?}", options.model),
+            "solver": prepared.solver_name(),
+            "unevenness": profile.is_some(),
+            "speeds_m_s": speeds,
+            "characteristic_distance_m": d,
+            "deck_frequencies_hz": deck_f,
+            "resonance_speeds_mode_1": v1.iter().map(|(i, v)| json!({"i": i, "speed_m_s": v})).collect::<Vec<_>>(),
+            "observed_peaks_m_s": observed.iter().map(|&k| speeds[k]).collect::<Vec<_>>(),
+            "limit_m_s2": limit,
+            "exceeded_at_m_s": over,
+            "acceleration_band_hz": prepared.cutoff,
+            "max_az_band_m_s2": a0,
+            "seconds": {"prepare": prepare_seconds, "passages": sweep_seconds},
+        }),
+    );
+    Ok(())
+}
+
+/// Speeds as ranges: "80-85, 90 m/s".
+fn ranges(v: &[f64], step: f64) -> String {
+    let mut parts = Vec::new();
+    let mut start = v[0];
+    let mut last = v[0];
+    for &x in &v[1..] {
+        if x - last > 1.5 * step {
+            parts.push((start, last));
+            start = x;
+        }
+        last = x;
+    }
+    parts.push((start, last));
+    parts
+        .iter()
+        .map(|(a, b)| if a == b { format!("{a}") } else { format!("{a}-{b}") })
+        .collect::<Vec<_>>()
+        .join(", ")
+        + " m/s"
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn resonance_speeds_of_the_paper_train() {
+        // V_{1,i} = f1 d / i with f1 = 9.4 Hz, d = 18.7 m: 175.8, 87.9, 58.6, 43.9, 35.2, 29.3 …
+        let v = resonance_speeds(9.4, 18.7, 20.0, 120.0);
+        assert_eq!(v.first().map(|x| x.0), Some(2));
+        assert!((v[0].1 - 87.89).abs() < 0.01);
+        assert!(v.iter().all(|x| x.1 >= 20.0));
+        assert_eq!(v.len(), 8);
+    }
+
+    #[test]
+    fn peaks_and_ranges() {
+        let y = [0.0, 1.0, 3.0, 2.0, 2.5, 2.4, 0.1];
+        assert_eq!(local_peaks(&y, 0.5), vec![2, 4]);
+        assert_eq!(ranges(&[80.0, 80.5, 81.0, 90.0], 0.5), "80-81, 90 m/s");
+    }
+}
