@@ -1072,9 +1072,9 @@ const SOLVER_MODAL: Field = f(
 const MODAL_CUTOFF: Field = f(
     "modal_cutoff",
     Quantity(Dim::FREQUENCY),
-    Si(150.0),
+    Si(100.0),
     Positive,
-    "Highest mode kept on the modal path.",
+    "Highest mode kept on the modal path (above the EN 1990 A2 acceleration band of max(30 Hz, 1.5 f1, f3); the rails' residual flexibility stands in for the rest).",
 );
 const CONTACT_STIFFNESS: Field = f(
     "contact_stiffness",

@@ -272,13 +272,15 @@ pub struct ModalState {
     /// The rail forces of the last step (for the residual part of the outputs).
     g: Vec<(usize, f64)>,
     /// The outputs' residual (quasi-static, beyond the modes) displacement, velocity and
-    /// acceleration, the last two by backward differences (Newmark's relations ring at the
-    /// Nyquist frequency on a piecewise-smooth history): a deck under a passing axle has a
+    /// acceleration, the last two by second-order backward differences (Newmark's relations ring
+    /// at the Nyquist frequency on a piecewise-smooth history; a first-order difference lags a
+    /// step, 0.4 % of the peak): a deck under a passing axle has a
     /// quasi-static residual whose second derivative at the axle passing rates is not negligible
     /// (4 % of the peak deck acceleration of the paper case at 80 m/s without it).
     residual: [Vec<f64>; 3],
     residual_new: Vec<f64>,
-    residual_previous: Vec<f64>,
+    /// u_{n−1} and u_{n−2} of the residual.
+    residual_previous: Vec<[f64; 2]>,
 }
 
 impl ModalStructure {
@@ -418,7 +420,7 @@ impl Structure for ModalStructure {
                 vec![0.0; self.phi_out.nrows()],
             ],
             residual_new: vec![0.0; self.phi_out.nrows()],
-            residual_previous: residual_u,
+            residual_previous: residual_u.iter().map(|&x| [x, x]).collect(),
         }
     }
 
@@ -469,15 +471,16 @@ impl Structure for ModalStructure {
         for (k, value) in s.residual_new.iter_mut().enumerate() {
             *value = g.iter().map(|&(r, f)| self.residual_out[(k, r)] * f).sum();
         }
-        // Backward differences over u_{n−1}, u_n, u_{n+1} (at rest before t = 0).
+        // Second-order backward differences over u_{n−2} … u_{n+1} (at rest before t = 0):
+        // u' ≈ (3u_{n+1} − 4u_n + u_{n−1})/(2Δt), u'' ≈ (2u_{n+1} − 5u_n + 4u_{n−1} − u_{n−2})/Δt².
         let dt = self.dt;
         let [u, v, acc] = &mut s.residual;
         for k in 0..u.len() {
-            let (un, unm1) = (u[k], s.residual_previous[k]);
+            let (un, [unm1, unm2]) = (u[k], s.residual_previous[k]);
             let un1 = s.residual_new[k];
-            v[k] = (un1 - un) / dt;
-            acc[k] = (un1 - 2.0 * un + unm1) / (dt * dt);
-            s.residual_previous[k] = un;
+            v[k] = (3.0 * un1 - 4.0 * un + unm1) / (2.0 * dt);
+            acc[k] = (2.0 * un1 - 5.0 * un + 4.0 * unm1 - unm2) / (dt * dt);
+            s.residual_previous[k] = [un, unm1];
             u[k] = un1;
         }
     }
