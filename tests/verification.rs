@@ -24,7 +24,7 @@ fn every_family_is_tested() {
     let names: Vec<&str> = verify::FAMILIES.iter().map(|f| f.name).collect();
     assert_eq!(
         names,
-        ["train", "fem", "bridge", "lamb", "soil", "unevenness"],
+        ["train", "fem", "bridge", "lamb", "soil", "unevenness", "passage"],
         "add a test below for each new family"
     );
 }
@@ -57,4 +57,9 @@ fn soil() {
 #[test]
 fn unevenness() {
     run_family("unevenness");
+}
+
+#[test]
+fn passage() {
+    run_family("passage");
 }

@@ -100,7 +100,9 @@ impl<'a> Prepared<'a> {
         let bm = &a.bridge;
         let sys = &a.system;
         if bm.rails[0].is_empty() {
-            return Err(AnalysisError("a passage needs the track: the model has no rails".into()));
+            return Err(AnalysisError(
+                "a passage needs the track: the model has no rails".into(),
+            ));
         }
         let vehicle = Vehicle::new(train, options.model).ok_or_else(|| {
             AnalysisError(format!(
@@ -305,7 +307,10 @@ fn recorded_coordinates(vehicle: &Vehicle) -> Vec<(String, usize)> {
 /// below it).
 fn modes_below(a: &Assembled, modes: &ModalSolution, cutoff: f64) -> Result<(faer::Mat<f64>, Vec<f64>), AnalysisError> {
     let take = |shapes: faer::MatRef<'_, f64>, omega: &[f64]| {
-        let n = omega.iter().take_while(|w| **w / std::f64::consts::TAU <= cutoff).count();
+        let n = omega
+            .iter()
+            .take_while(|w| **w / std::f64::consts::TAU <= cutoff)
+            .count();
         (shapes.subcols(0, n).to_owned(), omega[..n].to_vec())
     };
     if modes.frequencies.last().is_some_and(|f| *f > cutoff) {
@@ -363,7 +368,11 @@ mod tests {
         let speeds = list(env("HST_SPEEDS", "80"));
         let cutoffs = list(env("HST_CUTOFFS", "100"));
         let profile = (env("HST_UNEVEN", "0") == "1").then(|| Profile::new(case.unevenness.as_ref().unwrap()));
-        println!("model {:.1} s, cutoff {:.1} Hz", t0.elapsed().as_secs_f64(), acceleration_cutoff(&modes));
+        println!(
+            "model {:.1} s, cutoff {:.1} Hz",
+            t0.elapsed().as_secs_f64(),
+            acceleration_cutoff(&modes)
+        );
         let mut solvers: Vec<Solver> = cutoffs.iter().map(|&c| Solver::Modal { cutoff: c }).collect();
         solvers.push(Solver::Full);
         let mut table: Vec<(String, Vec<[f64; 4]>)> = Vec::new();
@@ -377,10 +386,19 @@ mod tests {
                 .map(|&v| {
                     let r = p.run(v, profile.as_ref()).unwrap();
                     let fmax = r.history.axle_forces.iter().flatten().fold(0.0f64, |m, x| m.max(*x));
-                    [r.peaks[0].acceleration_filtered, r.peaks[0].acceleration, r.peaks[0].displacement, fmax]
+                    [
+                        r.peaks[0].acceleration_filtered,
+                        r.peaks[0].acceleration,
+                        r.peaks[0].displacement,
+                        fmax,
+                    ]
                 })
                 .collect();
-            println!("{}: prepare {prep:.1} s, {:.2} s per passage", p.solver_name(), t.elapsed().as_secs_f64() / speeds.len() as f64);
+            println!(
+                "{}: prepare {prep:.1} s, {:.2} s per passage",
+                p.solver_name(),
+                t.elapsed().as_secs_f64() / speeds.len() as f64
+            );
             table.push((p.solver_name(), rows));
         }
         let reference = table.last().unwrap().1.clone();

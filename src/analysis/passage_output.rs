@@ -90,7 +90,14 @@ pub(super) fn passage_analysis(
     out: &mut RunOutput,
 ) -> Result<(), AnalysisError> {
     let train = train_of(case)?;
-    log(&format!("passage: preparing the {} path", if options.solver == SolverChoice::Full { "full" } else { "modal" }));
+    log(&format!(
+        "passage: preparing the {} path",
+        if options.solver == SolverChoice::Full {
+            "full"
+        } else {
+            "modal"
+        }
+    ));
     let prepared = Prepared::new(a, modes, fit, &train, options, solver(options))?;
     let profile = match (&case.unevenness, options.unevenness) {
         (Some(u), true) => Some(Profile::new(u)),
@@ -110,7 +117,11 @@ pub(super) fn passage_analysis(
         train.name,
         speeds.len(),
         options.model,
-        if options.contact == crate::case::Contact::Hertz { "Hertz" } else { "linear" },
+        if options.contact == crate::case::Contact::Hertz {
+            "Hertz"
+        } else {
+            "linear"
+        },
         prepared.solver_name(),
         options.dt
     );
@@ -176,7 +187,10 @@ pub(super) fn passage_analysis(
         let octave = |x: &[f64]| third_octave(x, dt, lo, hi);
         let deck = octave(&h.outputs[0][2]);
         let centres: Vec<f64> = deck.bands.iter().map(|b| b.centre).collect();
-        let mut oh = vec!["centre_hz".to_string(), format!("{}_az_rms_m_s2", prepared.points[0].name)];
+        let mut oh = vec![
+            "centre_hz".to_string(),
+            format!("{}_az_rms_m_s2", prepared.points[0].name),
+        ];
         let mut oc: Vec<Vec<f64>> = vec![centres.clone(), deck.rms.clone()];
         let quasi = total.as_ref().map(|_| octave(&smooth.history.outputs[0][2]));
         if let Some(q) = &quasi {
@@ -234,15 +248,22 @@ pub(super) fn passage_analysis(
         }
         out.file(format!("{tag}.svg"), svg::render(&plot));
         let mut bands = svg::Plot::new(
-            format!("One-third octave bands of the deck acceleration at {}, {v} m/s (Fig. 11)", prepared.points[0].name),
+            format!(
+                "One-third octave bands of the deck acceleration at {}, {v} m/s (Fig. 11)",
+                prepared.points[0].name
+            ),
             "frequency (Hz)",
             "rms acceleration (m/s²)",
         );
         bands.x_log = true;
         bands.y_log = true;
-        bands.series.push(svg::Series::line("total", centres.clone(), deck.rms.clone()));
+        bands
+            .series
+            .push(svg::Series::line("total", centres.clone(), deck.rms.clone()));
         if let Some(q) = &quasi {
-            bands.series.push(svg::Series::line("quasi-static", centres.clone(), q.rms.clone()));
+            bands
+                .series
+                .push(svg::Series::line("quasi-static", centres.clone(), q.rms.clone()));
         }
         out.file(format!("{tag}-octave.svg"), svg::render(&bands));
         if let Some(f) = &force_load {
@@ -253,8 +274,13 @@ pub(super) fn passage_analysis(
             );
             lp.x_log = true;
             lp.y_log = true;
-            lp.series.push(svg::Series::line(format!("{:?}", options.model), centres.clone(), load.rms.clone()));
-            lp.series.push(svg::Series::line("moving forces", centres.clone(), f.rms.clone()));
+            lp.series.push(svg::Series::line(
+                format!("{:?}", options.model),
+                centres.clone(),
+                load.rms.clone(),
+            ));
+            lp.series
+                .push(svg::Series::line("moving forces", centres.clone(), f.rms.clone()));
             let lb = train.layout_lengths();
             if let Some((bogie, axle)) = lb {
                 lp.vlines.push((v / bogie, format!("f_b = v/{bogie:.1} m")));
@@ -307,7 +333,13 @@ pub(super) fn passage_analysis(
             "    contact forces per axle: {:.1} … {:.1} kN (static {:.1} … {:.1} kN)",
             fmin / 1e3,
             fmax / 1e3,
-            prepared.vehicle.axles.iter().map(|x| x.static_load).fold(f64::MAX, f64::min) / 1e3,
+            prepared
+                .vehicle
+                .axles
+                .iter()
+                .map(|x| x.static_load)
+                .fold(f64::MAX, f64::min)
+                / 1e3,
             prepared.vehicle.axles.iter().map(|x| x.static_load).fold(0.0, f64::max) / 1e3,
         );
         if h.lost_steps > 0 {
@@ -390,7 +422,11 @@ pub(super) fn sweep_analysis(
     let speeds = crate::case::sweep_speeds(range);
     log(&format!(
         "sweep: preparing the {} path",
-        if options.solver == SolverChoice::Full { "full" } else { "modal" }
+        if options.solver == SolverChoice::Full {
+            "full"
+        } else {
+            "modal"
+        }
     ));
     let started = std::time::Instant::now();
     let prepared = Prepared::new(a, modes, fit, &train, options, solver(options))?;
@@ -399,7 +435,11 @@ pub(super) fn sweep_analysis(
         (Some(u), true) => Some(Profile::new(u)),
         _ => None,
     };
-    log(&format!("sweep: {} passages on {} threads", speeds.len(), rayon::current_num_threads()));
+    log(&format!(
+        "sweep: {} passages on {} threads",
+        speeds.len(),
+        rayon::current_num_threads()
+    ));
     let total = speeds.len();
     let terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
     let progress = move |done: usize| {
@@ -427,7 +467,7 @@ pub(super) fn sweep_analysis(
     let v1 = resonance_speeds(f1, d, lo, hi);
     let a0 = column(0, |p| p.acceleration_filtered);
     let amax = a0.iter().cloned().fold(0.0, f64::max);
-    let observed: Vec<usize> = local_peaks(&a0, 0.1 * amax);
+    let observed: Vec<usize> = local_peaks(&a0, 0.05 * amax);
     let _ = writeln!(
         out.text,
         "\nanalysis {label}: {} from {lo} to {hi} m/s every {} m/s ({} passages), {:?} train model{}, solver {}",
@@ -435,7 +475,11 @@ pub(super) fn sweep_analysis(
         range[2],
         speeds.len(),
         options.model,
-        if profile.is_some() { ", with unevenness" } else { ", smooth track" },
+        if profile.is_some() {
+            ", with unevenness"
+        } else {
+            ", smooth track"
+        },
         prepared.solver_name()
     );
     soil_note(options, out, "the sweep");
@@ -449,15 +493,27 @@ pub(super) fn sweep_analysis(
     );
     let _ = writeln!(
         out.text,
-        "  characteristic distance d = {d:.2} m (the train's spectrum); f1 = {f1:.3} Hz; acceleration band up to {:.1} Hz",
+        "  characteristic distance d = {d:.2} m; f1 = {f1:.3} Hz; acceleration band up to {:.1} Hz",
         prepared.cutoff
     );
-    let _ = writeln!(out.text, "  {:<10} {:>10}  {:>16}", "resonance", "V (m/s)", "nearest peak");
+    let _ = writeln!(
+        out.text,
+        "  {:<10} {:>10}  {:>16}",
+        "resonance", "V (m/s)", "nearest peak"
+    );
     for &(i, v) in &v1 {
-        let near = observed
+        // The largest response within ±4 % of V, if it is a peak of the curve there.
+        let window: Vec<usize> = (0..speeds.len())
+            .filter(|&k| (speeds[k] - v).abs() <= 0.04 * v)
+            .collect();
+        let near = window
             .iter()
-            .min_by(|&&x, &&y| (speeds[x] - v).abs().total_cmp(&(speeds[y] - v).abs()));
-        let text = near.map_or("-".to_string(), |&k| format!("{:.1} m/s: {:.3} m/s²", speeds[k], a0[k]));
+            .copied()
+            .max_by(|&x, &y| a0[x].total_cmp(&a0[y]))
+            .filter(|&k| k > 0 && k + 1 < a0.len() && a0[k] >= a0[k - 1] && a0[k] >= a0[k + 1]);
+        let text = near.map_or("no peak within 4 %".to_string(), |k| {
+            format!("{:.1} m/s: {:.3} m/s²", speeds[k], a0[k])
+        });
         let _ = writeln!(out.text, "  V_1,{i:<5} {v:>10.2}  {text:>16}");
     }
     let peak_index = (0..a0.len()).max_by(|&x, &y| a0[x].total_cmp(&a0[y]));
@@ -465,13 +521,15 @@ pub(super) fn sweep_analysis(
         let _ = writeln!(
             out.text,
             "  largest: {:.3} m/s² at {:.1} m/s ({} in the band up to {:.1} Hz)",
-            a0[k],
-            speeds[k],
-            prepared.points[0].name,
-            prepared.cutoff
+            a0[k], speeds[k], prepared.points[0].name, prepared.cutoff
         );
     }
-    let over: Vec<f64> = speeds.iter().zip(&a0).filter(|(_, a)| **a > limit).map(|(v, _)| *v).collect();
+    let over: Vec<f64> = speeds
+        .iter()
+        .zip(&a0)
+        .filter(|(_, a)| **a > limit)
+        .map(|(v, _)| *v)
+        .collect();
     if over.is_empty() {
         let _ = writeln!(out.text, "  the limit {limit} m/s² is not exceeded at any speed");
     } else {

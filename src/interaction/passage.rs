@@ -419,10 +419,7 @@ pub fn run<S: Structure>(
     let mut gmat = vec![0.0; p * p];
     let mut delta0 = vec![0.0; p];
     let mut axle_f = vec![0.0; axles];
-    let scale = vehicle
-        .axles
-        .iter()
-        .fold(0.0f64, |m, a| m.max(a.static_load / 2.0));
+    let scale = vehicle.axles.iter().fold(0.0f64, |m, a| m.max(a.static_load / 2.0));
 
     let mut history = History::default();
     let n_out = structure.output_count();
@@ -453,22 +450,20 @@ pub fn run<S: Structure>(
         0.5 * (kin + strain) - vehicle.gravity.dot(&vs.z)
     };
     let contact_energy = |contacts: &Contacts, f: &[f64]| -> f64 {
-        (0..p)
-            .map(|j| 0.5 * contacts.beyond[j] * f[j] * f[j])
-            .sum::<f64>()
+        (0..p).map(|j| 0.5 * contacts.beyond[j] * f[j] * f[j]).sum::<f64>()
             + (0..p)
-            .map(|j| match &setup.law {
-                Law::Linear { k } => 0.5 * f[j] * f[j] / k,
-                Law::Hertz { c } => {
-                    // ∫ C δ^{3/2} dδ = 0.4 C δ^{5/2}, δ = (F/C)^{2/3}.
-                    if f[j] > 0.0 {
-                        0.4 * f[j] * (f[j] / c[j]).powf(2.0 / 3.0)
-                    } else {
-                        0.0
+                .map(|j| match &setup.law {
+                    Law::Linear { k } => 0.5 * f[j] * f[j] / k,
+                    Law::Hertz { c } => {
+                        // ∫ C δ^{3/2} dδ = 0.4 C δ^{5/2}, δ = (F/C)^{2/3}.
+                        if f[j] > 0.0 {
+                            0.4 * f[j] * (f[j] / c[j]).powf(2.0 / 3.0)
+                        } else {
+                            0.0
+                        }
                     }
-                }
-            })
-            .sum::<f64>()
+                })
+                .sum::<f64>()
     };
     let slope_power = |contacts: &Contacts, state: &S::State, f: &[f64]| -> f64 {
         (0..p)

@@ -67,13 +67,41 @@ impl Train {
         layout::axle_span(&self.axles.iter().map(|a| a.position).collect::<Vec<_>>())
     }
 
-    /// The train's characteristic distance d of the resonance speeds V = f d / i (paper Eq. 19):
+    /// The train's characteristic distance d of the resonance speeds V = f d / i (paper Eq. 19).
+    /// For a train of vehicles, the most common distance between consecutive bogie centres (the
+    /// paper's "distance between bogies", 18.7 m for its HST, §4.3). For a row of point forces,
     /// the wavelength λ in [`CHARACTERISTIC_RANGE`] at which the axle loads add up best,
     /// max |Σ_k P_k e^{2πi s_k/λ}| (the train's spectrum, as in the signature of EN 1991-2 Annex
-    /// E), scanned every 1 cm and refined by a parabola. For a train of identical coaches it is
-    /// the coach length (the distance between bogies of an articulated train): 18.7 m for the
-    /// paper's HST, D for an HSLM-A train.
+    /// E), scanned every 1 cm and refined by a parabola: D for an HSLM-A train. (The spectrum of
+    /// the paper's HST peaks at 19.3 m, pulled up by its longer end cars; its sweep's resonance
+    /// peak sits at f1·18.7 m / 2.)
     pub fn characteristic_distance(&self) -> f64 {
+        if let Some(mb) = &self.multibody {
+            let mut gaps: Vec<f64> = mb
+                .layout
+                .bogies
+                .windows(2)
+                .map(|w| ((w[1].centre - w[0].centre) * 100.0).round() / 100.0)
+                .collect();
+            gaps.sort_by(f64::total_cmp);
+            let mut best = (0usize, 0.0);
+            let mut i = 0;
+            while i < gaps.len() {
+                let j = gaps[i..].iter().take_while(|g| **g == gaps[i]).count();
+                if j > best.0 {
+                    best = (j, gaps[i]);
+                }
+                i += j;
+            }
+            if best.0 > 0 {
+                return best.1;
+            }
+        }
+        self.signature_distance()
+    }
+
+    /// The wavelength at which the train's spectrum peaks (see [`Train::characteristic_distance`]).
+    pub fn signature_distance(&self) -> f64 {
         let amplitude = |lambda: f64| {
             let (mut re, mut im) = (0.0, 0.0);
             for a in &self.axles {
@@ -94,7 +122,11 @@ impl Train {
         }
         let (a, b, c) = (values[best - 1], values[best], values[best + 1]);
         let denom = a - 2.0 * b + c;
-        if denom.abs() > 0.0 { x + 0.5 * step * (a - c) / denom } else { x }
+        if denom.abs() > 0.0 {
+            x + 0.5 * step * (a - c) / denom
+        } else {
+            x
+        }
     }
 
     /// The lengths of the bogie and axle passing frequencies f_b = v/l_b and f_a = v/l_a (paper
@@ -107,7 +139,10 @@ impl Train {
         let mut best = (0usize, *wheelbases.first()?);
         let mut i = 0;
         while i < wheelbases.len() {
-            let j = wheelbases[i..].iter().take_while(|w| (**w - wheelbases[i]).abs() < 1e-6).count();
+            let j = wheelbases[i..]
+                .iter()
+                .take_while(|w| (**w - wheelbases[i]).abs() < 1e-6)
+                .count();
             if j > best.0 {
                 best = (j, wheelbases[i]);
             }
@@ -233,9 +268,10 @@ mod tests {
             let d = t.characteristic_distance();
             assert!((d - (17.0 + n as f64)).abs() < 0.02, "A{n}: {d}");
         }
-        // The paper's HST: Jacobs bogies 18.7 m apart (paper §4.3).
+        // The paper's HST: Jacobs bogies 18.7 m apart (paper §4.3); its spectrum peaks higher.
         let t = build(&TrainSpec::Library("paper_hst".into())).unwrap();
-        let d = t.characteristic_distance();
-        assert!((d - 18.7).abs() < 0.05, "{d}");
+        assert_eq!(t.characteristic_distance(), 18.7);
+        let s = t.signature_distance();
+        assert!(s > 18.7 && s < 20.0, "{s}");
     }
 }

@@ -9,6 +9,7 @@
 pub mod bridge;
 pub mod fem;
 pub mod lamb;
+pub mod passage;
 pub mod reference;
 pub mod rigid_footing;
 pub mod soil;
@@ -141,6 +142,11 @@ pub const FAMILIES: &[Family] = &[
         name: "unevenness",
         doc: "track unevenness (paper Eqs. 17-18): variance and mean over a period, Welch PSD against χ² bands, Gaussianity of the ensemble as harmonics grow",
         run: unevenness::checks,
+    },
+    Family {
+        name: "passage",
+        doc: "train passages (paper §§3-4.3): the coupled step against Frýba, the train on a rigid track, the energy balance, the reduced path against the full path, moving forces against the multibody train (Fig. 9), the resonance peak (Eq. 19)",
+        run: passage::checks,
     },
 ];
 

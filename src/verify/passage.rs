@@ -1,0 +1,620 @@
+//! Checks of train passages (module `interaction`, `analysis::passage`): the coupled step against
+//! Frýba's closed form on a pair of simply supported rails, the multibody train on a rigid track
+//! against its static axle loads, the energy balance of an undamped passage, the reduced (modal)
+//! path against the full path on the paper's track-bridge, the transmitted load of the moving
+//! force and multibody models at the bogie and axle passing frequencies (paper Fig. 9), and the
+//! sweep's resonance peak at V = f1 d / 2 (paper Eq. 19).
+
+use super::reference::SimplySupportedBeam;
+use super::{Check, Measure, Settings, check};
+use crate::analysis::modal::{assemble_case, damping_fit, solve_until_deck_mode};
+use crate::analysis::passage::{Prepared, Solver, acceleration_cutoff};
+use crate::bridge::model::Parts;
+use crate::case::{Analysis, BogieType, Car, CarEnd, Case, PassageOptions, TrainSpec, VehicleModel};
+use crate::excitation::unevenness::Profile;
+use crate::fem::beam::Section;
+use crate::fem::model::{BeamElement, Model};
+use crate::fem::modes::SubspaceSettings;
+use crate::fem::sparse::{SparseMatrix, assemble_sparse, combine, lowest_modes_sparse};
+use crate::interaction::contact::{Law, PAPER_HERTZ_STIFFNESS};
+use crate::interaction::passage::{self, History, Rails, Setup};
+use crate::interaction::structure::{FullStructure, ModalStructure, Structure};
+use crate::interaction::vehicle::{Vehicle, VehicleStepper};
+use crate::signal::octave::{band_of, third_octave};
+use crate::train::{self, Train};
+
+/// The pair of rails standing in for a bridge: each a simply supported Euler-Bernoulli beam with
+/// half the bridge's EI and mass, so that a train's axle (half its load on each) sees the beam of
+/// `BRIDGE_EI`, `BRIDGE_MASS`.
+const BRIDGE_EI: f64 = 1.0e10;
+const BRIDGE_MASS: f64 = 1.0e4;
+
+fn rail_section(ei: f64, mass: f64) -> Section {
+    let young = 2.1e11;
+    let i = ei / young;
+    Section {
+        young,
+        shear_modulus: 8.1e10,
+        density: 7850.0,
+        area: mass / 7850.0,
+        iy: i,
+        iz: i,
+        torsion: 2.0 * i,
+        shear_area: None,
+        mass_per_length: Some(mass),
+    }
+}
+
+/// Two rails 1.5 m apart along x ∈ [0, span], `n` elements each, vertical bending only; simply
+/// supported at both ends, or (with `fixed`) held at every node (a rigid track).
+fn two_rails(n: usize, span: f64, fixed: bool) -> (Model, [Vec<usize>; 2]) {
+    let mut model = Model::default();
+    let mut rails = [Vec::new(), Vec::new()];
+    for (r, y) in [0.75, -0.75].into_iter().enumerate() {
+        let nodes: Vec<usize> = (0..=n)
+            .map(|i| model.add_frame_node([span * i as f64 / n as f64, y, 0.0]))
+            .collect();
+        for w in nodes.windows(2) {
+            model.beams.push(BeamElement {
+                nodes: [w[0], w[1]],
+                section: rail_section(BRIDGE_EI / 2.0, BRIDGE_MASS / 2.0),
+                up: [0.0, 0.0, 1.0],
+            });
+        }
+        for &nd in &nodes {
+            for c in [0, 1, 3, 5] {
+                model.fix(nd, c);
+            }
+            if fixed {
+                model.fix(nd, 2);
+                model.fix(nd, 4);
+            }
+        }
+        model.fix(nodes[0], 2);
+        model.fix(nodes[n], 2);
+        rails[r] = nodes;
+    }
+    (model, rails)
+}
+
+/// The rails with the wheels on them over their whole length and a rigid track beyond.
+fn whole_rails(model: &Model, dofs: &crate::fem::model::Dofs, rails: &[Vec<usize>; 2]) -> Rails {
+    let mut r = Rails::new(model, dofs, rails).expect("rail lines");
+    r.joins = r.extent();
+    r.end_flexibility = [[0.0; 2]; 2];
+    r
+}
+
+fn max_abs(x: &[f64]) -> f64 {
+    x.iter().fold(0.0f64, |m, v| m.max(v.abs()))
+}
+
+/// max |a − b| / max |b|.
+fn history_error(computed: &[f64], reference: &[f64]) -> f64 {
+    computed
+        .iter()
+        .zip(reference)
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()))
+        / max_abs(reference)
+}
+
+pub fn checks(settings: Settings) -> Vec<Check> {
+    let mut out = Vec::new();
+    fryba(&mut out, settings);
+    rigid_track(&mut out);
+    energy(&mut out, settings);
+    bridge(&mut out, settings);
+    out
+}
+
+/// One force P crossing the pair of rails at α = 0.6, undamped: the full and the modal path
+/// against Frýba's series.
+fn fryba(out: &mut Vec<Check>, settings: Settings) {
+    let span = 20.0;
+    let n = if settings.quick { 20 } else { 40 };
+    let beam = SimplySupportedBeam {
+        span,
+        ei: BRIDGE_EI,
+        mass_per_length: BRIDGE_MASS,
+        zeta: vec![],
+        modes: 60,
+    };
+    let f1 = beam.frequency(1);
+    let alpha = 0.6;
+    let speed = alpha * 2.0 * f1 * span;
+    let dt = 1.0 / f1 / 2000.0;
+    let t_end = span / speed + 2.0 / f1;
+    let p = 100e3;
+    let (model, rails) = two_rails(n, span, false);
+    let Ok(sys) = assemble_sparse(&model) else { return };
+    let rl = whole_rails(&model, &sys.dofs, &rails);
+    let mid = sys.dofs.index((rails[0][n / 2], 2)).ok().flatten().unwrap_or(0);
+    let train = train::build(&TrainSpec::PointForces {
+        name: "one force".into(),
+        positions: vec![0.0],
+        loads: vec![p],
+    })
+    .expect("one force");
+    let vehicle = Vehicle::new(&train, VehicleModel::Force).expect("force level");
+    let stepper = VehicleStepper::new(&vehicle, dt, Default::default()).expect("no coordinates");
+    let setup = Setup {
+        speed,
+        start: 0.0,
+        dt,
+        steps: (t_end / dt).round() as usize,
+        law: Law::Linear {
+            k: PAPER_HERTZ_STIFFNESS,
+        },
+        unevenness: None,
+        record: vec![],
+        energy: false,
+    };
+    let reference: Vec<f64> = (0..=setup.steps)
+        .map(|i| -beam.moving_force(p, speed, span / 2.0, i as f64 * dt).0)
+        .collect();
+    // No damping: the rails have no dashpots, and no Rayleigh term is added.
+    let zero: SparseMatrix = combine(&[(0.0, &sys.c)]);
+    if let Ok(full) = FullStructure::new(&sys.k, &sys.m, zero.clone(), dt, rl.dofs().to_vec(), vec![mid]) {
+        if let Ok(h) = passage::run(&full, &rl, &vehicle, &stepper, &setup) {
+            out.push(check(
+                "passage.fryba_full",
+                &format!(
+                    "midspan deflection history, one force of {} kN (half on each of two rails, {n} elements each) crossing at α = {alpha}, undamped, full path, T1/2000 steps",
+                    p / 1e3
+                ),
+                "Frýba (1972) modal closed form, 60 modes (shared/references.md §3)",
+                history_error(&h.outputs[0][0], &reference),
+                0.0,
+                "",
+                Measure::Absolute,
+                5e-4,
+                "max |w − w_ref| / max |w_ref|, as fem.fryba_deflection: Newmark's period error at T1/2000 on the modes that carry the deflection",
+            ));
+        }
+    }
+    let count = 24;
+    if let Ok((modes, _)) = lowest_modes_sparse(&sys.k, &sys.m, count, SubspaceSettings::default())
+        && let Ok(modal) = ModalStructure::new(
+            &sys.k,
+            &zero,
+            modes.shapes.as_ref(),
+            &modes.omega,
+            dt,
+            rl.dofs().to_vec(),
+            vec![mid],
+        )
+        && let Ok(h) = passage::run(&modal, &rl, &vehicle, &stepper, &setup)
+    {
+        out.push(check(
+            "passage.fryba_modal",
+            &format!(
+                "the same passage on the reduced path: the lowest {count} modes (up to {:.0} Hz, the first 12 of each rail) with the rails' residual flexibility",
+                modes.omega.last().copied().unwrap_or(0.0) / std::f64::consts::TAU
+            ),
+            "Frýba (1972) modal closed form, 60 modes",
+            history_error(&h.outputs[0][0], &reference),
+            0.0,
+            "",
+            Measure::Absolute,
+            1e-3,
+            "the full path's 5e-4 plus the residual flexibility's quasi-static stand-in for modes 13-60 (their dynamic share at α = 0.6 is below 1e-4 of the deflection)",
+        ));
+    }
+}
+
+/// The paper's multibody train at 80 m/s on a rigid, smooth track: nothing should move.
+fn rigid_track(out: &mut Vec<Check>) {
+    let (model, rails) = two_rails(4, 20.0, true);
+    let Ok(dofs) = crate::fem::model::Dofs::new(&model) else {
+        return;
+    };
+    let rl = Rails::new(&model, &dofs, &rails).expect("rails");
+    let Ok(tr) = train::build(&TrainSpec::Library("paper_hst".into())) else {
+        return;
+    };
+    let Some(vehicle) = Vehicle::new(&tr, VehicleModel::Multibody) else {
+        return;
+    };
+    let dt = 1e-3;
+    let Some(stepper) = VehicleStepper::new(&vehicle, dt, Default::default()) else {
+        return;
+    };
+    let setup = Setup {
+        speed: 80.0,
+        start: 5.0,
+        dt,
+        steps: 2000,
+        law: Law::Linear {
+            k: PAPER_HERTZ_STIFFNESS,
+        },
+        unevenness: None,
+        record: vec![],
+        energy: false,
+    };
+    let Ok(h) = passage::run(&Rigid, &rl, &vehicle, &stepper, &setup) else {
+        return;
+    };
+    let worst = h
+        .axle_forces
+        .iter()
+        .zip(&tr.axles)
+        .map(|(f, a)| {
+            f.iter()
+                .fold(0.0f64, |m, x| m.max((x - a.static_load).abs() / a.static_load))
+        })
+        .fold(0.0, f64::max);
+    out.push(check(
+        "passage.rigid_track_static_loads",
+        "contact force of every axle of the paper's multibody train at every step of 2 s at 80 m/s on a rigid smooth track, from the static state of the coupled solve",
+        "the static axle loads of the train on a rigid track (train.statics, checked against hand statics in the train family)",
+        worst,
+        0.0,
+        "",
+        Measure::Absolute,
+        1e-9,
+        "max over axles and steps of |F − P| / P: with nothing to excite it the train stays in equilibrium; only round-off of the contact solve remains",
+    ));
+    out.push(check(
+        "passage.rigid_track_total_load",
+        "sum of the contact forces at the end of that passage",
+        "the train's weight, g Σ (bodies + bogies + 2 wheelsets), from the masses of Table 1",
+        h.axle_forces.iter().map(|f| f.last().copied().unwrap_or(0.0)).sum::<f64>(),
+        tr.total_mass() * crate::train::multibody::GRAVITY,
+        "N",
+        Measure::Relative,
+        1e-9,
+        "equilibrium of the whole train; round-off of the train's static solve and of the contact solve, as the check above",
+    ));
+}
+
+/// A rigid track: no rail DOFs, nothing moves.
+struct Rigid;
+
+impl Structure for Rigid {
+    type State = ();
+    fn rail_dofs(&self) -> &[usize] {
+        &[]
+    }
+    fn static_flexibility(&self, _: usize, _: usize) -> f64 {
+        0.0
+    }
+    fn step_flexibility(&self, _: usize, _: usize) -> f64 {
+        0.0
+    }
+    fn static_state(&self, _: &[(usize, f64)]) {}
+    fn predict(&self, _: &mut ()) {}
+    fn predicted(&self, _: &(), _: usize) -> f64 {
+        0.0
+    }
+    fn finish(&self, _: &mut (), _: &[(usize, f64)]) {}
+    fn output_count(&self) -> usize {
+        0
+    }
+    fn output(&self, _: &(), _: usize) -> [f64; 3] {
+        [0.0; 3]
+    }
+    fn rail_displacement(&self, _: &(), _: usize) -> f64 {
+        0.0
+    }
+    fn energy(&self, _: &()) -> Option<f64> {
+        Some(0.0)
+    }
+}
+
+/// A traction car of Table 1 on its own two bogies, suspensions undamped.
+fn undamped_car() -> Train {
+    let bogie = BogieType {
+        name: "motor".into(),
+        mass: 2380.0,
+        pitch_inertia: 1.48e3,
+        wheelset_mass: 2048.0,
+        wheelbase: 3.0,
+        k1: 2.45e6,
+        c1: 0.0,
+        k2: 2.45e6,
+        c2: 0.0,
+    };
+    let car = Car {
+        name: "traction".into(),
+        mass: 55790.0,
+        pitch_inertia: 1.15e6,
+        length: 22.15,
+        bogie_distance: 14.0,
+        front: CarEnd::Bogie(bogie.clone()),
+        rear: CarEnd::Bogie(bogie),
+        front_overhang: None,
+    };
+    train::from_cars("one car", "Table 1, undamped", Vec::new(), &[car]).expect("one car")
+}
+
+/// The energy balance of an undamped passage with unevenness; its error at two steps.
+fn energy(out: &mut Vec<Check>, settings: Settings) {
+    let span = 60.0;
+    let n = if settings.quick { 60 } else { 120 };
+    let (model, rails) = two_rails(n, span, false);
+    let Ok(sys) = assemble_sparse(&model) else { return };
+    let rl = whole_rails(&model, &sys.dofs, &rails);
+    let tr = undamped_car();
+    let Some(vehicle) = Vehicle::new(&tr, VehicleModel::Multibody) else {
+        return;
+    };
+    let profile = Profile::new(&crate::case::Unevenness {
+        psd: crate::case::Psd::PowerLaw {
+            s0: 2.0 * std::f64::consts::PI * 1e-8,
+            k0: 1.0,
+            w: 3.5,
+        },
+        band: [std::f64::consts::TAU / 50.0, std::f64::consts::TAU / 1.0],
+        harmonics: 200,
+        seed: 3,
+        amplitudes: crate::case::Amplitudes::Deterministic,
+    });
+    // No damping: the rails have no dashpots, and no Rayleigh term is added.
+    let zero: SparseMatrix = combine(&[(0.0, &sys.c)]);
+    let speed = 40.0;
+    let run = |dt: f64| -> Option<(f64, passage::Energy)> {
+        let stepper = VehicleStepper::new(&vehicle, dt, Default::default())?;
+        let full = FullStructure::new(&sys.k, &sys.m, zero.clone(), dt, rl.dofs().to_vec(), vec![]).ok()?;
+        let setup = Setup {
+            speed,
+            start: 30.0,
+            dt,
+            steps: (0.5 / dt).round() as usize,
+            law: Law::Linear {
+                k: PAPER_HERTZ_STIFFNESS,
+            },
+            unevenness: Some(&profile),
+            record: vec![],
+            energy: true,
+        };
+        let h: History = passage::run(&full, &rl, &vehicle, &stepper, &setup).ok()?;
+        let e = h.energy?;
+        let scale = e
+            .structure
+            .abs()
+            .max(e.vehicle.abs())
+            .max(e.contact.abs())
+            .max(e.moving.abs());
+        Some(((e.structure + e.vehicle + e.contact - e.moving).abs() / scale, e))
+    };
+    let dt = 1e-3;
+    let Some((coarse, e)) = run(dt) else { return };
+    out.push(check(
+        "passage.energy_balance",
+        &format!(
+            "undamped rails and car, unevenness (λ 1-50 m), {speed} m/s for 0.5 s, Δt = {dt} s: ΔE_structure + ΔE_train + ΔE_contact − ∫ΣF v ∂(u_r + r)/∂x dt (ΔE: {:.1}, {:.1}, {:.2} J; work {:.1} J)",
+            e.structure, e.vehicle, e.contact, e.moving
+        ),
+        "conservation of energy: the contact forces are internal except for the work of the moving contact along the deformed, uneven rail",
+        coarse,
+        0.0,
+        "",
+        Measure::Absolute,
+        2e-3,
+        "relative to the largest term: the trapezoidal rule balances each side's energy exactly, so what remains is the quadrature of the moving term and the finite-difference slope of the unevenness (about 3e-5 here); a force applied with the wrong weights, sign or time level breaks the balance by the size of the terms",
+    ));
+}
+
+/// The case of the paper with its passage options; in quick mode the small test case's mesh.
+fn bridge_case(settings: Settings) -> (Case, PassageOptions) {
+    let mut case = super::bridge::paper_case();
+    if settings.quick {
+        let text = include_str!("../../tests/cases/small-bridge.hst");
+        if let Ok(c) = crate::case::load(text) {
+            case = c.case;
+        }
+    }
+    let options = case
+        .analyses
+        .iter()
+        .find_map(|a| match a {
+            Analysis::Passage { options, .. } => Some(options.clone()),
+            _ => None,
+        })
+        .expect("the case has a passage");
+    (case, options)
+}
+
+/// On the paper's track-bridge: the modal path against the full one at and away from resonance,
+/// the moving-force and multibody loads at the passing frequencies, the sweep's peak.
+fn bridge(out: &mut Vec<Check>, settings: Settings) {
+    let (case, mut options) = bridge_case(settings);
+    options.free_vibration = 0.5;
+    let Ok(a) = assemble_case(&case, Parts::default()) else {
+        return;
+    };
+    let Ok(modes) = solve_until_deck_mode(&a, 12, case.bridge.damping.modes[1], 96) else {
+        return;
+    };
+    let Ok(fit) = damping_fit(&case.bridge, &modes) else {
+        return;
+    };
+    let Some(Ok(tr)) = case.train.as_ref().map(train::build) else {
+        return;
+    };
+    let Some(m1) = modes.deck_mode(1) else { return };
+    let f1 = modes.frequencies[m1];
+    // The paper's d (§4.3): the Jacobs bogies 18.7 m apart, the coach length of Fig. 8.
+    let d = 18.7;
+    let v12 = f1 * d / 2.0;
+    let (Ok(full), Ok(modal)) = (
+        Prepared::new(&a, &modes, &fit, &tr, &options, Solver::Full),
+        Prepared::new(&a, &modes, &fit, &tr, &options, Solver::Modal { cutoff: 100.0 }),
+    ) else {
+        return;
+    };
+    let cutoff = acceleration_cutoff(&modes);
+    for (name, v) in [("resonance", v12), ("away", 0.8 * v12)] {
+        let (Ok(rf), Ok(rm)) = (full.run(v, None), modal.run(v, None)) else {
+            continue;
+        };
+        out.push(check(
+            &format!("passage.modal_vs_full_{name}"),
+            &format!(
+                "max |a| at {} in the band up to {cutoff:.0} Hz, multibody train at {v:.2} m/s ({}), smooth track: reduced path ({}) against the full path ({} DOFs)",
+                options.points[0].name,
+                if name == "resonance" { "V_1,2 = f1 d / 2" } else { "0.8 V_1,2" },
+                modal.solver_name(),
+                a.counts.dofs
+            ),
+            "the full (physical-coordinate) path on the same model and train",
+            rm.peaks[0].acceleration_filtered,
+            rf.peaks[0].acceleration_filtered,
+            "m/s²",
+            Measure::Relative,
+            0.02,
+            "the issue's requirement for the reduced path (2 %); measured 0.0-0.1 % on the paper case at 60, 80 and 87.9 m/s",
+        ));
+    }
+    // Fig. 9: the load passing one sleeper bay at midspan, moving forces against the multibody
+    // train, at 80 m/s with unevenness.
+    let profile = case.unevenness.as_ref().map(Profile::new);
+    let v = 80.0;
+    if let (Ok(mb), Some((fv, fs))) = (
+        modal.run(v, profile.as_ref()),
+        modal.other_level(&tr, VehicleModel::Force),
+    ) && let Ok(mf) = modal.run_vehicle(&fv, &fs, &[], v, None)
+        && let Some((lb, la)) = tr.layout_lengths()
+    {
+        let offsets: Vec<f64> = modal.vehicle.axles.iter().map(|x| x.offset).collect();
+        let s = case.track.sleeper.spacing;
+        let dt = modal.dt;
+        // Every axle sees the same unevenness at a given point, so the load at one point carries
+        // that point's irregularity in every pulse (at the paper case's midspan all 26 axles are
+        // unloaded, to 0.3-0.9 of their static loads): the band powers are averaged over the
+        // sleeper bays of the deck.
+        let sections: Vec<f64> = a
+            .bridge
+            .sleepers
+            .iter()
+            .copied()
+            .filter(|x| *x > a.bridge.model_x(0.0) && *x < a.bridge.model_x(a.bridge.span))
+            .collect();
+        let bands = |p: &crate::analysis::passage::Passage| -> crate::signal::octave::ThirdOctave {
+            let h = &p.history;
+            let mut acc: Option<crate::signal::octave::ThirdOctave> = None;
+            for &x in &sections {
+                let series: Vec<f64> = (0..h.time.len())
+                    .map(|k| {
+                        let front = modal.start + v * h.time[k];
+                        offsets
+                            .iter()
+                            .zip(&h.axle_forces)
+                            .map(|(o, f)| {
+                                let xi = (front - o - x).abs();
+                                if xi < s { f[k] * (1.0 - xi / s) } else { 0.0 }
+                            })
+                            .sum()
+                    })
+                    .collect();
+                let b = third_octave(&series, dt, 1.0, 250.0);
+                match &mut acc {
+                    None => acc = Some(b),
+                    Some(t) => t
+                        .rms
+                        .iter_mut()
+                        .zip(&b.rms)
+                        .for_each(|(x, y)| *x = (*x * *x + y * y).sqrt()),
+                }
+            }
+            let mut t = acc.expect("the deck has sleepers");
+            let n = sections.len() as f64;
+            t.rms.iter_mut().for_each(|x| *x /= n.sqrt());
+            t
+        };
+        let (bm, bf) = (bands(&mb), bands(&mf));
+        let at = |b: &crate::signal::octave::ThirdOctave, f: f64| {
+            let c = band_of(f).centre;
+            b.bands
+                .iter()
+                .position(|x| (x.centre - c).abs() < 1e-9 * c)
+                .map_or(0.0, |i| b.rms[i])
+        };
+        for (name, f) in [("bogie", v / lb), ("axle", v / la)] {
+            out.push(check(
+                &format!("passage.fig9_{name}_passing"),
+                &format!(
+                    "one-third octave band at f = v/{:.1} m = {f:.1} Hz of the load passing a sleeper bay (averaged over the {} bays of the deck), multibody train with unevenness, {v} m/s",
+                    if name == "bogie" { lb } else { la },
+                    sections.len()
+                ),
+                "the same band of the moving force model (paper Fig. 9: the two agree at the bogie and axle passing frequencies)",
+                at(&bm, f),
+                at(&bf, f),
+                "N",
+                Measure::Relative,
+                0.25,
+                "±2 dB: the quasi-static load dominates these bands; the dynamic load adds to them, by less than the static one",
+            ));
+        }
+        let above: Vec<f64> = bm
+            .bands
+            .iter()
+            .zip(bm.rms.iter().zip(&bf.rms))
+            .filter(|(x, (m, f))| x.centre >= 63.0 && **m > 0.0 && **f > 0.0)
+            .map(|(_, (m, f))| (20.0 * (m / f).log10()).abs())
+            .collect();
+        let mean_db = above.iter().sum::<f64>() / above.len().max(1) as f64;
+        out.push(check(
+            "passage.fig9_differ_above",
+            &format!(
+                "mean |level difference| between the multibody and the moving-force load over the {} bands from 63 Hz up (the same averaged load)",
+                above.len()
+            ),
+            "paper Fig. 9 and conclusion 1: the moving force model misses the high-frequency content of the load (the vehicle's inertia, the unevenness)",
+            mean_db,
+            3.0,
+            "dB",
+            Measure::Absolute,
+            0.0,
+            "one-sided: the two must differ by at least 3 dB on average above 63 Hz, against the ±2 dB agreement at the passing frequencies; the error is the shortfall below 3 dB",
+        ));
+        if let Some(c) = out.last_mut() {
+            c.error = (3.0 - mean_db).max(0.0);
+            c.passed = mean_db >= 3.0;
+        }
+    }
+    // The sweep's peak near V_1,2.
+    let step = 0.5;
+    let speeds: Vec<f64> = (-8..=8)
+        .map(|i| (v12 / step).round() * step + i as f64 * step)
+        .collect();
+    // Moving forces: the wheelsets' mass on the deck would lower the loaded bridge's frequency
+    // (by about 1.6 % on the small test case's coarse deck), which Eq. 19 leaves out.
+    let Some((fv, fs)) = modal.other_level(&tr, VehicleModel::Force) else {
+        return;
+    };
+    let results: Vec<_> = {
+        use rayon::prelude::*;
+        speeds
+            .par_iter()
+            .filter_map(|&v| modal.run_vehicle(&fv, &fs, &[], v, None).ok())
+            .collect()
+    };
+    if results.len() == speeds.len() {
+        let best = results
+            .iter()
+            .max_by(|x, y| {
+                x.peaks[0]
+                    .acceleration_filtered
+                    .total_cmp(&y.peaks[0].acceleration_filtered)
+            })
+            .map_or(0.0, |r| r.speed);
+        out.push(check(
+            "passage.sweep_peak_at_v12",
+            &format!(
+                "speed of the largest max |a| at {} of a sweep every {step} m/s from {:.1} to {:.1} m/s (moving forces of the paper's train, reduced path)",
+                options.points[0].name,
+                speeds[0],
+                speeds[speeds.len() - 1]
+            ),
+            &format!("V_1,2 = f1 d / 2 (paper Eq. 19) with the model's f1 = {f1:.3} Hz and d = 18.7 m (the paper's distance between bogies)"),
+            best,
+            v12,
+            "m/s",
+            Measure::Absolute,
+            step,
+            "one speed step: the peak of a damped response to a row of loads lies at the resonance speed within a fraction of a percent",
+        ));
+    }
+}
