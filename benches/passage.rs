@@ -142,10 +142,21 @@ fn bench_contact(c: &mut Criterion) {
         let deltas = compressions(law, &g, &f0);
         let mut system = ContactSystem::new(p);
         let mut f = f0.clone();
-        // One pass over the cycle: every step is solved, nothing lifts.
-        for d in &deltas {
-            let out = system.solve(law, &g, d, &mut f, scale);
-            assert!(out.converged && out.lost == 0, "{name}: {out:?}");
+        // Two passes over the cycle: every step is solved, nothing lifts; the second, warm
+        // started as in the bench, counts Newton's iterations.
+        let mut iterations = 0;
+        for pass in 0..2 {
+            for d in &deltas {
+                let out = system.solve(law, &g, d, &mut f, scale);
+                assert!(out.converged && out.lost == 0, "{name}: {out:?}");
+                iterations += pass * out.iterations;
+            }
+        }
+        if matches!(law, Law::Hertz { .. }) {
+            eprintln!(
+                "contact/{name}_{p}: {:.2} Newton iterations per step (warm start)",
+                iterations as f64 / CONTACT_STEPS as f64
+            );
         }
         let mut n = 0;
         group.bench_function(format!("{name}_{p}"), |b| {
@@ -250,10 +261,14 @@ fn bench_passage(c: &mut Criterion) {
         prepared.solver_name(),
         prepared.rail_dofs()
     );
+    // A passage here is a few seconds: at criterion's least sample size the bench takes ten
+    // passages whatever the target, so the target is set to them (about 40 s on 2 cores).
     group.throughput(Throughput::Elements(steps as u64));
+    group.measurement_time(Duration::from_secs(40));
     group.bench_function("full_small_bridge_step", |b| {
         b.iter(|| prepared.run(black_box(80.0), None).unwrap())
     });
+    group.measurement_time(Duration::from_secs(10));
     drop(prepared);
     drop((a, modes, fit));
 

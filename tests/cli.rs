@@ -127,7 +127,7 @@ fn show_prints_the_paper_case_in_si() {
 }
 
 #[test]
-fn run_writes_modes_and_receptance_results() {
+fn run_writes_modes_receptance_passage_and_sweep_results() {
     let dir = std::env::temp_dir().join(format!("hst-run-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let (code, stdout, stderr) = hst(&["run", "tests/cases/small-bridge.hst", "--out", dir.to_str().unwrap()]);
@@ -145,13 +145,32 @@ fn run_writes_modes_and_receptance_results() {
         "receptance-spectrum.csv",
         "receptance.svg",
         "receptance-spectrum.svg",
+        "passage-80ms.csv",
+        "passage-80ms-forces.csv",
+        "passage-80ms-vehicle.csv",
+        "passage-80ms-octave.csv",
+        "passage-80ms.svg",
+        "passage-80ms-octave.svg",
+        "passage-80ms-load.svg",
+        "passage-80ms-vehicle.svg",
+        "sweep.csv",
+        "sweep.svg",
     ] {
         assert!(dir.join(name).is_file(), "{name} missing; stdout:\n{stdout}");
     }
+    assert!(stdout.contains("V_1,2"), "{stdout}");
+    assert!(stdout.contains("max |a|"), "{stdout}");
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
     let f1 = summary["receptance"]["modal"]["frequency"].as_f64().unwrap();
     assert!(f1 > 5.0 && f1 < 15.0, "{f1}");
+    let sweep = &summary["sweep"];
+    assert_eq!(sweep["speeds_m_s"].as_array().unwrap().len(), 9);
+    assert_eq!(sweep["characteristic_distance_m"].as_f64(), Some(18.7));
+    let peak = summary["passage"]["speeds"][0]["peaks"][0]["peaks"]["acceleration_filtered"]
+        .as_f64()
+        .unwrap();
+    assert!(peak > 0.1 && peak < 20.0, "{peak}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 

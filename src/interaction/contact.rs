@@ -151,8 +151,8 @@ impl ContactSystem {
             // Step halving until the residual decreases.
             let mut step = 1.0;
             loop {
-                for j in 0..p {
-                    self.trial[j] = f[j] + step * self.rhs[j];
+                for ((t, x), d) in self.trial.iter_mut().zip(f.iter()).zip(&self.rhs) {
+                    *t = x + step * d;
                 }
                 let trial = std::mem::take(&mut self.trial);
                 let new_norm = self.residual(law, g, delta0, &trial);

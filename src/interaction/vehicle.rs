@@ -75,9 +75,7 @@ impl Vehicle {
         match model {
             VehicleModel::Force => Some(forces(model)),
             VehicleModel::Mass => {
-                if train.multibody.is_none() {
-                    return None;
-                }
+                train.multibody.as_ref()?;
                 let n = train.axles.len();
                 Some(Vehicle {
                     model,

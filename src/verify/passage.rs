@@ -154,9 +154,10 @@ fn fryba(out: &mut Vec<Check>, settings: Settings) {
         .collect();
     // No damping: the rails have no dashpots, and no Rayleigh term is added.
     let zero: SparseMatrix = combine(&[(0.0, &sys.c)]);
-    if let Ok(full) = FullStructure::new(&sys.k, &sys.m, zero.clone(), dt, rl.dofs().to_vec(), vec![mid]) {
-        if let Ok(h) = passage::run(&full, &rl, &vehicle, &stepper, &setup) {
-            out.push(check(
+    if let Ok(full) = FullStructure::new(&sys.k, &sys.m, zero.clone(), dt, rl.dofs().to_vec(), vec![mid])
+        && let Ok(h) = passage::run(&full, &rl, &vehicle, &stepper, &setup)
+    {
+        out.push(check(
                 "passage.fryba_full",
                 &format!(
                     "midspan deflection history, one force of {} kN (half on each of two rails, {n} elements each) crossing at α = {alpha}, undamped, full path, T1/2000 steps",
@@ -170,7 +171,6 @@ fn fryba(out: &mut Vec<Check>, settings: Settings) {
                 5e-4,
                 "max |w − w_ref| / max |w_ref|, as fem.fryba_deflection: Newmark's period error at T1/2000 on the modes that carry the deflection",
             ));
-        }
     }
     let count = 24;
     if let Ok((modes, _)) = lowest_modes_sparse(&sys.k, &sys.m, count, SubspaceSettings::default())
