@@ -339,6 +339,49 @@ mod tests {
         crate::case::load(&text).unwrap().case
     }
 
+    fn small() -> crate::case::Case {
+        let text =
+            std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/cases/small-bridge.hst")).unwrap();
+        crate::case::load(&text).unwrap().case
+    }
+
+    /// A sweep gives the same numbers, bit for bit, on one thread and on two.
+    #[test]
+    fn sweep_is_the_same_on_one_and_two_threads() {
+        let case = small();
+        let a = super::super::modal::assemble_case(&case, Parts::default()).unwrap();
+        let modes = super::super::modal::solve_until_deck_mode(&a, 12, 4, 96).unwrap();
+        let fit = super::super::modal::damping_fit(&case.bridge, &modes).unwrap();
+        let train = crate::train::build(case.train.as_ref().unwrap()).unwrap();
+        let mut options = case
+            .analyses
+            .iter()
+            .find_map(|x| match x {
+                Analysis::Sweep { options, .. } => Some(options.clone()),
+                _ => None,
+            })
+            .unwrap();
+        options.free_vibration = 0.1;
+        let p = Prepared::new(&a, &modes, &fit, &train, &options, Solver::Modal { cutoff: 60.0 }).unwrap();
+        let profile = Profile::new(case.unevenness.as_ref().unwrap());
+        let speeds = [70.0, 85.0, 100.0, 115.0];
+        let on = |threads: usize| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| p.sweep(&speeds, Some(&profile), &|_| {}).unwrap())
+        };
+        let (one, two) = (on(1), on(2));
+        for (x, y) in one.iter().zip(&two) {
+            assert_eq!(x.speed, y.speed);
+            assert_eq!(x.peaks, y.peaks);
+            assert_eq!(x.history.axle_forces, y.history.axle_forces);
+        }
+        // And the speeds differ from each other (the comparison is not vacuous).
+        assert!(one[0].peaks[0].acceleration_filtered != one[1].peaks[0].acceleration_filtered);
+    }
+
     /// A report run on the paper case (not a check): the modal path against the full path.
     /// HST_SPEEDS="80,87.9", HST_CUTOFFS="100,150", HST_MODEL=force|mass|multibody, HST_UNEVEN=1.
     #[test]

@@ -626,7 +626,8 @@ mod tests {
         assert_eq!(v.first().map(|x| x.0), Some(2));
         assert!((v[0].1 - 87.89).abs() < 0.01);
         assert!(v.iter().all(|x| x.1 >= 20.0));
-        assert_eq!(v.len(), 8);
+        // i = 2 … 8 (V_1,9 = 19.5 m/s is below the range).
+        assert_eq!(v.len(), 7);
     }
 
     #[test]

@@ -69,38 +69,27 @@ impl Train {
 
     /// The train's characteristic distance d of the resonance speeds V = f d / i (paper Eq. 19).
     /// For a train of vehicles, the most common distance between consecutive bogie centres (the
-    /// paper's "distance between bogies", 18.7 m for its HST, §4.3). For a row of point forces,
-    /// the wavelength λ in [`CHARACTERISTIC_RANGE`] at which the axle loads add up best,
-    /// max |Σ_k P_k e^{2πi s_k/λ}| (the train's spectrum, as in the signature of EN 1991-2 Annex
-    /// E), scanned every 1 cm and refined by a parabola: D for an HSLM-A train. (The spectrum of
-    /// the paper's HST peaks at 19.3 m, pulled up by its longer end cars; its sweep's resonance
-    /// peak sits at f1·18.7 m / 2.)
+    /// paper's "distance between bogies", 18.7 m for its HST, §4.3); for a row of point forces,
+    /// the most common distance between axles two apart (D for an HSLM-A train, whose axles come
+    /// in pairs). If no distance repeats three times, the wavelength at which the train's
+    /// spectrum peaks ([`Train::signature_distance`]). (The spectrum of the paper's HST peaks at
+    /// 19.3 m, pulled up by its longer end cars, and that of HSLM-A2 at 18.96 m; the paper case's
+    /// sweep peaks at f1·18.7 m / 2.)
     pub fn characteristic_distance(&self) -> f64 {
-        if let Some(mb) = &self.multibody {
-            let mut gaps: Vec<f64> = mb
-                .layout
-                .bogies
-                .windows(2)
-                .map(|w| ((w[1].centre - w[0].centre) * 100.0).round() / 100.0)
-                .collect();
-            gaps.sort_by(f64::total_cmp);
-            let mut best = (0usize, 0.0);
-            let mut i = 0;
-            while i < gaps.len() {
-                let j = gaps[i..].iter().take_while(|g| **g == gaps[i]).count();
-                if j > best.0 {
-                    best = (j, gaps[i]);
-                }
-                i += j;
-            }
-            if best.0 > 0 {
-                return best.1;
-            }
+        let gaps: Vec<f64> = match &self.multibody {
+            Some(mb) => mb.layout.bogies.windows(2).map(|w| w[1].centre - w[0].centre).collect(),
+            // Axles in pairs: the distance between axles two apart repeats the coach length.
+            None => self.axles.windows(3).map(|w| w[2].position - w[0].position).collect(),
+        };
+        match most_common(&gaps) {
+            Some((count, d)) if count >= 3 => d,
+            _ => self.signature_distance(),
         }
-        self.signature_distance()
     }
 
-    /// The wavelength at which the train's spectrum peaks (see [`Train::characteristic_distance`]).
+    /// The wavelength λ in [`CHARACTERISTIC_RANGE`] at which the axle loads add up best,
+    /// max |Σ_k P_k e^{2πi s_k/λ}| (the train's spectrum, as in the signature of EN 1991-2 Annex
+    /// E), scanned every 1 cm and refined by a parabola.
     pub fn signature_distance(&self) -> f64 {
         let amplitude = |lambda: f64| {
             let (mut re, mut im) = (0.0, 0.0);
@@ -163,6 +152,22 @@ impl Train {
     pub fn moving_forces(&self) -> Vec<(f64, f64)> {
         self.axles.iter().map(|a| (a.position, a.static_load)).collect()
     }
+}
+
+/// The most common value (to 1 cm) and how often it occurs.
+fn most_common(values: &[f64]) -> Option<(usize, f64)> {
+    let mut v: Vec<f64> = values.iter().map(|x| (x * 100.0).round() / 100.0).collect();
+    v.sort_by(f64::total_cmp);
+    let mut best: Option<(usize, f64)> = None;
+    let mut i = 0;
+    while i < v.len() {
+        let j = v[i..].iter().take_while(|g| **g == v[i]).count();
+        if best.is_none_or(|b| j > b.0) {
+            best = Some((j, v[i]));
+        }
+        i += j;
+    }
+    best
 }
 
 /// The wavelengths searched for the characteristic distance, m: coaches of high-speed trains are
@@ -266,7 +271,10 @@ mod tests {
         for n in 1..=10 {
             let t = build(&TrainSpec::Library(format!("hslm_a{n}"))).unwrap();
             let d = t.characteristic_distance();
-            assert!((d - (17.0 + n as f64)).abs() < 0.02, "A{n}: {d}");
+            assert!((d - (17.0 + n as f64)).abs() < 1e-9, "A{n}: {d}");
+            // The spectrum's peak lies near it.
+            let s = t.signature_distance();
+            assert!((s - d).abs() < 0.05 * d, "A{n}: {s}");
         }
         // The paper's HST: Jacobs bogies 18.7 m apart (paper §4.3); its spectrum peaks higher.
         let t = build(&TrainSpec::Library("paper_hst".into())).unwrap();
