@@ -261,14 +261,14 @@ fn bench_passage(c: &mut Criterion) {
         prepared.solver_name(),
         prepared.rail_dofs()
     );
-    // A passage here is a few seconds: at criterion's least sample size the bench takes ten
-    // passages whatever the target, so the target is set to them (about 40 s on 2 cores).
+    // A passage here takes seconds (about 4 s on 2 cores): criterion warns that the 10 s target
+    // is short and runs its least, one passage per sample, ten in all. A target at or above ten
+    // passages would not silence it without doubling them (flat sampling rounds the passages
+    // per sample up).
     group.throughput(Throughput::Elements(steps as u64));
-    group.measurement_time(Duration::from_secs(40));
     group.bench_function("full_small_bridge_step", |b| {
         b.iter(|| prepared.run(black_box(80.0), None).unwrap())
     });
-    group.measurement_time(Duration::from_secs(10));
     drop(prepared);
     drop((a, modes, fit));
 

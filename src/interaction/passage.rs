@@ -349,15 +349,41 @@ fn statics<S: Structure>(
         }
         s[(j, j)] += contacts.beyond[j];
     }
-    let wheel = |j: usize| vehicle.axles[j / 2].wheel.unwrap_or(0);
-    // Unknowns (z, F). R1 = K z − E F − g, R2 = F − φ(r − S F − Eᵀ z).
     let mut z = DVector::<f64>::zeros(nv);
     let mut f: Vec<f64> = (0..p).map(|j| vehicle.axles[j / 2].static_load / 2.0).collect();
+    // A Hertz law has no stiffness at δ = 0, where Newton starts: first the linear law of its
+    // tangent at the static wheel load, then the law itself from there.
+    if let Law::Hertz { c } = law {
+        let tangent = (0..p)
+            .map(|j| {
+                let delta = (f[j].max(1.0) / c[j]).powf(2.0 / 3.0);
+                law.force(j, delta).1
+            })
+            .fold(0.0f64, f64::max);
+        newton_statics(vehicle, contacts, &s, &Law::Linear { k: tangent }, &mut z, &mut f)?;
+    }
+    newton_statics(vehicle, contacts, &s, law, &mut z, &mut f)?;
+    Ok((f, z))
+}
+
+/// Newton's method on the coupled statics from (z, f).
+fn newton_statics(
+    vehicle: &Vehicle,
+    contacts: &Contacts,
+    s: &DMatrix<f64>,
+    law: &Law,
+    z: &mut DVector<f64>,
+    f: &mut [f64],
+) -> Result<(), PassageError> {
+    let p = f.len();
+    let nv = vehicle.dof_count();
+    let wheel = |j: usize| vehicle.axles[j / 2].wheel.unwrap_or(0);
+    // Unknowns (z, F). R1 = K z − E F − g, R2 = F − φ(r − S F − Eᵀ z).
     let scale = f.iter().fold(0.0f64, |m, x| m.max(x.abs())).max(1.0);
     for _ in 0..100 {
         let mut jac = DMatrix::<f64>::zeros(nv + p, nv + p);
         let mut res = DVector::<f64>::zeros(nv + p);
-        let kz = &vehicle.stiffness * &z;
+        let kz = &vehicle.stiffness * &*z;
         for i in 0..nv {
             res[i] = kz[i] - vehicle.gravity[i];
             for c in 0..nv {
@@ -379,7 +405,7 @@ fn statics<S: Structure>(
         let norm = res.iter().skip(nv).fold(0.0f64, |m, x| m.max(x.abs()));
         let vnorm = res.iter().take(nv).fold(0.0f64, |m, x| m.max(x.abs()));
         if norm <= 1e-9 * scale && vnorm <= 1e-9 * scale {
-            return Ok((f, z));
+            return Ok(());
         }
         let step = jac
             .lu()

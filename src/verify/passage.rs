@@ -202,7 +202,8 @@ fn fryba(out: &mut Vec<Check>, settings: Settings) {
     }
 }
 
-/// The paper's multibody train at 80 m/s on a rigid, smooth track: nothing should move.
+/// The paper's train at 80 m/s on a rigid, smooth track: nothing should move, at either vehicle
+/// level and with either contact law.
 fn rigid_track(out: &mut Vec<Check>) {
     let (model, rails) = two_rails(4, 20.0, true);
     let Ok(dofs) = crate::fem::model::Dofs::new(&model) else {
@@ -212,59 +213,106 @@ fn rigid_track(out: &mut Vec<Check>) {
     let Ok(tr) = train::build(&TrainSpec::Library("paper_hst".into())) else {
         return;
     };
-    let Some(vehicle) = Vehicle::new(&tr, VehicleModel::Multibody) else {
-        return;
-    };
     let dt = 1e-3;
-    let Some(stepper) = VehicleStepper::new(&vehicle, dt, Default::default()) else {
-        return;
-    };
-    let setup = Setup {
-        speed: 80.0,
-        start: 5.0,
-        dt,
-        steps: 2000,
-        law: Law::Linear {
-            k: PAPER_HERTZ_STIFFNESS,
-        },
-        unevenness: None,
-        record: vec![],
-        energy: false,
-    };
-    let Ok(h) = passage::run(&Rigid, &rl, &vehicle, &stepper, &setup) else {
-        return;
-    };
-    let worst = h
-        .axle_forces
-        .iter()
-        .zip(&tr.axles)
-        .map(|(f, a)| {
-            f.iter()
-                .fold(0.0f64, |m, x| m.max((x - a.static_load).abs() / a.static_load))
-        })
-        .fold(0.0, f64::max);
-    out.push(check(
-        "passage.rigid_track_static_loads",
-        "contact force of every axle of the paper's multibody train at every step of 2 s at 80 m/s on a rigid smooth track, from the static state of the coupled solve",
-        "the static axle loads of the train on a rigid track (train.statics, checked against hand statics in the train family)",
-        worst,
+    let wheel_loads: Vec<f64> = tr.axles.iter().flat_map(|a| [a.static_load / 2.0; 2]).collect();
+    let cases = [
+        (
+            "",
+            VehicleModel::Multibody,
+            Law::Linear {
+                k: PAPER_HERTZ_STIFFNESS,
+            },
+        ),
+        (
+            "_mass",
+            VehicleModel::Mass,
+            Law::Linear {
+                k: PAPER_HERTZ_STIFFNESS,
+            },
+        ),
+        (
+            "_hertz",
+            VehicleModel::Multibody,
+            Law::hertz_tangent_at(PAPER_HERTZ_STIFFNESS, &wheel_loads),
+        ),
+    ];
+    for (suffix, level, law) in cases {
+        let id = format!("passage.rigid_track_static_loads{suffix}");
+        let Some(vehicle) = Vehicle::new(&tr, level) else {
+            out.push(not_run(&id, "the train has no such level"));
+            continue;
+        };
+        let Some(stepper) = VehicleStepper::new(&vehicle, dt, Default::default()) else {
+            out.push(not_run(&id, "the train's effective matrix is not positive definite"));
+            continue;
+        };
+        let hertz = matches!(law, Law::Hertz { .. });
+        let setup = Setup {
+            speed: 80.0,
+            start: 5.0,
+            dt,
+            steps: 2000,
+            law,
+            unevenness: None,
+            record: vec![],
+            energy: false,
+        };
+        let Ok(h) = passage::run(&Rigid, &rl, &vehicle, &stepper, &setup) else {
+            continue;
+        };
+        let worst = h
+            .axle_forces
+            .iter()
+            .zip(&tr.axles)
+            .map(|(f, a)| {
+                f.iter()
+                    .fold(0.0f64, |m, x| m.max((x - a.static_load).abs() / a.static_load))
+            })
+            .fold(0.0, f64::max);
+        out.push(check(
+            &id,
+            &format!(
+                "contact force of every axle of the paper's train ({}, {} contact) at every step of 2 s at 80 m/s on a rigid smooth track, from the static state of the coupled solve",
+                if level == VehicleModel::Mass { "moving masses" } else { "multibody" },
+                if hertz { "Hertz" } else { "linear" }
+            ),
+            "the static axle loads of the train on a rigid track (train.statics, checked against hand statics in the train family)",
+            worst,
+            0.0,
+            "",
+            Measure::Absolute,
+            1e-9,
+            "max over axles and steps of |F − P| / P: with nothing to excite it the train stays in equilibrium; only round-off of the contact solve (and Newton's 1e-10 tolerance for Hertz) remains",
+        ));
+        if suffix.is_empty() {
+            out.push(check(
+                "passage.rigid_track_total_load",
+                "sum of the contact forces at the end of that passage",
+                "the train's weight, g Σ (bodies + bogies + 2 wheelsets), from the masses of Table 1",
+                h.axle_forces.iter().map(|f| f.last().copied().unwrap_or(0.0)).sum::<f64>(),
+                tr.total_mass() * crate::train::multibody::GRAVITY,
+                "N",
+                Measure::Relative,
+                1e-9,
+                "equilibrium of the whole train; round-off of the train's static solve and of the contact solve, as the check above",
+            ));
+        }
+    }
+}
+
+/// A check that could not run: it fails, and says why.
+fn not_run(id: &str, why: &str) -> Check {
+    check(
+        id,
+        &format!("could not run: {why}"),
+        "-",
+        f64::NAN,
         0.0,
         "",
         Measure::Absolute,
-        1e-9,
-        "max over axles and steps of |F − P| / P: with nothing to excite it the train stays in equilibrium; only round-off of the contact solve remains",
-    ));
-    out.push(check(
-        "passage.rigid_track_total_load",
-        "sum of the contact forces at the end of that passage",
-        "the train's weight, g Σ (bodies + bogies + 2 wheelsets), from the masses of Table 1",
-        h.axle_forces.iter().map(|f| f.last().copied().unwrap_or(0.0)).sum::<f64>(),
-        tr.total_mass() * crate::train::multibody::GRAVITY,
-        "N",
-        Measure::Relative,
-        1e-9,
-        "equilibrium of the whole train; round-off of the train's static solve and of the contact solve, as the check above",
-    ));
+        0.0,
+        "a check that cannot run fails",
+    )
 }
 
 /// A rigid track: no rail DOFs, nothing moves.
