@@ -162,6 +162,8 @@ pub struct VehicleState {
     /// The prediction y_v = K̂_v⁻¹ R̂_v of the step.
     y: DVector<f64>,
     rhs: DVector<f64>,
+    wm: DVector<f64>,
+    wc: DVector<f64>,
 }
 
 impl VehicleState {
@@ -174,6 +176,8 @@ impl VehicleState {
             zdd: DVector::zeros(n),
             y: DVector::zeros(n),
             rhs: DVector::zeros(n),
+            wm: DVector::zeros(n),
+            wc: DVector::zeros(n),
         }
     }
 }
@@ -212,15 +216,13 @@ impl VehicleStepper {
         let Some(factor) = &self.factor else { return };
         let a = &self.a;
         let n = state.z.len();
-        let mut wm = DVector::zeros(n);
-        let mut wc = DVector::zeros(n);
         for i in 0..n {
-            wm[i] = a[0] * state.z[i] + a[2] * state.zd[i] + a[3] * state.zdd[i];
-            wc[i] = a[1] * state.z[i] + a[4] * state.zd[i] + a[5] * state.zdd[i];
+            state.wm[i] = a[0] * state.z[i] + a[2] * state.zd[i] + a[3] * state.zdd[i];
+            state.wc[i] = a[1] * state.z[i] + a[4] * state.zd[i] + a[5] * state.zdd[i];
         }
         state.rhs.copy_from(&vehicle.gravity);
-        state.rhs.gemv(1.0, &vehicle.mass, &wm, 1.0);
-        state.rhs.gemv(1.0, &vehicle.damping, &wc, 1.0);
+        state.rhs.gemv(1.0, &vehicle.mass, &state.wm, 1.0);
+        state.rhs.gemv(1.0, &vehicle.damping, &state.wc, 1.0);
         state.y.copy_from(&state.rhs);
         factor.solve_mut(&mut state.y);
     }
