@@ -35,6 +35,18 @@ pub enum Solver {
     Modal { cutoff: f64 },
 }
 
+impl Solver {
+    /// The path a case's options ask for (`solver`, `modal_cutoff`).
+    pub fn of(options: &PassageOptions) -> Solver {
+        match options.solver {
+            crate::case::SolverChoice::Full => Solver::Full,
+            crate::case::SolverChoice::Modal => Solver::Modal {
+                cutoff: options.modal_cutoff,
+            },
+        }
+    }
+}
+
 enum Path<'a> {
     Full(FullStructure<'a>),
     Modal(ModalStructure),

@@ -27,12 +27,7 @@ use super::{AnalysisError, RunOutput};
 const OCTAVE_RANGE: [f64; 2] = [1.0, 250.0];
 
 fn solver(options: &PassageOptions) -> Solver {
-    match options.solver {
-        SolverChoice::Full => Solver::Full,
-        SolverChoice::Modal => Solver::Modal {
-            cutoff: options.modal_cutoff,
-        },
-    }
+    Solver::of(options)
 }
 
 fn train_of(case: &Case) -> Result<Train, AnalysisError> {

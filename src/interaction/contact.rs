@@ -99,6 +99,10 @@ impl ContactSystem {
     /// `scale` is a force against which the Newton tolerance is set (the static wheel load).
     pub fn solve(&mut self, law: &Law, g: &[f64], delta0: &[f64], f: &mut [f64], scale: f64) -> Outcome {
         let p = self.p;
+        assert!(
+            g.len() == p * p && delta0.len() == p && f.len() == p,
+            "contact system of {p} contacts: G must be {p}×{p}, δ₀ and F {p} long"
+        );
         match law {
             Law::Linear { k } => {
                 self.matrix.copy_from_slice(g);
