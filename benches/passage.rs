@@ -10,10 +10,9 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, SamplingMode, Throughput, criterion_group, criterion_main};
-use hst::analysis::modal::{self, Assembled, DampingFit, ModalSolution};
+use hst::analysis::modal::{Assembled, DampingFit, ModalSolution};
 use hst::analysis::passage::{Prepared, Solver};
-use hst::bridge::Parts;
-use hst::case::{Analysis, Case, PassageOptions, TrainSpec, VehicleModel};
+use hst::case::{Case, PassageOptions, TrainSpec, VehicleModel};
 use hst::excitation::unevenness::Profile;
 use hst::interaction::contact::{ContactSystem, Law, PAPER_HERTZ_STIFFNESS};
 use hst::interaction::vehicle::{Vehicle, VehicleState, VehicleStepper};
@@ -38,22 +37,12 @@ fn case_train(case: &Case) -> Train {
 /// A case's bridge and track, assembled, with the modes and the damping a passage needs (as
 /// `analysis::run_case` finds them).
 fn modal_setup(case: &Case) -> (Assembled, ModalSolution, DampingFit) {
-    let a = modal::assemble_case(case, Parts::default()).unwrap();
-    let modes = modal::solve_until_deck_mode(&a, 12, case.bridge.damping.modes[1], 96).unwrap();
-    let fit = modal::damping_fit(&case.bridge, &modes).unwrap();
-    (a, modes, fit)
+    hst::analysis::passage::modal_setup(case).unwrap()
 }
 
 /// The options of the case's `analysis passage`, with the multibody train.
 fn passage_options(case: &Case) -> PassageOptions {
-    let mut options = case
-        .analyses
-        .iter()
-        .find_map(|x| match x {
-            Analysis::Passage { options, .. } => Some(options.clone()),
-            _ => None,
-        })
-        .unwrap();
+    let mut options = hst::analysis::passage::case_options(case, false).unwrap();
     options.model = VehicleModel::Multibody;
     options
 }

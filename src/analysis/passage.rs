@@ -292,6 +292,48 @@ impl<'a> Prepared<'a> {
     }
 }
 
+/// The options of a case's first `analysis sweep` (`sweep`) or `analysis passage`.
+pub fn case_options(case: &crate::case::Case, sweep: bool) -> Option<PassageOptions> {
+    case.analyses.iter().find_map(|x| match x {
+        crate::case::Analysis::Sweep { options, .. } if sweep => Some(options.clone()),
+        crate::case::Analysis::Passage { options, .. } if !sweep => Some(options.clone()),
+        _ => None,
+    })
+}
+
+/// The fixed-base model of a case with the modes and Rayleigh damping passages need (the
+/// lowest 12 modes, more until the damping's second deck mode is among them).
+pub fn modal_setup(case: &crate::case::Case) -> Result<(Assembled, ModalSolution, DampingFit), AnalysisError> {
+    let a = super::modal::assemble_case(case, crate::bridge::model::Parts::default())?;
+    let modes = super::modal::solve_until_deck_mode(&a, 12, case.bridge.damping.modes[1], 96)?;
+    let fit = super::modal::damping_fit(&case.bridge, &modes)?;
+    Ok((a, modes, fit))
+}
+
+/// The load passing a fixed section at model x `x`: Σ_a F_a(t) h(x_a(t) − x), h the hat function
+/// of half-width `half_width` (one sleeper spacing: the axle loads passing one sleeper bay), with
+/// the axles at `offsets` behind the first, which was at `start` at t = 0.
+pub fn transmitted_load(p: &Passage, start: f64, offsets: &[f64], x: f64, half_width: f64) -> Vec<f64> {
+    let h = &p.history;
+    (0..h.time.len())
+        .map(|n| {
+            let front = start + p.speed * h.time[n];
+            offsets
+                .iter()
+                .zip(&h.axle_forces)
+                .map(|(o, f)| {
+                    let xi = (front - o - x).abs();
+                    if xi < half_width {
+                        f[n] * (1.0 - xi / half_width)
+                    } else {
+                        0.0
+                    }
+                })
+                .sum()
+        })
+        .collect()
+}
+
 fn max_abs(x: &[f64]) -> f64 {
     x.iter().fold(0.0f64, |m, v| m.max(v.abs()))
 }
@@ -343,8 +385,6 @@ fn modes_below(a: &Assembled, modes: &ModalSolution, cutoff: f64) -> Result<(fae
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::bridge::model::Parts;
-    use crate::case::Analysis;
 
     fn paper() -> crate::case::Case {
         let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/paper-12m.hst")).unwrap();
@@ -361,18 +401,9 @@ mod tests {
     #[test]
     fn sweep_is_the_same_on_one_and_two_threads() {
         let case = small();
-        let a = super::super::modal::assemble_case(&case, Parts::default()).unwrap();
-        let modes = super::super::modal::solve_until_deck_mode(&a, 12, 4, 96).unwrap();
-        let fit = super::super::modal::damping_fit(&case.bridge, &modes).unwrap();
+        let (a, modes, fit) = modal_setup(&case).unwrap();
         let train = crate::train::build(case.train.as_ref().unwrap()).unwrap();
-        let mut options = case
-            .analyses
-            .iter()
-            .find_map(|x| match x {
-                Analysis::Sweep { options, .. } => Some(options.clone()),
-                _ => None,
-            })
-            .unwrap();
+        let mut options = case_options(&case, true).unwrap();
         options.free_vibration = 0.1;
         let p = Prepared::new(&a, &modes, &fit, &train, &options, Solver::Modal { cutoff: 60.0 }).unwrap();
         let profile = Profile::new(case.unevenness.as_ref().unwrap());
@@ -401,18 +432,9 @@ mod tests {
     fn explore() {
         let case = paper();
         let t0 = std::time::Instant::now();
-        let a = super::super::modal::assemble_case(&case, Parts::default()).unwrap();
-        let modes = super::super::modal::solve_until_deck_mode(&a, 12, 4, 96).unwrap();
-        let fit = super::super::modal::damping_fit(&case.bridge, &modes).unwrap();
+        let (a, modes, fit) = modal_setup(&case).unwrap();
         let train = crate::train::build(case.train.as_ref().unwrap()).unwrap();
-        let mut options = case
-            .analyses
-            .iter()
-            .find_map(|x| match x {
-                Analysis::Passage { options, .. } => Some(options.clone()),
-                _ => None,
-            })
-            .unwrap();
+        let mut options = case_options(&case, false).unwrap();
         let env = |k: &str, d: &str| std::env::var(k).unwrap_or(d.into());
         options.model = match env("HST_MODEL", "multibody").as_str() {
             "force" => VehicleModel::Force,

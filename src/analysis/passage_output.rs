@@ -20,7 +20,7 @@ use crate::signal::octave::third_octave;
 use crate::train::Train;
 
 use super::modal::{Assembled, DampingFit, ModalSolution};
-use super::passage::{Passage, Prepared, Solver};
+use super::passage::{Prepared, Solver, transmitted_load};
 use super::{AnalysisError, RunOutput};
 
 /// The band of the one-third octave spectra, Hz.
@@ -28,6 +28,14 @@ const OCTAVE_RANGE: [f64; 2] = [1.0, 250.0];
 
 fn solver(options: &PassageOptions) -> Solver {
     Solver::of(options)
+}
+
+fn path_word(options: &PassageOptions) -> &'static str {
+    if options.solver == SolverChoice::Full {
+        "full"
+    } else {
+        "modal"
+    }
 }
 
 fn train_of(case: &Case) -> Result<Train, AnalysisError> {
@@ -53,25 +61,6 @@ fn speed_tag(v: f64) -> String {
     format!("{}ms", s.trim_end_matches(".0").replace('.', "p"))
 }
 
-/// The load transmitted at a fixed section `x` (model x): Σ_a F_a(t) h(x_a(t) − x), h the hat
-/// function of half-width `s` (one sleeper spacing): the axle loads passing one sleeper bay.
-fn transmitted(p: &Passage, prepared: &Prepared, offsets: &[f64], x: f64, s: f64) -> Vec<f64> {
-    let h = &p.history;
-    (0..h.time.len())
-        .map(|n| {
-            let front = prepared.start + p.speed * h.time[n];
-            offsets
-                .iter()
-                .zip(&h.axle_forces)
-                .map(|(o, f)| {
-                    let xi = (front - o - x).abs();
-                    if xi < s { f[n] * (1.0 - xi / s) } else { 0.0 }
-                })
-                .sum()
-        })
-        .collect()
-}
-
 #[allow(clippy::too_many_arguments)]
 pub(super) fn passage_analysis(
     case: &Case,
@@ -85,14 +74,7 @@ pub(super) fn passage_analysis(
     out: &mut RunOutput,
 ) -> Result<(), AnalysisError> {
     let train = train_of(case)?;
-    log(&format!(
-        "passage: preparing the {} path",
-        if options.solver == SolverChoice::Full {
-            "full"
-        } else {
-            "modal"
-        }
-    ));
+    log(&format!("passage: preparing the {} path", path_word(options)));
     let prepared = Prepared::new(a, modes, fit, &train, options, solver(options))?;
     let profile = match (&case.unevenness, options.unevenness) {
         (Some(u), true) => Some(Profile::new(u)),
@@ -192,7 +174,7 @@ pub(super) fn passage_analysis(
             oh.push(format!("{}_az_quasi_static_rms_m_s2", prepared.points[0].name));
             oc.push(q.rms.clone());
         }
-        let load = octave(&transmitted(main, &prepared, &offsets, midspan, sleeper));
+        let load = octave(&transmitted_load(main, prepared.start, &offsets, midspan, sleeper));
         oh.push("load_midspan_rms_n".into());
         oc.push(load.rms.clone());
         let force_run = match &comparison {
@@ -201,7 +183,7 @@ pub(super) fn passage_analysis(
         };
         let force_load = force_run
             .as_ref()
-            .map(|r| octave(&transmitted(r, &prepared, &offsets, midspan, sleeper)));
+            .map(|r| octave(&transmitted_load(r, prepared.start, &offsets, midspan, sleeper)));
         if let Some(f) = &force_load {
             oh.push("load_midspan_moving_force_rms_n".into());
             oc.push(f.rms.clone());
@@ -415,14 +397,7 @@ pub(super) fn sweep_analysis(
 ) -> Result<(), AnalysisError> {
     let train = train_of(case)?;
     let speeds = crate::case::sweep_speeds(range);
-    log(&format!(
-        "sweep: preparing the {} path",
-        if options.solver == SolverChoice::Full {
-            "full"
-        } else {
-            "modal"
-        }
-    ));
+    log(&format!("sweep: preparing the {} path", path_word(options)));
     let started = std::time::Instant::now();
     let prepared = Prepared::new(a, modes, fit, &train, options, solver(options))?;
     let prepare_seconds = started.elapsed().as_secs_f64();

@@ -5,7 +5,7 @@
 use faer::Col;
 
 use super::reference::{TimoshenkoBeam, eccentric_support_factor};
-use super::{Check, Measure, Settings, check};
+use super::{Check, Measure, Settings, check, failed};
 use crate::analysis::modal::{assemble_case, convergence, damping_fit, refined, solve_until_deck_mode};
 use crate::analysis::receptance;
 use crate::bridge::deck::{Deck, add_deck};
@@ -23,21 +23,6 @@ pub fn paper_case() -> Case {
         Ok(r) => r.case,
         Err(_) => panic!("cases/paper-12m.hst must be valid"),
     }
-}
-
-/// A check that could not be computed: it fails, and says why.
-fn failed(id: &str, what: &str, why: &str) -> Check {
-    check(
-        id,
-        what,
-        &format!("not computed: {why}"),
-        f64::NAN,
-        0.0,
-        "",
-        Measure::Absolute,
-        0.0,
-        "a check that cannot run fails",
-    )
 }
 
 pub fn checks(settings: Settings) -> Vec<Check> {

@@ -104,6 +104,21 @@ pub fn check(
     }
 }
 
+/// A check that could not be computed: it fails, and says why.
+pub fn failed(id: &str, what: &str, why: &str) -> Check {
+    check(
+        id,
+        what,
+        &format!("not computed: {why}"),
+        f64::NAN,
+        0.0,
+        "",
+        Measure::Absolute,
+        0.0,
+        "a check that cannot run fails",
+    )
+}
+
 /// A family of checks: its name and the function that runs them.
 pub struct Family {
     pub name: &'static str,

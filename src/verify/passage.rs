@@ -6,11 +6,11 @@
 //! sweep's resonance peak at V = f1 d / 2 (paper Eq. 19).
 
 use super::reference::SimplySupportedBeam;
-use super::{Check, Measure, Settings, check};
+use super::{Check, Measure, Settings, check, failed};
 use crate::analysis::modal::{assemble_case, damping_fit, solve_until_deck_mode};
-use crate::analysis::passage::{Prepared, Solver, acceleration_cutoff};
+use crate::analysis::passage::{Prepared, Solver, acceleration_cutoff, case_options, transmitted_load};
 use crate::bridge::model::Parts;
-use crate::case::{Analysis, BogieType, Car, CarEnd, Case, PassageOptions, TrainSpec, VehicleModel};
+use crate::case::{BogieType, Car, CarEnd, Case, PassageOptions, TrainSpec, VehicleModel};
 use crate::excitation::unevenness::Profile;
 use crate::fem::beam::Section;
 use crate::fem::model::{BeamElement, Model};
@@ -239,11 +239,19 @@ fn rigid_track(out: &mut Vec<Check>) {
     for (suffix, level, law) in cases {
         let id = format!("passage.rigid_track_static_loads{suffix}");
         let Some(vehicle) = Vehicle::new(&tr, level) else {
-            out.push(not_run(&id, "the train has no such level"));
+            out.push(failed(
+                &id,
+                "contact forces on a rigid track",
+                "the train has no such level",
+            ));
             continue;
         };
         let Some(stepper) = VehicleStepper::new(&vehicle, dt, Default::default()) else {
-            out.push(not_run(&id, "the train's effective matrix is not positive definite"));
+            out.push(failed(
+                &id,
+                "contact forces on a rigid track",
+                "the train's effective matrix is not positive definite",
+            ));
             continue;
         };
         let hertz = matches!(law, Law::Hertz { .. });
@@ -298,21 +306,6 @@ fn rigid_track(out: &mut Vec<Check>) {
             ));
         }
     }
-}
-
-/// A check that could not run: it fails, and says why.
-fn not_run(id: &str, why: &str) -> Check {
-    check(
-        id,
-        &format!("could not run: {why}"),
-        "-",
-        f64::NAN,
-        0.0,
-        "",
-        Measure::Absolute,
-        0.0,
-        "a check that cannot run fails",
-    )
 }
 
 /// A rigid track: no rail DOFs, nothing moves.
@@ -452,14 +445,7 @@ fn bridge_case(settings: Settings) -> (Case, PassageOptions) {
             case = c.case;
         }
     }
-    let options = case
-        .analyses
-        .iter()
-        .find_map(|a| match a {
-            Analysis::Passage { options, .. } => Some(options.clone()),
-            _ => None,
-        })
-        .expect("the case has a passage");
+    let options = case_options(&case, false).expect("the case has a passage");
     (case, options)
 }
 
@@ -539,22 +525,9 @@ fn bridge(out: &mut Vec<Check>, settings: Settings) {
             .filter(|x| *x > a.bridge.model_x(0.0) && *x < a.bridge.model_x(a.bridge.span))
             .collect();
         let bands = |p: &crate::analysis::passage::Passage| -> crate::signal::octave::ThirdOctave {
-            let h = &p.history;
             let mut acc: Option<crate::signal::octave::ThirdOctave> = None;
             for &x in &sections {
-                let series: Vec<f64> = (0..h.time.len())
-                    .map(|k| {
-                        let front = modal.start + v * h.time[k];
-                        offsets
-                            .iter()
-                            .zip(&h.axle_forces)
-                            .map(|(o, f)| {
-                                let xi = (front - o - x).abs();
-                                if xi < s { f[k] * (1.0 - xi / s) } else { 0.0 }
-                            })
-                            .sum()
-                    })
-                    .collect();
+                let series = transmitted_load(p, modal.start, &offsets, x, s);
                 let b = third_octave(&series, dt, 1.0, 250.0);
                 match &mut acc {
                     None => acc = Some(b),
