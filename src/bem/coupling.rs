@@ -101,58 +101,8 @@ impl Interface {
         let lags = assemble_lags(mesh, &medium, dt, rule, &loaded);
         let dofs = 3 * nodes;
         let nf = footprint.len();
-        // A = [−G⁰_F  M_S] in the unknowns' order (the DOFs of the nodes), and M_F.
-        let mut a = Mat::<f64>::zeros(dofs, dofs);
-        let mut m_f = Mat::<f64>::zeros(dofs, 3 * nf);
-        for b in 0..nodes {
-            if slot[b].is_none() {
-                for i in 0..3 {
-                    a[(3 * b + i, 3 * b + i)] = 0.5;
-                }
-            }
-        }
-        for (k, &b) in footprint.iter().enumerate() {
-            for i in 0..3 {
-                m_f[(3 * b + i, 3 * k + i)] = 0.5;
-            }
-        }
-        let lag0 = &lags[0];
-        for row in 0..nodes {
-            for j in lag0.row(row) {
-                let b = lag0.columns[j];
-                for k in 0..3 {
-                    for i in 0..3 {
-                        let (g, h) = (lag0.g[j][3 * k + i], lag0.h[j][3 * k + i]);
-                        match slot[b] {
-                            Some(s) => {
-                                a[(3 * row + k, 3 * b + i)] -= g;
-                                m_f[(3 * row + k, 3 * s + i)] += h;
-                            }
-                            None => a[(3 * row + k, 3 * b + i)] += h,
-                        }
-                    }
-                }
-            }
-        }
-        let lu = a.partial_piv_lu();
-        let mut response = m_f;
-        lu.solve_in_place(response.as_mut());
         let weights = footprint_weights(mesh, &footprint, &slot);
-        // S = −W R X.
-        let mut stiffness = Mat::<f64>::zeros(3 * nf, 3 * nf);
-        for r in 0..nf {
-            for (s, &b) in footprint.iter().enumerate() {
-                let w = weights[(r, s)];
-                if w == 0.0 {
-                    continue;
-                }
-                for i in 0..3 {
-                    for c in 0..3 * nf {
-                        stiffness[(3 * r + i, c)] -= w * response[(3 * b + i, c)];
-                    }
-                }
-            }
-        }
+        let (lu, response, stiffness) = condense(&footprint, &slot, &weights, &[(&lags[0], 1.0)]);
         let damping = damping_factors(lags.len(), alpha, dt);
         let ring = lags.len();
         Interface {
@@ -297,6 +247,136 @@ impl Interface {
     }
 }
 
+/// The mixed system of the condensation from a weighted sum of lags, Σ w_q (G^q, H^q) with
+/// ½I added to H: A = [−G_F  M_S], X = A⁻¹ M_F and S = −W R X (module docs). One lag of weight 1
+/// is the step's system; every lag with its damping factor is the marching's static limit.
+fn condense(
+    footprint: &[usize],
+    slot: &[Option<usize>],
+    weights: &Mat<f64>,
+    lags: &[(&LagMatrix, f64)],
+) -> (PartialPivLu<f64>, Mat<f64>, Mat<f64>) {
+    let nodes = slot.len();
+    let dofs = 3 * nodes;
+    let nf = footprint.len();
+    // A = [−G_F  M_S] in the unknowns' order (the DOFs of the nodes), and M_F.
+    let mut a = Mat::<f64>::zeros(dofs, dofs);
+    let mut m_f = Mat::<f64>::zeros(dofs, 3 * nf);
+    for b in 0..nodes {
+        if slot[b].is_none() {
+            for i in 0..3 {
+                a[(3 * b + i, 3 * b + i)] = 0.5;
+            }
+        }
+    }
+    for (k, &b) in footprint.iter().enumerate() {
+        for i in 0..3 {
+            m_f[(3 * b + i, 3 * k + i)] = 0.5;
+        }
+    }
+    for &(lag, weight) in lags {
+        for row in 0..nodes {
+            for j in lag.row(row) {
+                let b = lag.columns[j];
+                for k in 0..3 {
+                    for i in 0..3 {
+                        let (g, h) = (weight * lag.g[j][3 * k + i], weight * lag.h[j][3 * k + i]);
+                        match slot[b] {
+                            Some(s) => {
+                                a[(3 * row + k, 3 * b + i)] -= g;
+                                m_f[(3 * row + k, 3 * s + i)] += h;
+                            }
+                            None => a[(3 * row + k, 3 * b + i)] += h,
+                        }
+                    }
+                }
+            }
+        }
+    }
+    let lu = a.partial_piv_lu();
+    let mut response = m_f;
+    lu.solve_in_place(response.as_mut());
+    // S = −W R X.
+    let mut stiffness = Mat::<f64>::zeros(3 * nf, 3 * nf);
+    for r in 0..nf {
+        for (s, &b) in footprint.iter().enumerate() {
+            let w = weights[(r, s)];
+            if w == 0.0 {
+                continue;
+            }
+            for i in 0..3 {
+                for c in 0..3 * nf {
+                    stiffness[(3 * r + i, c)] -= w * response[(3 * b + i, c)];
+                }
+            }
+        }
+    }
+    (lu, response, stiffness)
+}
+
+/// The static limit of the marching: the state it keeps when the footprints are held still
+/// forever, from M u + Σ_{q≥1} d_q H^q u = Σ_{q≥0} d_q G^q p (every lag summed with its damping
+/// factor d_q), and its condensed stiffness S_∞. A state found from it is a fixed point of the
+/// marching, so a passage can start from rest on the soil ([`Interface::hold`]).
+pub struct StaticLimit {
+    /// X_∞ = A_∞⁻¹ M_F,∞.
+    response: Mat<f64>,
+    /// S_∞ (N/m): the soil's static force on the structure is −S_∞ u_F.
+    pub stiffness: Mat<f64>,
+}
+
+impl Interface {
+    /// The marching's static limit (see [`StaticLimit`]): one dense LU of the summed system.
+    pub fn static_limit(&self) -> StaticLimit {
+        let lags: Vec<(&LagMatrix, f64)> = self.lags.iter().zip(&self.damping).map(|(l, &d)| (l, d)).collect();
+        let (_, response, stiffness) = condense(&self.footprint, &self.slot, &self.weights, &lags);
+        StaticLimit { response, stiffness }
+    }
+
+    /// Puts the soil at rest under the footprint displacements `u_f` (3 per footprint node),
+    /// held since forever: the static state of `limit` fills every stored step, so the marching
+    /// carries on from it without a transient. Returns the soil's force on the structure,
+    /// −S_∞ u_F (N).
+    pub fn hold(&mut self, limit: &StaticLimit, u_f: &[f64]) -> &[f64] {
+        let nf = self.footprint.len();
+        assert_eq!(u_f.len(), 3 * nf, "3 displacement components per footprint node");
+        let dofs = 3 * self.nodes;
+        let mut x = vec![0.0; dofs];
+        for (c, &v) in u_f.iter().enumerate() {
+            if v != 0.0 {
+                for (d, xd) in x.iter_mut().enumerate() {
+                    *xd -= limit.response[(d, c)] * v;
+                }
+            }
+        }
+        let ring = self.lags.len();
+        for s in 0..ring {
+            let u = &mut self.history_u[s * dofs..(s + 1) * dofs];
+            let p = &mut self.history_p[s * dofs..(s + 1) * dofs];
+            for a in 0..self.nodes {
+                for i in 0..3 {
+                    match self.slot[a] {
+                        Some(k) => {
+                            u[3 * a + i] = u_f[3 * k + i];
+                            p[3 * a + i] = x[3 * a + i];
+                        }
+                        None => {
+                            u[3 * a + i] = x[3 * a + i];
+                            p[3 * a + i] = 0.0;
+                        }
+                    }
+                }
+            }
+        }
+        self.step = self.step.max(ring);
+        self.prepared = false;
+        for r in 0..3 * nf {
+            self.force[r] = -(0..3 * nf).map(|c| limit.stiffness[(r, c)] * u_f[c]).sum::<f64>();
+        }
+        &self.force
+    }
+}
+
 /// W_ab = ∫ N_a N_b dΓ over the footprint elements, in footprint order (4×4 Gauss points:
 /// exact for straight-sided elements).
 fn footprint_weights(mesh: &SurfaceMesh, footprint: &[usize], slot: &[Option<usize>]) -> Mat<f64> {
@@ -387,5 +467,43 @@ mod tests {
             soil.advance(&vec![0.0; 3 * nf]);
         }
         assert!(soil.state().0.iter().all(|&u| u == 0.0));
+    }
+}
+
+#[cfg(test)]
+mod static_tests {
+    use super::*;
+    use crate::bem::element::surface_mesh;
+    use crate::bem::kernels::PAPER_SOIL;
+
+    /// The static limit is the late-time stiffness of the marching, and a held state stays put.
+    #[test]
+    fn held_state_is_a_fixed_point_and_its_stiffness_the_late_time_one() {
+        let mesh = surface_mesh(0.0, &[([-0.5, 0.5], [-0.5, 0.5])], &[], 1.0, 1.0);
+        let dt = 0.5 / PAPER_SOIL.cp;
+        let mut marched = Interface::new(&mesh, PAPER_SOIL, dt, 0.0);
+        let limit = marched.static_limit();
+        let nf = marched.footprint_nodes().len();
+        // Late-time vertical stiffness of a slowly imposed rigid settlement.
+        let history = rigid_vertical_history(&mut marched, 20, 400);
+        let late = *history.last().unwrap();
+        let mut u = vec![0.0; 3 * nf];
+        for k in 0..nf {
+            u[3 * k + 2] = -1e-3;
+        }
+        let statics: f64 = (0..nf)
+            .map(|r| -(0..3 * nf).map(|c| limit.stiffness[(3 * r + 2, c)] * u[c]).sum::<f64>())
+            .sum::<f64>()
+            / 1e-3;
+        assert!((statics - late).abs() < 2e-3 * late, "static {statics} against late-time {late}");
+        // Held, then marched with the same displacement: the force does not move.
+        let mut held = Interface::new(&mesh, PAPER_SOIL, dt, 0.0);
+        let f0: Vec<f64> = held.hold(&limit, &u).to_vec();
+        let scale = f0.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        for _ in 0..30 {
+            let f = held.advance(&u);
+            let drift = f.iter().zip(&f0).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            assert!(drift < 1e-9 * scale, "drift {drift} of {scale}");
+        }
     }
 }
