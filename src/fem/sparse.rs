@@ -902,19 +902,18 @@ impl InterfaceStiffness {
     }
 }
 
-/// (K̂ + Tᵀ S T)⁻¹ by the Woodbury identity on K̂'s sparse factor:
-/// x = y − Z (I + S T Z)⁻¹ S T y with y = K̂⁻¹ b and Z = K̂⁻¹ Tᵀ (made once, m solves).
-struct Woodbury {
+/// (A + Tᵀ S T)⁻¹ by the Woodbury identity on A's sparse factor:
+/// x = y − Z (I + S T Z)⁻¹ S T y with y = A⁻¹ b and Z = A⁻¹ Tᵀ (made once, m solves). Read-only
+/// after set-up, so passages on several threads share it; the step's buffers are the caller's.
+pub struct LowRankSolve {
     interface: InterfaceStiffness,
     z: Mat<f64>,
     lu: faer::linalg::solvers::PartialPivLu<f64>,
-    work: Mat<f64>,
-    /// T y of the step, made once.
-    ty: Vec<f64>,
 }
 
-impl Woodbury {
-    fn new(factor: &SparseFactor, interface: InterfaceStiffness, n: usize) -> Self {
+impl LowRankSolve {
+    /// Z = A⁻¹ Tᵀ and the capacitance I + S T Z's LU, for the factor of A (order n).
+    pub fn new(factor: &SparseFactor, interface: InterfaceStiffness, n: usize) -> Self {
         let m = interface.t.nrows();
         let mut z = Mat::<f64>::zeros(n, m);
         for (c, &d) in interface.dofs.iter().enumerate() {
@@ -940,10 +939,48 @@ impl Woodbury {
             capacitance[(r, r)] += 1.0;
         }
         let lu = capacitance.partial_piv_lu();
+        LowRankSolve { interface, z, lu }
+    }
+
+    /// The number of interface unknowns m (the length of the buffers of [`LowRankSolve::correct`]).
+    pub fn rank(&self) -> usize {
+        self.interface.t.nrows()
+    }
+
+    /// Turns y = A⁻¹ b into (A + Tᵀ S T)⁻¹ b in place; `ty` (m) and `work` (m × 1) are scratch.
+    pub fn correct(&self, y: &mut Col<f64>, ty: &mut [f64], work: &mut Mat<f64>) {
+        use faer::linalg::solvers::Solve;
+        self.interface.restrict_into(y, ty);
+        let m = ty.len();
+        for r in 0..m {
+            work[(r, 0)] = (0..m).map(|k| self.interface.s[(r, k)] * ty[k]).sum();
+        }
+        self.lu.solve_in_place(work.as_mut());
+        for k in 0..m {
+            let w = work[(k, 0)];
+            if w != 0.0 {
+                for d in 0..y.nrows() {
+                    y[d] -= self.z[(d, k)] * w;
+                }
+            }
+        }
+    }
+}
+
+/// A [`LowRankSolve`] with its own buffers, for the one-threaded [`SparseNewmark`].
+struct Woodbury {
+    solve: LowRankSolve,
+    work: Mat<f64>,
+    /// T y of the step, made once.
+    ty: Vec<f64>,
+}
+
+impl Woodbury {
+    fn new(factor: &SparseFactor, interface: InterfaceStiffness, n: usize) -> Self {
+        let solve = LowRankSolve::new(factor, interface, n);
+        let m = solve.rank();
         Woodbury {
-            interface,
-            z,
-            lu,
+            solve,
             work: Mat::zeros(m, 1),
             ty: vec![0.0; m],
         }
@@ -951,21 +988,7 @@ impl Woodbury {
 
     /// Turns y = K̂⁻¹ b into (K̂ + Tᵀ S T)⁻¹ b in place.
     fn correct(&mut self, y: &mut Col<f64>) {
-        use faer::linalg::solvers::Solve;
-        self.interface.restrict_into(y, &mut self.ty);
-        let m = self.ty.len();
-        for r in 0..m {
-            self.work[(r, 0)] = (0..m).map(|k| self.interface.s[(r, k)] * self.ty[k]).sum();
-        }
-        self.lu.solve_in_place(self.work.as_mut());
-        for k in 0..m {
-            let w = self.work[(k, 0)];
-            if w != 0.0 {
-                for d in 0..y.nrows() {
-                    y[d] -= self.z[(d, k)] * w;
-                }
-            }
-        }
+        self.solve.correct(y, &mut self.ty, &mut self.work);
     }
 }
 
