@@ -25,6 +25,7 @@ use crate::train::Train;
 
 use super::AnalysisError;
 use super::modal::{Assembled, DampingFit, ModalSolution};
+use super::soil::SoilCoupling;
 
 /// Which structure path a passage runs on.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -109,6 +110,38 @@ impl<'a> Prepared<'a> {
         options: &PassageOptions,
         solver: Solver,
     ) -> Result<Prepared<'a>, AnalysisError> {
+        Self::build(a, modes, fit, train, options, solver, None)
+    }
+
+    /// Prepares passages on the soil: `a` is the model with free footing bases, `soil` its soil
+    /// (for the analysis step; the passages run at its coupled step), `modes` and `fit` the
+    /// fixed-base ones that set the structural damping. The full path only; passages run one
+    /// at a time (the soil's history is one).
+    pub fn new_on_soil(
+        a: &'a Assembled,
+        modes: &ModalSolution,
+        fit: &DampingFit,
+        train: &Train,
+        options: &PassageOptions,
+        soil: SoilCoupling,
+    ) -> Result<Prepared<'a>, AnalysisError> {
+        Self::build(a, modes, fit, train, options, Solver::Full, Some(soil))
+    }
+
+    fn build(
+        a: &'a Assembled,
+        modes: &ModalSolution,
+        fit: &DampingFit,
+        train: &Train,
+        options: &PassageOptions,
+        solver: Solver,
+        soil: Option<SoilCoupling>,
+    ) -> Result<Prepared<'a>, AnalysisError> {
+        let mut options = options.clone();
+        if let Some(s) = &soil {
+            options.dt = s.dt;
+        }
+        let options = &options;
         let bm = &a.bridge;
         let sys = &a.system;
         if bm.rails[0].is_empty() {
@@ -141,13 +174,20 @@ impl<'a> Prepared<'a> {
         let c = rayleigh_sparse(&fit.rayleigh(), &sys.m, &sys.k, &sys.c);
         let rail_dofs = rails.dofs().to_vec();
         let (path, modal) = match solver {
-            Solver::Full => (
-                Path::Full(
-                    FullStructure::new(&sys.k, &sys.m, c, options.dt, rail_dofs, outputs)
-                        .map_err(|e| AnalysisError(format!("{e:?}")))?,
-                ),
-                None,
-            ),
+            Solver::Full => {
+                let soil = soil.map(|mut s| {
+                    let statics = s.static_stiffness();
+                    let step = s.stiffness.clone();
+                    (step, statics, Box::new(s) as Box<dyn crate::interaction::structure::Foundation>)
+                });
+                (
+                    Path::Full(
+                        FullStructure::with_soil(&sys.k, &sys.m, c, options.dt, rail_dofs, outputs, soil)
+                            .map_err(|e| AnalysisError(format!("{e:?}")))?,
+                    ),
+                    None,
+                )
+            }
             Solver::Modal { cutoff } => {
                 let (shapes, omega) = modes_below(a, modes, cutoff)?;
                 let m = ModalStructure::new(&sys.k, &c, shapes.as_ref(), &omega, options.dt, rail_dofs, outputs)
@@ -226,11 +266,29 @@ impl<'a> Prepared<'a> {
         speed: f64,
         unevenness: Option<&Profile>,
     ) -> Result<Passage, AnalysisError> {
+        self.run_with(vehicle, stepper, record, speed, self.steps(speed), unevenness)
+    }
+
+    /// The first `steps` steps of a passage of the case's train.
+    pub fn run_steps(&self, speed: f64, steps: usize, unevenness: Option<&Profile>) -> Result<Passage, AnalysisError> {
+        let record: Vec<usize> = self.recorded.iter().map(|r| r.1).collect();
+        self.run_with(&self.vehicle, &self.stepper, &record, speed, steps, unevenness)
+    }
+
+    fn run_with(
+        &self,
+        vehicle: &Vehicle,
+        stepper: &VehicleStepper,
+        record: &[usize],
+        speed: f64,
+        steps: usize,
+        unevenness: Option<&Profile>,
+    ) -> Result<Passage, AnalysisError> {
         let setup = Setup {
             speed,
             start: self.start,
             dt: self.dt,
-            steps: self.steps(speed),
+            steps,
             law: self.law(),
             unevenness: if vehicle.is_coupled() { unevenness } else { None },
             record: record.to_vec(),
@@ -264,6 +322,16 @@ impl<'a> Prepared<'a> {
         progress: &(dyn Fn(usize) + Sync),
     ) -> Result<Vec<Passage>, AnalysisError> {
         let done = std::sync::atomic::AtomicUsize::new(0);
+        if self.is_on_soil() {
+            return speeds
+                .iter()
+                .map(|&v| {
+                    let r = self.run(v, unevenness);
+                    progress(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1);
+                    r
+                })
+                .collect();
+        }
         speeds
             .par_iter()
             .map(|&v| {
@@ -274,9 +342,15 @@ impl<'a> Prepared<'a> {
             .collect()
     }
 
+    /// Whether the passages stand on the soil.
+    pub fn is_on_soil(&self) -> bool {
+        matches!(&self.path, Path::Full(s) if s.on_soil())
+    }
+
     /// The structure path's name.
     pub fn solver_name(&self) -> String {
         match (&self.path, self.modal) {
+            (Path::Full(s), _) if s.on_soil() => format!("full on the soil ({} DOFs)", s.dofs()),
             (Path::Full(s), _) => format!("full ({} DOFs)", s.dofs()),
             (Path::Modal(_), Some((n, f))) => format!("modal ({n} modes up to {f:.1} Hz + residual flexibility)"),
             _ => "modal".into(),
@@ -490,6 +564,60 @@ mod tests {
                     r[3]
                 );
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod soil_tests {
+    use super::*;
+
+    fn small() -> crate::case::Case {
+        let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/cases/small-bridge.hst")).unwrap();
+        crate::case::load(&text).unwrap().case
+    }
+
+    /// A report run (not a check): a passage on the soil against the fixed base, timed.
+    #[test]
+    #[ignore]
+    fn soil_probe() {
+        let case = small();
+        let (a, modes, fit) = modal_setup(&case).unwrap();
+        let a_soil = super::super::modal::assemble_case(
+            &case,
+            crate::bridge::model::Parts {
+                soil: true,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        let train = crate::train::build(case.train.as_ref().unwrap()).unwrap();
+        let mut options = case_options(&case, false).unwrap();
+        options.free_vibration = 0.3;
+        let speed: f64 = std::env::var("HST_SPEED").map_or(80.0, |s| s.parse().unwrap());
+        let t = std::time::Instant::now();
+        let coupling = super::super::soil::couple(&a_soil.bridge, &a_soil.system.dofs, case.soil.as_ref().unwrap(), options.dt).unwrap();
+        println!("soil: {:.1} s, dt {}", t.elapsed().as_secs_f64(), coupling.dt);
+        let t = std::time::Instant::now();
+        let p = Prepared::new_on_soil(&a_soil, &modes, &fit, &train, &options, coupling).unwrap();
+        println!("prepare on soil: {:.1} s ({})", t.elapsed().as_secs_f64(), p.solver_name());
+        let drift = |p: &Prepared, label: &str| {
+            let r = p.run_steps(0.0, 1500, None).unwrap();
+            let u = &r.history.outputs[0][0];
+            let d = u.iter().fold(0.0f64, |m, x| m.max((x - u[0]).abs()));
+            let amax = r.history.outputs.iter().flat_map(|o| o[2].iter()).fold(0.0f64, |m, x| m.max(x.abs()));
+            println!("{label}: max |a| standing {amax:.3e} m/s²");
+            println!("{label}: u0 {:.4e}, drift {:.3e}, du {:?}", u[0], d, [1usize, 2, 3, 5, 10, 20, 50, 100, 199, 400, 800, 1200, 1499].iter().map(|&k| u[k] - u[0]).collect::<Vec<_>>());
+        };
+        drift(&p, "soil");
+        let pf = Prepared::new(&a, &modes, &fit, &train, &options, Solver::Full).unwrap();
+        drift(&pf, "fixed");
+        if std::env::var("HST_PASSAGE").is_ok() {
+            let t = std::time::Instant::now();
+            let r = p.run(speed, None).unwrap();
+            println!("passage on soil at {speed}: {:.1} s, {} steps, peaks {:?}", t.elapsed().as_secs_f64(), r.history.time.len(), r.peaks);
+            let rf = pf.run(speed, None).unwrap();
+            println!("fixed base: peaks {:?}", rf.peaks);
         }
     }
 }

@@ -46,6 +46,8 @@ pub struct SoilCoupling {
     previous: Vec<f64>,
     /// Per footprint unknown, the step's known force and displacement: made once.
     work: Vec<f64>,
+    /// The marching's static limit, once asked for ([`SoilCoupling::static_stiffness`]).
+    limit: Option<crate::bem::coupling::StaticLimit>,
 }
 
 /// The coupled time step for an analysis step `dt` (s): dt divided into the fewest equal parts not
@@ -143,6 +145,7 @@ pub fn couple_foundations(
     Ok(SoilCoupling {
         work: previous.clone(),
         previous,
+        limit: None,
         beta: soil.cp * dt / soil.element_size,
         mesh,
         interface,
@@ -243,9 +246,43 @@ impl SoilCoupling {
         self.previous.copy_from_slice(force);
     }
 
+    /// Tᵀ S_∞ T: the soil's static stiffness on the footing bases (the marching's late-time limit,
+    /// `bem::coupling::StaticLimit`), for the static state a passage starts from. Computed once.
+    pub fn static_stiffness(&mut self) -> InterfaceStiffness {
+        let limit = self.limit.get_or_insert_with(|| self.interface.static_limit());
+        InterfaceStiffness {
+            dofs: self.stiffness.dofs.clone(),
+            t: self.stiffness.t.clone(),
+            s: limit.stiffness.clone(),
+        }
+    }
+
     /// Memory of the stored lags, bytes.
     pub fn lag_bytes(&self) -> usize {
         8 * self.interface.stored_entries()
+    }
+}
+
+impl crate::interaction::structure::Foundation for SoilCoupling {
+    fn add_known_force(&mut self, f: &mut faer::Col<f64>) {
+        self.add_history_force(f);
+    }
+
+    fn advance(&mut self, u: &faer::Col<f64>) {
+        SoilCoupling::advance(self, u);
+    }
+
+    /// The soil at rest under `u`: the marching's static state fills its history, and the last
+    /// step's force is the static one (so the time alignment starts level).
+    fn hold(&mut self, u: &faer::Col<f64>) {
+        if self.limit.is_none() {
+            self.limit = Some(self.interface.static_limit());
+        }
+        self.stiffness.restrict_into(u, &mut self.work);
+        if let Some(limit) = &self.limit {
+            let force = self.interface.hold(limit, &self.work);
+            self.previous.copy_from_slice(force);
+        }
     }
 }
 

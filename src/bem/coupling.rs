@@ -500,10 +500,13 @@ mod static_tests {
         let mut held = Interface::new(&mesh, PAPER_SOIL, dt, 0.0);
         let f0: Vec<f64> = held.hold(&limit, &u).to_vec();
         let scale = f0.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        for _ in 0..30 {
+        for step in 0..300 {
             let f = held.advance(&u);
             let drift = f.iter().zip(&f0).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
-            assert!(drift < 1e-9 * scale, "drift {drift} of {scale}");
+            if step % 20 == 0 {
+                println!("step {step}: drift {:.3e}", drift / scale);
+            }
+            assert!(drift < 1e-9 * scale, "drift {drift} of {scale} at step {step}");
         }
     }
 }

@@ -24,7 +24,9 @@ use faer::{Col, Mat, Par, Side};
 
 use crate::fem::model::FemError;
 use crate::fem::newmark::{NewmarkParams, coefficients, correct, predict};
-use crate::fem::sparse::{SparseFactor, SparseMatrix, combine, sparse_mul, sparse_mul_add};
+use crate::fem::sparse::{
+    InterfaceStiffness, LowRankSolve, SparseFactor, SparseMatrix, combine, sparse_mul, sparse_mul_add,
+};
 
 /// The structure as the coupled step sees it. Rail DOFs are numbered locally 0..R in the order of
 /// [`Structure::rail_dofs`]; forces `g` are (local rail index, force) pairs, upwards positive.
@@ -54,6 +56,25 @@ pub trait Structure: Sync {
     fn energy(&self, state: &Self::State) -> Option<f64>;
 }
 
+/// What stands under the structure on the full path: the soil marched with it (its force has a
+/// known part each step and an implicit part in K̂, see `analysis::soil`).
+pub trait Foundation: Send {
+    /// Adds the known part of the soil's force at t_{n+1} to `f` (before the step's solve).
+    fn add_known_force(&mut self, f: &mut Col<f64>);
+    /// Completes the soil's step with the structure's new displacements.
+    fn advance(&mut self, u: &Col<f64>);
+    /// Puts the soil at rest under the static displacements `u`, held since forever.
+    fn hold(&mut self, u: &Col<f64>);
+}
+
+/// The soil on the full path: its step stiffness in K̂ and its static stiffness in K (both by
+/// Woodbury on the sparse factors), and the soil itself. One passage at a time uses it.
+pub struct SoilSide {
+    step: LowRankSolve,
+    statics: LowRankSolve,
+    foundation: std::sync::Mutex<Box<dyn Foundation>>,
+}
+
 /// The physical-coordinate reference path.
 pub struct FullStructure<'a> {
     k: &'a SparseMatrix,
@@ -68,6 +89,7 @@ pub struct FullStructure<'a> {
     static_columns: Mat<f64>,
     outputs: Vec<usize>,
     scratch: faer::dyn_stack::StackReq,
+    soil: Option<SoilSide>,
 }
 
 /// State of a passage on the full path.
@@ -80,6 +102,9 @@ pub struct FullState {
     work_c: Col<f64>,
     zero: Col<f64>,
     stack: MemBuffer,
+    /// Woodbury scratch (the soil's rank).
+    ty: Vec<f64>,
+    work: Mat<f64>,
 }
 
 use crate::fem::sparse::{col_slice as slice, col_slice_mut as slice_mut};
@@ -109,6 +134,22 @@ impl<'a> FullStructure<'a> {
         rail: Vec<usize>,
         outputs: Vec<usize>,
     ) -> Result<Self, FemError> {
+        Self::with_soil(k, m, c, dt, rail, outputs, None)
+    }
+
+    /// As [`FullStructure::new`] on a foundation: `soil` is (the step's interface stiffness, the
+    /// static one, the soil); both stiffnesses enter by Woodbury, so K̂ and K keep their sparse
+    /// Cholesky factors, and the rails' columns include the soil.
+    #[allow(clippy::too_many_arguments)]
+    pub fn with_soil(
+        k: &'a SparseMatrix,
+        m: &'a SparseMatrix,
+        c: SparseMatrix,
+        dt: f64,
+        rail: Vec<usize>,
+        outputs: Vec<usize>,
+        soil: Option<(InterfaceStiffness, InterfaceStiffness, Box<dyn Foundation>)>,
+    ) -> Result<Self, FemError> {
         let a = coefficients(NewmarkParams::default(), dt);
         let n = k.nrows();
         let par = faer::get_global_parallelism();
@@ -116,11 +157,63 @@ impl<'a> FullStructure<'a> {
             let khat = combine(&[(1.0, k), (a[0], m), (a[1], &c)]);
             SparseFactor::with_settings(&khat, "Newmark effective matrix", par)?
         };
-        let columns = unit_solves(&factor, n, &rail);
-        let static_columns = {
-            let kf = SparseFactor::with_settings(k, "stiffness matrix", par)?;
-            unit_solves(&kf, n, &rail)
-        };
+        let mut columns = unit_solves(&factor, n, &rail);
+        let kf = SparseFactor::with_settings(k, "stiffness matrix", par)?;
+        let mut static_columns = unit_solves(&kf, n, &rail);
+        let statics_copy = soil.as_ref().map(|(_, statics, _)| statics.clone());
+        let soil = soil.map(|(step, statics, foundation)| SoilSide {
+            step: LowRankSolve::new(&factor, step, n),
+            statics: LowRankSolve::new(&kf, statics, n),
+            foundation: std::sync::Mutex::new(foundation),
+        });
+        if let (Some(side), Some(statics)) = (&soil, &statics_copy) {
+            let m = side.step.rank();
+            let (mut ty, mut work) = (vec![0.0; m], Mat::zeros(m, 1));
+            let mut col = Col::<f64>::zeros(n);
+            for r in 0..rail.len() {
+                for i in 0..n {
+                    col[i] = columns[(i, r)];
+                }
+                side.step.correct(&mut col, &mut ty, &mut work);
+                for i in 0..n {
+                    columns[(i, r)] = col[i];
+                }
+            }
+            // The static columns by Woodbury on K's factor, then refined: K alone is nearly
+            // singular on free footings (held only through the track), and the update loses
+            // digits by cancellation (the deck's static displacement came out 6e-5 off, and a
+            // passage drifted to the true equilibrium). Two steps of iterative refinement on
+            // (K + Tᵀ S_∞ T) x = e_r recover them.
+            let mut residual = Col::<f64>::zeros(n);
+            let mut tu = vec![0.0; statics.t.nrows()];
+            let mut su = vec![0.0; statics.t.nrows()];
+            for r in 0..rail.len() {
+                for i in 0..n {
+                    col[i] = static_columns[(i, r)];
+                }
+                side.statics.correct(&mut col, &mut ty, &mut work);
+                for _ in 0..2 {
+                    // residual = e_r − K x − Tᵀ S_∞ T x.
+                    residual.fill(0.0);
+                    residual[rail[r]] = 1.0;
+                    sparse_mul_add(k, -1.0, slice(&col), slice_mut(&mut residual));
+                    statics.restrict_into(&col, &mut tu);
+                    for (row, value) in su.iter_mut().enumerate() {
+                        *value = -(0..tu.len()).map(|c| statics.s[(row, c)] * tu[c]).sum::<f64>();
+                    }
+                    statics.spread_add(&su, &mut residual);
+                    kf.solve_col_in_place(&mut residual);
+                    side.statics.correct(&mut residual, &mut ty, &mut work);
+                    for i in 0..n {
+                        col[i] += residual[i];
+                    }
+                }
+                for i in 0..n {
+                    static_columns[(i, r)] = col[i];
+                }
+            }
+        }
+        drop(kf);
         let scratch = factor.solve_in_place_scratch(1, Par::Seq);
         Ok(FullStructure {
             k,
@@ -133,7 +226,13 @@ impl<'a> FullStructure<'a> {
             static_columns,
             outputs,
             scratch,
+            soil,
         })
+    }
+
+    /// Whether the structure stands on a foundation (one passage at a time).
+    pub fn on_soil(&self) -> bool {
+        self.soil.is_some()
     }
 
     /// The number of model DOFs.
@@ -165,6 +264,10 @@ impl Structure for FullStructure<'_> {
                 u[i] += self.static_columns[(i, r)] * f;
             }
         }
+        let rank = self.soil.as_ref().map_or(0, |s| s.step.rank());
+        if let Some(side) = &self.soil {
+            side.foundation.lock().expect("the soil").hold(&u);
+        }
         FullState {
             u,
             v: Col::zeros(n),
@@ -174,10 +277,16 @@ impl Structure for FullStructure<'_> {
             work_c: Col::zeros(n),
             zero: Col::zeros(n),
             stack: MemBuffer::new(self.scratch),
+            ty: vec![0.0; rank],
+            work: Mat::zeros(rank, 1),
         }
     }
 
     fn predict(&self, s: &mut FullState) {
+        if let Some(side) = &self.soil {
+            s.zero.fill(0.0);
+            side.foundation.lock().expect("the soil").add_known_force(&mut s.zero);
+        }
         predict(
             &self.a,
             [&s.u, &s.v, &s.acc],
@@ -188,6 +297,9 @@ impl Structure for FullStructure<'_> {
         sparse_mul_add(&self.c, 1.0, slice(&s.work_c), slice_mut(&mut s.y));
         self.factor
             .solve_in_place_with_stack(s.y.as_mat_mut(), Par::Seq, MemStack::new(&mut s.stack));
+        if let Some(side) = &self.soil {
+            side.step.correct(&mut s.y, &mut s.ty, &mut s.work);
+        }
     }
 
     fn predicted(&self, s: &FullState, r: usize) -> f64 {
@@ -205,6 +317,9 @@ impl Structure for FullStructure<'_> {
             }
         }
         correct(&self.a, &s.y, [&mut s.u, &mut s.v, &mut s.acc]);
+        if let Some(side) = &self.soil {
+            side.foundation.lock().expect("the soil").advance(&s.u);
+        }
     }
 
     fn output_count(&self) -> usize {

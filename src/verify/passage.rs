@@ -104,7 +104,75 @@ pub fn checks(settings: Settings) -> Vec<Check> {
     rigid_track(&mut out);
     energy(&mut out, settings);
     bridge(&mut out, settings);
+    soil(&mut out, settings);
     out
+}
+
+/// On the soil: the static start is at rest (the soil's history filled with its static state),
+/// and the deck's response to a passage against the fixed base.
+fn soil(out: &mut Vec<Check>, settings: Settings) {
+    let id = "passage.soil_starts_at_rest";
+    let (case, mut options) = bridge_case(settings);
+    let Some(block) = case.soil.as_ref() else {
+        out.push(failed(id, "a passage on the soil", "the case has no soil"));
+        return;
+    };
+    let Ok((_, modes, fit)) = crate::analysis::passage::modal_setup(&case) else {
+        out.push(failed(id, "a passage on the soil", "the fixed-base modes"));
+        return;
+    };
+    let parts = Parts {
+        soil: true,
+        ..Parts::default()
+    };
+    let (Ok(a), Some(Ok(tr))) = (assemble_case(&case, parts), case.train.as_ref().map(train::build)) else {
+        out.push(failed(id, "a passage on the soil", "the model on the soil or the train"));
+        return;
+    };
+    let coupling = match crate::analysis::soil::couple(&a.bridge, &a.system.dofs, block, options.dt) {
+        Ok(c) => c,
+        Err(e) => {
+            out.push(failed(id, "a passage on the soil", &e.0));
+            return;
+        }
+    };
+    options.free_vibration = 0.0;
+    let Ok(p) = Prepared::new_on_soil(&a, &modes, &fit, &tr, &options, coupling) else {
+        out.push(failed(id, "a passage on the soil", "the passage's set-up"));
+        return;
+    };
+    // The train standing on the bridge's approach: nothing moves but what the start itself would
+    // set going.
+    let steps = 200;
+    let speed = 0.0;
+    let Ok(r) = p.run_steps(speed, steps, None) else {
+        out.push(failed(id, "a passage on the soil", "the passage failed"));
+        return;
+    };
+    let h = &r.history;
+    let n = steps.min(h.time.len());
+    let mut drift = 0.0f64;
+    let mut scale = 0.0f64;
+    for o in &h.outputs {
+        scale = scale.max(o[0][0].abs());
+        for k in 0..n {
+            drift = drift.max((o[0][k] - o[0][0]).abs());
+        }
+    }
+    out.push(check(
+        id,
+        &format!(
+            "largest change of the deck's displacement at the output points over {n} steps of {} s with the paper's multibody train standing at its start on the model on the soil, from the static state",
+            p.dt
+        ),
+        "a static state: the structure in equilibrium with K + Tᵀ S_∞ T and the soil's history filled with the marching's own static limit (bem::coupling::StaticLimit), so nothing moves",
+        drift / scale,
+        0.0,
+        "",
+        Measure::Absolute,
+        1e-6,
+        "relative to the static displacement: round-off of the coupled step and of the static solve; before the static solve was refined (Woodbury on the nearly singular K of free footings loses digits) this was 1.2e-4, the structure settling to the true equilibrium",
+    ));
 }
 
 /// One force P crossing the pair of rails at α = 0.6, undamped: the full and the modal path
