@@ -153,6 +153,9 @@ fn run_writes_modes_receptance_passage_and_sweep_results() {
         "passage-80ms-octave.svg",
         "passage-80ms-load.svg",
         "passage-80ms-vehicle.svg",
+        "passage-80ms-soil.csv",
+        "passage-80ms-ssi.svg",
+        "passage-80ms-ssi-spectrum.svg",
         "sweep.csv",
         "sweep.svg",
     ] {
@@ -171,6 +174,10 @@ fn run_writes_modes_receptance_passage_and_sweep_results() {
         .as_f64()
         .unwrap();
     assert!(peak > 0.1 && peak < 20.0, "{peak}");
+    let soil = summary["passage"]["speeds"][0]["soil_peaks"][0]["acceleration_filtered"]
+        .as_f64()
+        .unwrap();
+    assert!(soil > 0.1 && soil < 20.0 && soil != peak, "{soil}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -48,8 +48,10 @@ impl Solver {
     }
 }
 
+// One per analysis: the size difference of the variants does not matter.
+#[allow(clippy::large_enum_variant)]
 enum Path<'a> {
-    Full(FullStructure<'a>),
+    Full(Box<FullStructure<'a>>),
     Modal(ModalStructure),
 }
 
@@ -178,13 +180,17 @@ impl<'a> Prepared<'a> {
                 let soil = soil.map(|mut s| {
                     let statics = s.static_stiffness();
                     let step = s.stiffness.clone();
-                    (step, statics, Box::new(s) as Box<dyn crate::interaction::structure::Foundation>)
+                    (
+                        step,
+                        statics,
+                        Box::new(s) as Box<dyn crate::interaction::structure::Foundation>,
+                    )
                 });
                 (
-                    Path::Full(
+                    Path::Full(Box::new(
                         FullStructure::with_soil(&sys.k, &sys.m, c, options.dt, rail_dofs, outputs, soil)
                             .map_err(|e| AnalysisError(format!("{e:?}")))?,
-                    ),
+                    )),
                     None,
                 )
             }
@@ -197,7 +203,7 @@ impl<'a> Prepared<'a> {
             }
         };
         match &path {
-            Path::Full(s) => rails.set_end_flexibility(s),
+            Path::Full(s) => rails.set_end_flexibility(s.as_ref()),
             Path::Modal(s) => rails.set_end_flexibility(s),
         }
         let recorded = recorded_coordinates(&vehicle);
@@ -295,7 +301,7 @@ impl<'a> Prepared<'a> {
             energy: false,
         };
         let history = match &self.path {
-            Path::Full(s) => passage::run(s, &self.rails, vehicle, stepper, &setup),
+            Path::Full(s) => passage::run(s.as_ref(), &self.rails, vehicle, stepper, &setup),
             Path::Modal(s) => passage::run(s, &self.rails, vehicle, stepper, &setup),
         }
         .map_err(|e| AnalysisError(format!("{e:?}")))?;
@@ -573,7 +579,8 @@ mod soil_tests {
     use super::*;
 
     fn small() -> crate::case::Case {
-        let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/cases/small-bridge.hst")).unwrap();
+        let text =
+            std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/cases/small-bridge.hst")).unwrap();
         crate::case::load(&text).unwrap().case
     }
 
@@ -596,18 +603,41 @@ mod soil_tests {
         options.free_vibration = 0.3;
         let speed: f64 = std::env::var("HST_SPEED").map_or(80.0, |s| s.parse().unwrap());
         let t = std::time::Instant::now();
-        let coupling = super::super::soil::couple(&a_soil.bridge, &a_soil.system.dofs, case.soil.as_ref().unwrap(), options.dt).unwrap();
+        let coupling = super::super::soil::couple(
+            &a_soil.bridge,
+            &a_soil.system.dofs,
+            case.soil.as_ref().unwrap(),
+            options.dt,
+        )
+        .unwrap();
         println!("soil: {:.1} s, dt {}", t.elapsed().as_secs_f64(), coupling.dt);
         let t = std::time::Instant::now();
         let p = Prepared::new_on_soil(&a_soil, &modes, &fit, &train, &options, coupling).unwrap();
-        println!("prepare on soil: {:.1} s ({})", t.elapsed().as_secs_f64(), p.solver_name());
+        println!(
+            "prepare on soil: {:.1} s ({})",
+            t.elapsed().as_secs_f64(),
+            p.solver_name()
+        );
         let drift = |p: &Prepared, label: &str| {
             let r = p.run_steps(0.0, 1500, None).unwrap();
             let u = &r.history.outputs[0][0];
             let d = u.iter().fold(0.0f64, |m, x| m.max((x - u[0]).abs()));
-            let amax = r.history.outputs.iter().flat_map(|o| o[2].iter()).fold(0.0f64, |m, x| m.max(x.abs()));
+            let amax = r
+                .history
+                .outputs
+                .iter()
+                .flat_map(|o| o[2].iter())
+                .fold(0.0f64, |m, x| m.max(x.abs()));
             println!("{label}: max |a| standing {amax:.3e} m/s²");
-            println!("{label}: u0 {:.4e}, drift {:.3e}, du {:?}", u[0], d, [1usize, 2, 3, 5, 10, 20, 50, 100, 199, 400, 800, 1200, 1499].iter().map(|&k| u[k] - u[0]).collect::<Vec<_>>());
+            println!(
+                "{label}: u0 {:.4e}, drift {:.3e}, du {:?}",
+                u[0],
+                d,
+                [1usize, 2, 3, 5, 10, 20, 50, 100, 199, 400, 800, 1200, 1499]
+                    .iter()
+                    .map(|&k| u[k] - u[0])
+                    .collect::<Vec<_>>()
+            );
         };
         drift(&p, "soil");
         let pf = Prepared::new(&a, &modes, &fit, &train, &options, Solver::Full).unwrap();
@@ -615,7 +645,12 @@ mod soil_tests {
         if std::env::var("HST_PASSAGE").is_ok() {
             let t = std::time::Instant::now();
             let r = p.run(speed, None).unwrap();
-            println!("passage on soil at {speed}: {:.1} s, {} steps, peaks {:?}", t.elapsed().as_secs_f64(), r.history.time.len(), r.peaks);
+            println!(
+                "passage on soil at {speed}: {:.1} s, {} steps, peaks {:?}",
+                t.elapsed().as_secs_f64(),
+                r.history.time.len(),
+                r.peaks
+            );
             let rf = pf.run(speed, None).unwrap();
             println!("fixed base: peaks {:?}", rf.peaks);
         }

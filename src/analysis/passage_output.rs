@@ -46,11 +46,11 @@ fn train_of(case: &Case) -> Result<Train, AnalysisError> {
     crate::train::build(spec).map_err(|e| AnalysisError(format!("the train cannot be built: {e:?}")))
 }
 
-fn soil_note(options: &PassageOptions, out: &mut RunOutput, label: &str) {
+fn soil_note(options: &PassageOptions, out: &mut RunOutput) {
     if options.soil != SoilSetting::Off {
         let _ = writeln!(
             out.text,
-            "  note: `soil = {}` asked, but passages on the soil are not implemented yet; {label} runs on the fixed base only",
+            "  note: `soil = {}` asked, but a sweep on the soil needs the reduced path on the soil, which is not built yet (the full path costs minutes a passage); the sweep runs on the fixed base only",
             if options.soil == SoilSetting::On { "on" } else { "both" }
         );
     }
@@ -102,7 +102,44 @@ pub(super) fn passage_analysis(
         prepared.solver_name(),
         options.dt
     );
-    soil_note(options, out, "the passage");
+    // On the soil: the model with free footing bases and its boundary elements, the full path.
+    let soil_model = match (&case.soil, options.soil) {
+        (Some(_), SoilSetting::On | SoilSetting::Both) => {
+            log("passage: building the model on the soil");
+            Some(super::modal::assemble_case(
+                case,
+                crate::bridge::model::Parts {
+                    soil: true,
+                    ..Default::default()
+                },
+            )?)
+        }
+        (None, SoilSetting::On | SoilSetting::Both) => {
+            return Err(AnalysisError("`soil = on` needs a `soil` block in the case".into()));
+        }
+        _ => None,
+    };
+    let on_soil = match (&soil_model, &case.soil) {
+        (Some(a_soil), Some(block)) => {
+            log("passage: assembling the boundary elements of the soil");
+            let coupling = super::soil::couple(&a_soil.bridge, &a_soil.system.dofs, block, options.dt)?;
+            let _ = writeln!(
+                out.text,
+                "  on the soil: {} boundary elements, {} nodes, β = {:.3}, {} lags, {:.0} MB of lag matrices, step {} s, full path",
+                coupling.mesh.elements.len(),
+                coupling.mesh.nodes.len(),
+                coupling.beta,
+                coupling.interface.lag_count(),
+                coupling.lag_bytes() as f64 / 1e6,
+                coupling.dt
+            );
+            if options.soil == SoilSetting::On {
+                let _ = writeln!(out.text, "  (the fixed base runs too, for the comparison)");
+            }
+            Some(Prepared::new_on_soil(a_soil, modes, fit, &train, options, coupling)?)
+        }
+        _ => None,
+    };
     let _ = writeln!(
         out.text,
         "  acceleration band (EN 1990 A2.4.4.2.1): up to {:.1} Hz; the first axle starts at x = {:.1} m",
@@ -282,6 +319,66 @@ pub(super) fn passage_analysis(
             }
             out.file(format!("{tag}-vehicle.svg"), svg::render(&vp));
         }
+        // On the soil (paper Fig. 13): the same passage, its history and the comparison.
+        let soil_run = match &on_soil {
+            Some(p) => {
+                log(&format!("passage: {v} m/s on the soil, {} steps", p.steps(v)));
+                Some(p.run(v, profile.as_ref())?)
+            }
+            None => None,
+        };
+        if let (Some(sr), Some(p)) = (&soil_run, &on_soil) {
+            let hs = &sr.history;
+            let mut headers = vec!["time_s".to_string()];
+            let mut cols: Vec<&[f64]> = vec![&hs.time];
+            for (k, pnt) in p.points.iter().enumerate() {
+                headers.push(format!("{}_uz_m", pnt.name));
+                headers.push(format!("{}_az_m_s2", pnt.name));
+                cols.push(&hs.outputs[k][0]);
+                cols.push(&hs.outputs[k][2]);
+            }
+            let header_refs: Vec<&str> = headers.iter().map(String::as_str).collect();
+            out.file(format!("{tag}-soil.csv"), csv::table(&header_refs, &cols));
+            let mut ssi = svg::Plot::new(
+                format!(
+                    "Deck acceleration at {}, {v} m/s: on the soil and fixed (Fig. 13)",
+                    p.points[0].name
+                ),
+                "time (s)",
+                "vertical acceleration (m/s²)",
+            );
+            let band = |x: &[f64], dt: f64| crate::signal::filter::lowpass_zero_phase(x, dt, prepared.cutoff, 8);
+            ssi.series.push(svg::Series::line(
+                format!("on the soil (band up to {:.0} Hz)", prepared.cutoff),
+                hs.time.clone(),
+                band(&hs.outputs[0][2], p.dt),
+            ));
+            ssi.series.push(svg::Series::line(
+                "fixed base",
+                h.time.clone(),
+                band(&h.outputs[0][2], dt),
+            ));
+            out.file(format!("{tag}-ssi.svg"), svg::render(&ssi));
+            let spectrum = |x: &[f64], dt: f64| crate::signal::spectrum::fourier_amplitude(x, dt);
+            let (sf, ss) = (spectrum(&h.outputs[0][2], dt), spectrum(&hs.outputs[0][2], p.dt));
+            let keep = |sp: &crate::signal::spectrum::Spectrum| {
+                let n = sp.frequency.iter().take_while(|f| **f <= 100.0).count();
+                (sp.frequency[..n].to_vec(), sp.amplitude[..n].to_vec())
+            };
+            let mut sp = svg::Plot::new(
+                format!(
+                    "Frequency content of the deck acceleration at {}, {v} m/s (Fig. 13)",
+                    p.points[0].name
+                ),
+                "frequency (Hz)",
+                "|A(f)| (m/s)",
+            );
+            let (x, y) = keep(&ss);
+            sp.series.push(svg::Series::line("on the soil", x, y));
+            let (x, y) = keep(&sf);
+            sp.series.push(svg::Series::line("fixed base", x, y));
+            out.file(format!("{tag}-ssi-spectrum.svg"), svg::render(&sp));
+        }
         // Text and summary.
         let _ = writeln!(out.text, "  {v} m/s ({} steps):", h.time.len() - 1);
         for (k, pnt) in prepared.points.iter().enumerate() {
@@ -299,6 +396,19 @@ pub(super) fn passage_analysis(
                 pk.acceleration,
                 1e3 * pk.displacement
             );
+        }
+        if let Some(sr) = &soil_run {
+            for (k, pnt) in prepared.points.iter().enumerate() {
+                let (fixed, soil) = (main.peaks[k].acceleration_filtered, sr.peaks[k].acceleration_filtered);
+                let _ = writeln!(
+                    out.text,
+                    "    {:<24} on the soil: max |a| {:.3} m/s² in band ({:+.1} % from the fixed base)   max |u| {:.3} mm",
+                    pnt.name,
+                    soil,
+                    100.0 * (soil / fixed - 1.0),
+                    1e3 * sr.peaks[k].displacement
+                );
+            }
         }
         let (fmin, fmax) = h
             .axle_forces
@@ -342,6 +452,7 @@ pub(super) fn passage_analysis(
             "steps": h.time.len() - 1,
             "peaks": prepared.points.iter().zip(&main.peaks).map(|(p, k)| json!({"point": p.name, "peaks": k})).collect::<Vec<_>>(),
             "quasi_static_peaks": total.as_ref().map(|_| smooth.peaks.clone()),
+            "soil_peaks": soil_run.as_ref().map(|r| r.peaks.clone()),
             "axle_force_min_n": fmin,
             "axle_force_max_n": fmax,
             "lost_contact_steps": h.lost_steps,
@@ -452,7 +563,7 @@ pub(super) fn sweep_analysis(
         },
         prepared.solver_name()
     );
-    soil_note(options, out, "the sweep");
+    soil_note(options, out);
     let _ = writeln!(
         out.text,
         "  {:.1} s to prepare, {:.1} s for the passages ({:.2} s each on {} threads)",

@@ -495,7 +495,10 @@ mod static_tests {
             .map(|r| -(0..3 * nf).map(|c| limit.stiffness[(3 * r + 2, c)] * u[c]).sum::<f64>())
             .sum::<f64>()
             / 1e-3;
-        assert!((statics - late).abs() < 2e-3 * late, "static {statics} against late-time {late}");
+        assert!(
+            (statics - late).abs() < 2e-3 * late,
+            "static {statics} against late-time {late}"
+        );
         // Held, then marched with the same displacement: the force does not move.
         let mut held = Interface::new(&mesh, PAPER_SOIL, dt, 0.0);
         let f0: Vec<f64> = held.hold(&limit, &u).to_vec();

@@ -126,7 +126,11 @@ fn soil(out: &mut Vec<Check>, settings: Settings) {
         ..Parts::default()
     };
     let (Ok(a), Some(Ok(tr))) = (assemble_case(&case, parts), case.train.as_ref().map(train::build)) else {
-        out.push(failed(id, "a passage on the soil", "the model on the soil or the train"));
+        out.push(failed(
+            id,
+            "a passage on the soil",
+            "the model on the soil or the train",
+        ));
         return;
     };
     let coupling = match crate::analysis::soil::couple(&a.bridge, &a.system.dofs, block, options.dt) {
