@@ -216,6 +216,26 @@ pub fn combine(terms: &[(f64, &SparseMatrix)]) -> SparseMatrix {
     )
 }
 
+/// The n × n diagonal matrix with `value` at the DOFs `dofs` (sorted or not, no repeats).
+pub fn diagonal(n: usize, dofs: &[usize], value: f64) -> SparseMatrix {
+    let mut sorted = dofs.to_vec();
+    sorted.sort_unstable();
+    sorted.dedup();
+    let mut col_ptr = Vec::with_capacity(n + 1);
+    let mut row_idx = Vec::with_capacity(sorted.len());
+    col_ptr.push(0usize);
+    let mut next = sorted.iter().peekable();
+    for j in 0..n {
+        if next.peek() == Some(&&j) {
+            row_idx.push(j);
+            next.next();
+        }
+        col_ptr.push(row_idx.len());
+    }
+    let values = vec![value; row_idx.len()];
+    SparseColMat::new(SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx), values)
+}
+
 /// Rayleigh damping in sparse form: α0 M + α1 K + C_discrete (paper Eqs. 3-5), the sparse
 /// counterpart of `Rayleigh::matrix` (same terms in the same order).
 pub fn rayleigh_sparse(r: &Rayleigh, m: &SparseMatrix, k: &SparseMatrix, extra_c: &SparseMatrix) -> SparseMatrix {

@@ -158,17 +158,57 @@ impl<'a> FullStructure<'a> {
             SparseFactor::with_settings(&khat, "Newmark effective matrix", par)?
         };
         let mut columns = unit_solves(&factor, n, &rail);
-        let kf = SparseFactor::with_settings(k, "stiffness matrix", par)?;
+        // On free footings K may be singular (the paper case's is): factor K + ε I on the
+        // footings' DOFs and put Tᵀ S_∞ T − ε I back by Woodbury, with ε the mean diagonal of
+        // Tᵀ S_∞ T so that both parts are of the soil's size.
+        let (kf, statics_update) = match &soil {
+            None => (SparseFactor::with_settings(k, "stiffness matrix", par)?, None),
+            Some((_, statics, _)) => {
+                let (m, nb) = (statics.t.nrows(), statics.dofs.len());
+                let ts = statics.t.transpose() * &statics.s;
+                let diag: f64 = (0..nb)
+                    .map(|c| (0..m).map(|r| ts[(c, r)] * statics.t[(r, c)]).sum::<f64>())
+                    .sum::<f64>()
+                    / nb.max(1) as f64;
+                let eps = diag.abs().max(1.0);
+                let shifted = combine(&[(1.0, k), (1.0, &crate::fem::sparse::diagonal(n, &statics.dofs, eps))]);
+                let kf = SparseFactor::with_settings(&shifted, "stiffness matrix with the soil's shift", par)?;
+                let mut t = Mat::<f64>::zeros(m + nb, nb);
+                let mut s = Mat::<f64>::zeros(m + nb, m + nb);
+                for r in 0..m {
+                    for c in 0..nb {
+                        t[(r, c)] = statics.t[(r, c)];
+                    }
+                    for c in 0..m {
+                        s[(r, c)] = statics.s[(r, c)];
+                    }
+                }
+                for c in 0..nb {
+                    t[(m + c, c)] = 1.0;
+                    s[(m + c, m + c)] = -eps;
+                }
+                let update = InterfaceStiffness {
+                    dofs: statics.dofs.clone(),
+                    t,
+                    s,
+                };
+                (kf, Some(update))
+            }
+        };
         let mut static_columns = unit_solves(&kf, n, &rail);
         let statics_copy = soil.as_ref().map(|(_, statics, _)| statics.clone());
-        let soil = soil.map(|(step, statics, foundation)| SoilSide {
-            step: LowRankSolve::new(&factor, step, n),
-            statics: LowRankSolve::new(&kf, statics, n),
-            foundation: std::sync::Mutex::new(foundation),
-        });
+        let soil = soil
+            .zip(statics_update)
+            .map(|((step, _, foundation), update)| SoilSide {
+                step: LowRankSolve::new(&factor, step, n),
+                statics: LowRankSolve::new(&kf, update, n),
+                foundation: std::sync::Mutex::new(foundation),
+            });
         if let (Some(side), Some(statics)) = (&soil, &statics_copy) {
             let m = side.step.rank();
             let (mut ty, mut work) = (vec![0.0; m], Mat::zeros(m, 1));
+            let ms = side.statics.rank();
+            let (mut tys, mut works) = (vec![0.0; ms], Mat::zeros(ms, 1));
             let mut col = Col::<f64>::zeros(n);
             for r in 0..rail.len() {
                 for i in 0..n {
@@ -179,11 +219,10 @@ impl<'a> FullStructure<'a> {
                     columns[(i, r)] = col[i];
                 }
             }
-            // The static columns by Woodbury on K's factor, then refined: K alone is nearly
-            // singular on free footings (held only through the track), and the update loses
-            // digits by cancellation (the deck's static displacement came out 6e-5 off, and a
-            // passage drifted to the true equilibrium). Two steps of iterative refinement on
-            // (K + Tᵀ S_∞ T) x = e_r recover them.
+            // The static columns by Woodbury, then refined: with K alone as the base (before the
+            // shift) the update lost digits by cancellation (the deck's static displacement came
+            // out 6e-5 off, and a passage drifted to the true equilibrium). Two steps of
+            // iterative refinement on (K + Tᵀ S_∞ T) x = e_r keep them.
             let mut residual = Col::<f64>::zeros(n);
             let mut tu = vec![0.0; statics.t.nrows()];
             let mut su = vec![0.0; statics.t.nrows()];
@@ -191,7 +230,7 @@ impl<'a> FullStructure<'a> {
                 for i in 0..n {
                     col[i] = static_columns[(i, r)];
                 }
-                side.statics.correct(&mut col, &mut ty, &mut work);
+                side.statics.correct(&mut col, &mut tys, &mut works);
                 for _ in 0..2 {
                     // residual = e_r − K x − Tᵀ S_∞ T x.
                     residual.fill(0.0);
@@ -203,7 +242,7 @@ impl<'a> FullStructure<'a> {
                     }
                     statics.spread_add(&su, &mut residual);
                     kf.solve_col_in_place(&mut residual);
-                    side.statics.correct(&mut residual, &mut ty, &mut work);
+                    side.statics.correct(&mut residual, &mut tys, &mut works);
                     for i in 0..n {
                         col[i] += residual[i];
                     }
