@@ -69,8 +69,8 @@ pub struct Prepared<'a> {
     /// Axle span of the train, m.
     pub train_length: f64,
     pub free_vibration: f64,
-    pub law_linear_k: f64,
-    pub contact: Contact,
+    /// The contact law of the passages (the Hertz law's coefficients from the static loads).
+    pub law: Law,
     /// Vehicle coordinates recorded, with names.
     pub recorded: Vec<(String, usize)>,
     /// The EN 1990 A2 band's upper frequency, Hz.
@@ -218,8 +218,7 @@ impl<'a> Prepared<'a> {
             deck_end: bm.deck.x.last().copied().unwrap_or(bm.span),
             train_length: train.axle_span(),
             free_vibration: options.free_vibration,
-            law_linear_k: options.contact_stiffness,
-            contact: options.contact,
+            law: contact_law(options, &vehicle),
             recorded,
             cutoff: acceleration_cutoff(modes),
             modal,
@@ -232,22 +231,6 @@ impl<'a> Prepared<'a> {
     pub fn steps(&self, speed: f64) -> usize {
         let t = (self.deck_end - self.start + self.train_length) / speed + self.free_vibration;
         (t / self.dt).ceil() as usize
-    }
-
-    /// The contact law of the passages.
-    pub fn law(&self) -> Law {
-        match self.contact {
-            Contact::Linear => Law::Linear { k: self.law_linear_k },
-            Contact::Hertz => {
-                let loads: Vec<f64> = self
-                    .vehicle
-                    .axles
-                    .iter()
-                    .flat_map(|a| [a.static_load / 2.0; 2])
-                    .collect();
-                Law::hertz_tangent_at(self.law_linear_k, &loads)
-            }
-        }
     }
 
     /// Runs one passage.
@@ -295,7 +278,7 @@ impl<'a> Prepared<'a> {
             start: self.start,
             dt: self.dt,
             steps,
-            law: self.law(),
+            law: self.law.clone(),
             unevenness: if vehicle.is_coupled() { unevenness } else { None },
             record: record.to_vec(),
             energy: false,
@@ -412,6 +395,19 @@ pub fn transmitted_load(p: &Passage, start: f64, offsets: &[f64], x: f64, half_w
                 .sum()
         })
         .collect()
+}
+
+/// The contact law the options ask for: linear, or Hertz with its tangent k_H at each wheel's
+/// static load.
+fn contact_law(options: &PassageOptions, vehicle: &Vehicle) -> Law {
+    let k = options.contact_stiffness;
+    match options.contact {
+        Contact::Linear => Law::Linear { k },
+        Contact::Hertz => {
+            let loads: Vec<f64> = vehicle.axles.iter().flat_map(|a| [a.static_load / 2.0; 2]).collect();
+            Law::hertz_tangent_at(k, &loads)
+        }
+    }
 }
 
 fn max_abs(x: &[f64]) -> f64 {
@@ -584,7 +580,9 @@ mod soil_tests {
         crate::case::load(&text).unwrap().case
     }
 
-    /// A report run (not a check): a passage on the soil against the fixed base, timed.
+    /// A report run, not a check (ignored: it prints timings and drifts for a person to read, and
+    /// takes a minute): a standing train and a passage (HST_PASSAGE=1) on the soil against the
+    /// fixed base.
     #[test]
     #[ignore]
     fn soil_probe() {

@@ -26,10 +26,6 @@ use super::{AnalysisError, RunOutput};
 /// The band of the one-third octave spectra, Hz.
 const OCTAVE_RANGE: [f64; 2] = [1.0, 250.0];
 
-fn solver(options: &PassageOptions) -> Solver {
-    Solver::of(options)
-}
-
 fn path_word(options: &PassageOptions) -> &'static str {
     if options.solver == SolverChoice::Full {
         "full"
@@ -75,7 +71,7 @@ pub(super) fn passage_analysis(
 ) -> Result<(), AnalysisError> {
     let train = train_of(case)?;
     log(&format!("passage: preparing the {} path", path_word(options)));
-    let prepared = Prepared::new(a, modes, fit, &train, options, solver(options))?;
+    let prepared = Prepared::new(a, modes, fit, &train, options, Solver::of(options))?;
     let profile = match (&case.unevenness, options.unevenness) {
         (Some(u), true) => Some(Profile::new(u)),
         _ => None,
@@ -510,7 +506,7 @@ pub(super) fn sweep_analysis(
     let speeds = crate::case::sweep_speeds(range);
     log(&format!("sweep: preparing the {} path", path_word(options)));
     let started = std::time::Instant::now();
-    let prepared = Prepared::new(a, modes, fit, &train, options, solver(options))?;
+    let prepared = Prepared::new(a, modes, fit, &train, options, Solver::of(options))?;
     let prepare_seconds = started.elapsed().as_secs_f64();
     let profile = match (&case.unevenness, options.unevenness) {
         (Some(u), true) => Some(Profile::new(u)),

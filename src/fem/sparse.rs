@@ -914,6 +914,15 @@ impl InterfaceStiffness {
         }
     }
 
+    /// out −= Tᵀ S T x, with `tu` and `su` (one entry per interface unknown) as scratch.
+    pub fn subtract_product(&self, x: &Col<f64>, out: &mut Col<f64>, tu: &mut [f64], su: &mut [f64]) {
+        self.restrict_into(x, tu);
+        for (row, value) in su.iter_mut().enumerate() {
+            *value = -(0..tu.len()).map(|c| self.s[(row, c)] * tu[c]).sum::<f64>();
+        }
+        self.spread_add(su, out);
+    }
+
     /// Adds Tᵀ f (f per interface unknown) to the model vector `out`.
     pub fn spread_add(&self, f: &[f64], out: &mut Col<f64>) {
         for (c, &d) in self.dofs.iter().enumerate() {
@@ -1057,11 +1066,8 @@ impl<'a> SparseNewmark<'a> {
         sparse_mul_add(c, -1.0, col_slice(&v0), col_slice_mut(&mut r));
         sparse_mul_add(k, -1.0, col_slice(&u0), col_slice_mut(&mut r));
         if let Some(i) = &interface {
-            let tu = i.restrict(&u0);
-            let stu: Vec<f64> = (0..tu.len())
-                .map(|row| -(0..tu.len()).map(|k| i.s[(row, k)] * tu[k]).sum::<f64>())
-                .collect();
-            i.spread_add(&stu, &mut r);
+            let m = i.t.nrows();
+            i.subtract_product(&u0, &mut r, &mut vec![0.0; m], &mut vec![0.0; m]);
         }
         if col_slice(&r).iter().any(|&x| x != 0.0) {
             let mass = SparseFactor::with_settings(m, "mass matrix", par)?;

@@ -449,7 +449,10 @@ pub fn run<S: Structure>(
 
     let mut history = History::default();
     let n_out = structure.output_count();
-    history.outputs = (0..n_out).map(|_| Default::default()).collect();
+    history.time = Vec::with_capacity(setup.steps + 1);
+    history.outputs = (0..n_out)
+        .map(|_| std::array::from_fn(|_| Vec::with_capacity(setup.steps + 1)))
+        .collect();
     history.axle_forces = vec![Vec::with_capacity(setup.steps + 1); axles];
     history.vehicle = vec![Vec::with_capacity(setup.steps + 1); setup.record.len()];
     let record = |history: &mut History, state: &S::State, vstate: &VehicleState, f: &[f64], t: f64| {

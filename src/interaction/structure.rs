@@ -236,11 +236,7 @@ impl<'a> FullStructure<'a> {
                     residual.fill(0.0);
                     residual[rail[r]] = 1.0;
                     sparse_mul_add(k, -1.0, slice(&col), slice_mut(&mut residual));
-                    statics.restrict_into(&col, &mut tu);
-                    for (row, value) in su.iter_mut().enumerate() {
-                        *value = -(0..tu.len()).map(|c| statics.s[(row, c)] * tu[c]).sum::<f64>();
-                    }
-                    statics.spread_add(&su, &mut residual);
+                    statics.subtract_product(&col, &mut residual, &mut tu, &mut su);
                     kf.solve_col_in_place(&mut residual);
                     side.statics.correct(&mut residual, &mut tys, &mut works);
                     for i in 0..n {
