@@ -25,6 +25,7 @@ use crate::train::Train;
 
 use super::AnalysisError;
 use super::modal::{Assembled, DampingFit, ModalSolution};
+use super::footings::{FootingResponse, ReducedFoundation};
 use super::soil::SoilCoupling;
 
 /// Which structure path a passage runs on.
@@ -77,6 +78,25 @@ pub struct Prepared<'a> {
     pub cutoff: f64,
     /// Modes kept on the modal path and the highest of them, Hz.
     pub modal: Option<(usize, f64)>,
+    /// What the structure stands on.
+    pub ground: Ground,
+}
+
+/// What a passage's structure stands on.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Ground {
+    FixedBase,
+    /// The boundary elements marched with the structure (the full path only).
+    BoundaryElements,
+    /// The soil reduced to the footings' rigid motions (`analysis::footings`).
+    Footings,
+}
+
+/// The soil of [`Prepared::new_on_soil`] (one per analysis: the variants' sizes do not matter).
+#[allow(clippy::large_enum_variant)]
+pub enum SoilModel {
+    BoundaryElements(SoilCoupling),
+    Footings(FootingResponse),
 }
 
 /// One passage's result.
@@ -117,17 +137,24 @@ impl<'a> Prepared<'a> {
 
     /// Prepares passages on the soil: `a` is the model with free footing bases, `soil` its soil
     /// (for the analysis step; the passages run at its coupled step), `modes` and `fit` the
-    /// fixed-base ones that set the structural damping. The full path only; passages run one
-    /// at a time (the soil's history is one).
+    /// fixed-base ones that set the structural damping. The boundary elements run on the full
+    /// path only, one passage at a time (the soil's history is one); the reduced soil runs on
+    /// either path, and on the modal path its passages run in parallel.
     pub fn new_on_soil(
         a: &'a Assembled,
         modes: &ModalSolution,
         fit: &DampingFit,
         train: &Train,
         options: &PassageOptions,
-        soil: SoilCoupling,
+        soil: SoilModel,
+        solver: Solver,
     ) -> Result<Prepared<'a>, AnalysisError> {
-        Self::build(a, modes, fit, train, options, Solver::Full, Some(soil))
+        if matches!(soil, SoilModel::BoundaryElements(_)) && solver != Solver::Full {
+            return Err(AnalysisError(
+                "the boundary elements run on the full path only: reduce the soil to the footings for the modal path".into(),
+            ));
+        }
+        Self::build(a, modes, fit, train, options, solver, Some(soil))
     }
 
     fn build(
@@ -137,12 +164,20 @@ impl<'a> Prepared<'a> {
         train: &Train,
         options: &PassageOptions,
         solver: Solver,
-        soil: Option<SoilCoupling>,
+        soil: Option<SoilModel>,
     ) -> Result<Prepared<'a>, AnalysisError> {
         let mut options = options.clone();
-        if let Some(s) = &soil {
-            options.dt = s.dt;
-        }
+        let ground = match &soil {
+            None => Ground::FixedBase,
+            Some(SoilModel::BoundaryElements(s)) => {
+                options.dt = s.dt;
+                Ground::BoundaryElements
+            }
+            Some(SoilModel::Footings(r)) => {
+                options.dt = r.dt;
+                Ground::Footings
+            }
+        };
         let options = &options;
         let bm = &a.bridge;
         let sys = &a.system;
@@ -177,14 +212,17 @@ impl<'a> Prepared<'a> {
         let rail_dofs = rails.dofs().to_vec();
         let (path, modal) = match solver {
             Solver::Full => {
-                let soil = soil.map(|mut s| {
-                    let statics = s.static_stiffness();
-                    let step = s.stiffness.clone();
-                    (
-                        step,
-                        statics,
-                        Box::new(s) as Box<dyn crate::interaction::structure::Foundation>,
-                    )
+                type Side = Box<dyn crate::interaction::structure::Foundation>;
+                let soil = soil.map(|s| match s {
+                    SoilModel::BoundaryElements(mut s) => {
+                        let statics = s.static_stiffness();
+                        let step = s.stiffness.clone();
+                        (step, statics, Box::new(s) as Side)
+                    }
+                    SoilModel::Footings(r) => {
+                        let (step, statics) = r.interface();
+                        (step, statics, Box::new(ReducedFoundation::new(r)) as Side)
+                    }
                 });
                 (
                     Path::Full(Box::new(
@@ -195,9 +233,32 @@ impl<'a> Prepared<'a> {
                 )
             }
             Solver::Modal { cutoff } => {
-                let (shapes, omega) = modes_below(a, modes, cutoff)?;
-                let m = ModalStructure::new(&sys.k, &c, shapes.as_ref(), &omega, options.dt, rail_dofs, outputs)
-                    .map_err(|e| AnalysisError(format!("{e:?}")))?;
+                let response = match soil {
+                    None => None,
+                    Some(SoilModel::Footings(r)) => Some(r),
+                    Some(SoilModel::BoundaryElements(_)) => unreachable!("refused by new_on_soil"),
+                };
+                let m = match response {
+                    None => {
+                        let (shapes, omega) = modes_below(a, modes, cutoff)?;
+                        ModalStructure::new(&sys.k, &c, shapes.as_ref(), &omega, options.dt, rail_dofs, outputs)
+                    }
+                    Some(r) => {
+                        let k_soil = r.stiffness_on_soil(&sys.k);
+                        let (shapes, omega) = modes_up_to(&k_soil, &sys.m, cutoff, 64)?;
+                        ModalStructure::with_soil(
+                            &k_soil,
+                            &c,
+                            shapes.as_ref(),
+                            &omega,
+                            options.dt,
+                            rail_dofs,
+                            outputs,
+                            Some(r),
+                        )
+                    }
+                }
+                .map_err(|e| AnalysisError(format!("{e:?}")))?;
                 let info = (m.modes, m.highest);
                 (Path::Modal(m), Some(info))
             }
@@ -222,6 +283,7 @@ impl<'a> Prepared<'a> {
             recorded,
             cutoff: acceleration_cutoff(modes),
             modal,
+            ground,
             vehicle,
         })
     }
@@ -264,7 +326,14 @@ impl<'a> Prepared<'a> {
         self.run_with(&self.vehicle, &self.stepper, &record, speed, steps, unevenness)
     }
 
-    fn run_with(
+    /// The steps of a passage at `speed` of a train `train_length` long (axle span, m).
+    pub fn steps_for(&self, speed: f64, train_length: f64) -> usize {
+        let t = (self.deck_end - self.start + train_length) / speed + self.free_vibration;
+        (t / self.dt).ceil() as usize
+    }
+
+    /// [`Prepared::run_vehicle`] for `steps` steps.
+    pub fn run_with(
         &self,
         vehicle: &Vehicle,
         stepper: &VehicleStepper,
@@ -287,7 +356,19 @@ impl<'a> Prepared<'a> {
             Path::Full(s) => passage::run(s.as_ref(), &self.rails, vehicle, stepper, &setup),
             Path::Modal(s) => passage::run(s, &self.rails, vehicle, stepper, &setup),
         }
-        .map_err(|e| AnalysisError(format!("{e:?}")))?;
+        .map_err(|e| match e {
+            passage::PassageError::Diverged { time, displacement } => AnalysisError(format!(
+                "the passage at {speed} m/s diverged: a deck point moved {displacement:.3e} m at t = {time:.3} s, \
+                 so the model is unstable at this time step{}",
+                if self.ground == Ground::Footings {
+                    " (on the soil reduced to the footings: a soil mesh too coarse for the time step gives a \
+                     response that is not dissipative; refine `element_size` or enlarge `extent`)"
+                } else {
+                    ""
+                }
+            )),
+            other => AnalysisError(format!("{other:?}")),
+        })?;
         let peaks = history
             .outputs
             .iter()
@@ -311,7 +392,7 @@ impl<'a> Prepared<'a> {
         progress: &(dyn Fn(usize) + Sync),
     ) -> Result<Vec<Passage>, AnalysisError> {
         let done = std::sync::atomic::AtomicUsize::new(0);
-        if self.is_on_soil() {
+        if matches!(&self.path, Path::Full(s) if s.on_soil()) {
             return speeds
                 .iter()
                 .map(|&v| {
@@ -333,16 +414,22 @@ impl<'a> Prepared<'a> {
 
     /// Whether the passages stand on the soil.
     pub fn is_on_soil(&self) -> bool {
-        matches!(&self.path, Path::Full(s) if s.on_soil())
+        self.ground != Ground::FixedBase
     }
 
     /// The structure path's name.
     pub fn solver_name(&self) -> String {
+        let on = match self.ground {
+            Ground::FixedBase => "",
+            Ground::BoundaryElements => " on the soil's boundary elements",
+            Ground::Footings => " on the soil reduced to the footings",
+        };
         match (&self.path, self.modal) {
-            (Path::Full(s), _) if s.on_soil() => format!("full on the soil ({} DOFs)", s.dofs()),
-            (Path::Full(s), _) => format!("full ({} DOFs)", s.dofs()),
-            (Path::Modal(_), Some((n, f))) => format!("modal ({n} modes up to {f:.1} Hz + residual flexibility)"),
-            _ => "modal".into(),
+            (Path::Full(s), _) => format!("full ({} DOFs){on}", s.dofs()),
+            (Path::Modal(_), Some((n, f))) => {
+                format!("modal ({n} modes up to {f:.1} Hz + residual flexibility){on}")
+            }
+            _ => format!("modal{on}"),
         }
     }
 
@@ -446,13 +533,29 @@ fn modes_below(a: &Assembled, modes: &ModalSolution, cutoff: f64) -> Result<(fae
     if modes.frequencies.last().is_some_and(|f| *f > cutoff) {
         return Ok(take(modes.shapes.as_ref(), &modes.omega));
     }
-    let mut count = (2 * modes.frequencies.len()).max(32);
+    modes_up_to(&a.system.k, &a.system.m, cutoff, (2 * modes.frequencies.len()).max(32))
+}
+
+/// The modes of (k, m) up to `cutoff` Hz, asking for `count` at first and twice as many until
+/// the highest is above it.
+fn modes_up_to(
+    k: &crate::fem::sparse::SparseMatrix,
+    m: &crate::fem::sparse::SparseMatrix,
+    cutoff: f64,
+    count: usize,
+) -> Result<(faer::Mat<f64>, Vec<f64>), AnalysisError> {
+    let mut count = count.max(1);
     loop {
-        let (m, _) = lowest_modes_sparse(&a.system.k, &a.system.m, count, SubspaceSettings::default())
+        let (modes, _) = lowest_modes_sparse(k, m, count, SubspaceSettings::default())
             .map_err(|e| AnalysisError(format!("the eigen solver failed: {e:?}")))?;
-        let top = m.omega.last().copied().unwrap_or(0.0) / std::f64::consts::TAU;
-        if top > cutoff || count >= a.system.dofs.len() {
-            return Ok(take(m.shapes.as_ref(), &m.omega));
+        let top = modes.omega.last().copied().unwrap_or(0.0) / std::f64::consts::TAU;
+        if top > cutoff || count >= k.nrows() {
+            let n = modes
+                .omega
+                .iter()
+                .take_while(|w| **w / std::f64::consts::TAU <= cutoff)
+                .count();
+            return Ok((modes.shapes.as_ref().subcols(0, n).to_owned(), modes.omega[..n].to_vec()));
         }
         count *= 2;
     }
@@ -574,19 +677,31 @@ mod tests {
 mod soil_tests {
     use super::*;
 
-    fn small() -> crate::case::Case {
-        let text =
-            std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/cases/small-bridge.hst")).unwrap();
+    fn load(path: &str) -> crate::case::Case {
+        let text = std::fs::read_to_string(format!("{}/{path}", env!("CARGO_MANIFEST_DIR"))).unwrap();
         crate::case::load(&text).unwrap().case
     }
 
-    /// A report run, not a check (ignored: it prints timings and drifts for a person to read, and
-    /// takes a minute): a standing train and a passage (HST_PASSAGE=1) on the soil against the
-    /// fixed base.
+    /// A report run, not a check (ignored: it prints timings and peaks for a person to read, and
+    /// takes minutes): passages on the soil's boundary elements (full path) against the soil
+    /// reduced to the footings (full and modal paths) and the fixed base.
+    /// HST_CASE=paper for the paper case, HST_SPEEDS="80,88", HST_BEM=0 to skip the boundary
+    /// elements' passages, HST_UNEVEN=1.
     #[test]
     #[ignore]
     fn soil_probe() {
-        let case = small();
+        let env = |k: &str, d: &str| std::env::var(k).unwrap_or(d.into());
+        let case = if env("HST_CASE", "small") == "paper" {
+            load("cases/paper-12m.hst")
+        } else {
+            load("tests/cases/small-bridge.hst")
+        };
+        let mut case = case;
+        if let Some(soil) = case.soil.as_mut() {
+            soil.element_size = env("HST_SOIL_L", &soil.element_size.to_string()).parse().unwrap();
+            soil.extent = env("HST_SOIL_EXTENT", &soil.extent.to_string()).parse().unwrap();
+        }
+        let speeds: Vec<f64> = env("HST_SPEEDS", "80").split(',').map(|x| x.trim().parse().unwrap()).collect();
         let (a, modes, fit) = modal_setup(&case).unwrap();
         let a_soil = super::super::modal::assemble_case(
             &case,
@@ -599,58 +714,139 @@ mod soil_tests {
         let train = crate::train::build(case.train.as_ref().unwrap()).unwrap();
         let mut options = case_options(&case, false).unwrap();
         options.free_vibration = 0.3;
-        let speed: f64 = std::env::var("HST_SPEED").map_or(80.0, |s| s.parse().unwrap());
+        options.model = match env("HST_MODEL", "multibody").as_str() {
+            "force" => VehicleModel::Force,
+            "mass" => VehicleModel::Mass,
+            _ => VehicleModel::Multibody,
+        };
+        let profile = (env("HST_UNEVEN", "0") == "1").then(|| Profile::new(case.unevenness.as_ref().unwrap()));
         let t = std::time::Instant::now();
-        let coupling = super::super::soil::couple(
-            &a_soil.bridge,
-            &a_soil.system.dofs,
-            case.soil.as_ref().unwrap(),
-            options.dt,
-        )
-        .unwrap();
+        let couple = || {
+            super::super::soil::couple(&a_soil.bridge, &a_soil.system.dofs, case.soil.as_ref().unwrap(), options.dt)
+                .unwrap()
+        };
+        let mut coupling = couple();
         println!("soil: {:.1} s, dt {}", t.elapsed().as_secs_f64(), coupling.dt);
         let t = std::time::Instant::now();
-        let p = Prepared::new_on_soil(&a_soil, &modes, &fit, &train, &options, coupling).unwrap();
+        let max_steps: usize = env("HST_STEPS", "3000").parse().unwrap();
+        let response = FootingResponse::new(
+            &mut coupling,
+            &a_soil.bridge.foundations,
+            &a_soil.system.dofs,
+            super::super::footings::Settings {
+                max_steps,
+                ..Default::default()
+            },
+            &|n| {
+                if n % 100 == 0 {
+                    println!("  response step {n}");
+                }
+            },
+        )
+        .unwrap();
         println!(
-            "prepare on soil: {:.1} s ({})",
+            "footing response: {:.1} s, {} steps, settled {:.2e}, skew {:.2e}",
             t.elapsed().as_secs_f64(),
-            p.solver_name()
+            response.length(),
+            response.settled,
+            response.skew
         );
-        let drift = |p: &Prepared, label: &str| {
-            let r = p.run_steps(0.0, 1500, None).unwrap();
-            let u = &r.history.outputs[0][0];
-            let d = u.iter().fold(0.0f64, |m, x| m.max((x - u[0]).abs()));
-            let amax = r
-                .history
-                .outputs
-                .iter()
-                .flat_map(|o| o[2].iter())
-                .fold(0.0f64, |m, x| m.max(x.abs()));
-            println!("{label}: max |a| standing {amax:.3e} m/s²");
-            println!(
-                "{label}: u0 {:.4e}, drift {:.3e}, du {:?}",
-                u[0],
-                d,
-                [1usize, 2, 3, 5, 10, 20, 50, 100, 199, 400, 800, 1200, 1499]
-                    .iter()
-                    .map(|&k| u[k] - u[0])
-                    .collect::<Vec<_>>()
-            );
-        };
-        drift(&p, "soil");
-        let pf = Prepared::new(&a, &modes, &fit, &train, &options, Solver::Full).unwrap();
-        drift(&pf, "fixed");
-        if std::env::var("HST_PASSAGE").is_ok() {
+        if env("HST_KDUMP", "0") == "1" {
+            let r = response.motions();
+            let mut e = response.kernel[0].clone();
+            let mut marks = vec![0usize];
+            for k in 1..response.length() {
+                e = &e + &response.kernel[k];
+                if [1, 2, 3, 5, 10, 20, 30, 50, 75, 100, 150, 200, 300, 400, 600, 800, 1200, 1600, 2000, 2500, 2999].contains(&k) {
+                    marks.push(k);
+                    let row: Vec<String> = (0..r).map(|i| format!("{:7.3}", e[(i, i)] / response.statics[(i, i)])).collect();
+                    println!("E_{k:4}/E_inf: {}", row.join(" "));
+                }
+            }
+            let row: Vec<String> = (0..r).map(|i| format!("{:9.3e}", response.statics[(i, i)])).collect();
+            println!("E_inf diag: {}", row.join(" "));
+            let row: Vec<String> = (0..r).map(|i| format!("{:7.3}", response.kernel[0][(i, i)] / response.statics[(i, i)])).collect();
+            println!("E_0/E_inf: {}", row.join(" "));
+            // Transfer function S(ω) = (1.5 − 0.5 z⁻¹) Σ D_k z⁻ᵏ, diagonal, relative to E_∞.
+            let dt = response.dt;
+            for f in [0.5, 1.0, 2.0, 3.0, 4.0, 5.0, 7.0, 10.0, 15.0, 20.0, 30.0, 50.0, 75.0, 100.0, 150.0, 200.0, 300.0, 400.0, 499.0] {
+                let w = std::f64::consts::TAU * f * dt;
+                let row: Vec<String> = (0..r).map(|i| {
+                    let (mut re, mut im) = (0.0, 0.0);
+                    for (k, d) in response.kernel.iter().enumerate() {
+                        re += d[(i, i)] * (w * k as f64).cos();
+                        im -= d[(i, i)] * (w * k as f64).sin();
+                    }
+                    let (er, ei) = (1.5 - 0.5 * w.cos(), 0.5 * w.sin());
+                    let (sr, si) = (re * er - im * ei, re * ei + im * er);
+                    format!("{:6.2}{:+6.2}i", sr / response.statics[(i, i)], si / response.statics[(i, i)])
+                }).take(6).collect();
+                println!("S({f:5.1} Hz)/E_inf: {}", row.join(" "));
+            }
+        }
+        let mut runs: Vec<(String, Vec<Vec<Peaks>>)> = Vec::new();
+        let mut run = |p: &Prepared| {
             let t = std::time::Instant::now();
-            let r = p.run(speed, None).unwrap();
+            let peaks: Vec<Vec<Peaks>> = speeds.iter().map(|&v| p.run(v, profile.as_ref()).unwrap().peaks).collect();
             println!(
-                "passage on soil at {speed}: {:.1} s, {} steps, peaks {:?}",
-                t.elapsed().as_secs_f64(),
-                r.history.time.len(),
-                r.peaks
+                "{}: {:.2} s per passage",
+                p.solver_name(),
+                t.elapsed().as_secs_f64() / speeds.len() as f64
             );
-            let rf = pf.run(speed, None).unwrap();
-            println!("fixed base: peaks {:?}", rf.peaks);
+            runs.push((p.solver_name(), peaks));
+        };
+        let cutoffs: Vec<f64> = env("HST_CUTOFFS", "100").split(",").filter(|x| !x.is_empty()).map(|x| x.trim().parse().unwrap()).collect();
+        let mut solvers: Vec<Solver> = cutoffs.iter().map(|&cutoff| Solver::Modal { cutoff }).collect();
+        if env("HST_FULL", "1") == "1" {
+            solvers.push(Solver::Full);
+        }
+        for solver in solvers {
+            let t = std::time::Instant::now();
+            let p = Prepared::new_on_soil(
+                &a_soil,
+                &modes,
+                &fit,
+                &train,
+                &options,
+                SoilModel::Footings(response.clone()),
+                solver,
+            )
+            .unwrap();
+            println!("prepare {}: {:.1} s", p.solver_name(), t.elapsed().as_secs_f64());
+            if env("HST_STAND", "0") == "1" {
+                let r = p.run_steps(0.0, 1500, None).unwrap();
+                let u = &r.history.outputs[0][0];
+                let d: Vec<f64> = [1usize, 10, 100, 500, 1000, 1499].iter().map(|&k| u[k] - u[0]).collect();
+                println!("  standing: u0 {:.4e}, drift {d:?}", u[0]);
+                let r = p.run_steps(speeds[0], 3000, None).unwrap();
+                let a = &r.history.outputs[0][2];
+                let first = a.iter().position(|x| x.abs() > 100.0);
+                println!("  first |a| > 100 at step {first:?}; a at 100-step marks {:?}", (0..a.len()).step_by(200).map(|k| a[k]).collect::<Vec<_>>());
+            }
+            run(&p);
+        }
+        if env("HST_BEM", "1") == "1" {
+            let p = Prepared::new_on_soil(
+                &a_soil,
+                &modes,
+                &fit,
+                &train,
+                &options,
+                SoilModel::BoundaryElements(coupling),
+                Solver::Full,
+            )
+            .unwrap();
+            run(&p);
+        }
+        run(&Prepared::new(&a, &modes, &fit, &train, &options, Solver::Full).unwrap());
+        for (name, peaks) in &runs {
+            for (v, p) in speeds.iter().zip(peaks) {
+                let show: Vec<String> = p
+                    .iter()
+                    .map(|x| format!("{:.4} ({:.4}) {:.4e}", x.acceleration_filtered, x.acceleration, x.displacement))
+                    .collect();
+                println!("{v:6.1} m/s  {name}: {}", show.join(" | "));
+            }
         }
     }
 }

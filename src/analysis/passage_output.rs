@@ -20,7 +20,7 @@ use crate::signal::octave::third_octave;
 use crate::train::Train;
 
 use super::modal::{Assembled, DampingFit, ModalSolution};
-use super::passage::{Prepared, Solver, transmitted_load};
+use super::passage::{Prepared, SoilModel, Solver, transmitted_load};
 use super::{AnalysisError, RunOutput};
 
 /// The band of the one-third octave spectra, Hz.
@@ -132,7 +132,7 @@ pub(super) fn passage_analysis(
             if options.soil == SoilSetting::On {
                 let _ = writeln!(out.text, "  (the fixed base runs too, for the comparison)");
             }
-            Some(Prepared::new_on_soil(a_soil, modes, fit, &train, options, coupling)?)
+            Some(Prepared::new_on_soil(a_soil, modes, fit, &train, options, SoilModel::BoundaryElements(coupling), Solver::Full)?)
         }
         _ => None,
     };

@@ -377,6 +377,101 @@ impl Interface {
     }
 }
 
+impl Interface {
+    /// The soil's response to held unit motions of the footprints: column j of `shapes`
+    /// (3 per footprint node, in [`Interface::footprint_nodes`] order) is imposed at step 1 and
+    /// held, from rest. Returns E_k (r × r, r = `shapes.ncols()`) for k = 0 … `steps` − 1, the
+    /// generalised force shapesᵀ(−f) that holds the footprints k steps after the step, N/m
+    /// (f the soil's force on the structure); E_0 = shapesᵀ S shapes. All r motions march
+    /// together, so the lags are read once a step for all of them. This interface's own state
+    /// is untouched. After each step `done` sees the responses so far and may stop the march
+    /// early by returning true.
+    pub fn step_response(
+        &self,
+        shapes: faer::MatRef<'_, f64>,
+        steps: usize,
+        done: &mut dyn FnMut(&[Mat<f64>]) -> bool,
+    ) -> Vec<Mat<f64>> {
+        let nf = self.footprint.len();
+        assert_eq!(shapes.nrows(), 3 * nf, "3 displacement components per footprint node");
+        let r = shapes.ncols();
+        let dofs = 3 * self.nodes;
+        let ring = self.lags.len();
+        // X u_F for the held motions.
+        let held = &self.response * shapes;
+        let carries: Vec<bool> = self.slot.iter().map(Option::is_some).collect();
+        let width = dofs * r;
+        let mut history_u = vec![0.0; ring * width];
+        let mut history_p = vec![0.0; ring * width];
+        let mut rhs = vec![0.0; width];
+        let mut x = Mat::<f64>::zeros(dofs, r);
+        let mut out = Vec::with_capacity(steps);
+        for n in 1..=steps {
+            super::marching::history_columns_into(
+                &self.lags,
+                &self.damping,
+                [&history_u, &history_p],
+                n,
+                1,
+                r,
+                &carries,
+                &mut rhs,
+            );
+            for d in 0..dofs {
+                for c in 0..r {
+                    x[(d, c)] = rhs[d * r + c];
+                }
+            }
+            self.lu.solve_in_place(x.as_mut());
+            for c in 0..r {
+                for d in 0..dofs {
+                    x[(d, c)] -= held[(d, c)];
+                }
+            }
+            let s = n % ring;
+            let u = &mut history_u[s * width..(s + 1) * width];
+            let p = &mut history_p[s * width..(s + 1) * width];
+            for a in 0..self.nodes {
+                for i in 0..3 {
+                    let d = 3 * a + i;
+                    for c in 0..r {
+                        match self.slot[a] {
+                            Some(k) => {
+                                u[d * r + c] = shapes[(3 * k + i, c)];
+                                p[d * r + c] = x[(d, c)];
+                            }
+                            None => {
+                                u[d * r + c] = x[(d, c)];
+                                p[d * r + c] = 0.0;
+                            }
+                        }
+                    }
+                }
+            }
+            // −f = W R x at the footprint nodes, then E = shapesᵀ (−f).
+            let mut minus_f = Mat::<f64>::zeros(3 * nf, r);
+            for row in 0..nf {
+                for (col, &b) in self.footprint.iter().enumerate() {
+                    let w = self.weights[(row, col)];
+                    if w == 0.0 {
+                        continue;
+                    }
+                    for i in 0..3 {
+                        for c in 0..r {
+                            minus_f[(3 * row + i, c)] += w * x[(3 * b + i, c)];
+                        }
+                    }
+                }
+            }
+            out.push(shapes.transpose() * &minus_f);
+            if done(&out) {
+                break;
+            }
+        }
+        out
+    }
+}
+
 /// W_ab = ∫ N_a N_b dΓ over the footprint elements, in footprint order (4×4 Gauss points:
 /// exact for straight-sided elements).
 fn footprint_weights(mesh: &SurfaceMesh, footprint: &[usize], slot: &[Option<usize>]) -> Mat<f64> {
@@ -475,6 +570,50 @@ mod static_tests {
     use super::*;
     use crate::bem::element::surface_mesh;
     use crate::bem::kernels::PAPER_SOIL;
+
+    /// The batched step response is the single-column marching's (a rigid settlement by
+    /// `rigid_vertical_history`, whose code path is the per-step `advance`), column by column,
+    /// and tends to the static limit.
+    #[test]
+    fn step_response_matches_the_marching_and_tends_to_the_static_limit() {
+        let mesh = surface_mesh(0.0, &[([-0.5, 0.5], [-0.5, 0.5])], &[], 1.0, 1.0);
+        let dt = 0.5 / PAPER_SOIL.cp;
+        let soil = Interface::new(&mesh, PAPER_SOIL, dt, 0.0);
+        let nf = soil.footprint_nodes().len();
+        // Column 0: a rigid settlement; column 1: a rigid horizontal slide along x; column 2
+        // their sum (linearity across the batch).
+        let mut shapes = Mat::<f64>::zeros(3 * nf, 3);
+        for k in 0..nf {
+            shapes[(3 * k + 2, 0)] = 1.0;
+            shapes[(3 * k, 1)] = 1.0;
+            shapes[(3 * k + 2, 2)] = 1.0;
+            shapes[(3 * k, 2)] = 1.0;
+        }
+        let steps = 400;
+        let e = soil.step_response(shapes.as_ref(), steps, &mut |_| false);
+        let mut marched = Interface::new(&mesh, PAPER_SOIL, dt, 0.0);
+        let vertical = rigid_vertical_history(&mut marched, 1, steps);
+        let scale = vertical.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        for (k, v) in vertical.iter().enumerate() {
+            assert!((e[k][(0, 0)] - v).abs() < 1e-10 * scale, "step {k}: {} against {v}", e[k][(0, 0)]);
+            // Column 2 = column 0 + column 1, row by row.
+            for row in 0..3 {
+                let sum = e[k][(row, 0)] + e[k][(row, 1)];
+                assert!((e[k][(row, 2)] - sum).abs() < 1e-10 * scale, "linearity at step {k}");
+            }
+        }
+        let limit = soil.static_limit();
+        let statics = shapes.transpose() * &limit.stiffness * &shapes;
+        let late = &e[steps - 1];
+        for (i, j) in [(0, 0), (1, 1)] {
+            assert!(
+                (late[(i, j)] - statics[(i, j)]).abs() < 2e-3 * statics[(i, j)].abs(),
+                "({i}, {j}): late {} against static {}",
+                late[(i, j)],
+                statics[(i, j)]
+            );
+        }
+    }
 
     /// The static limit is the late-time stiffness of the marching, and a held state stays put.
     #[test]

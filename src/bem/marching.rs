@@ -396,6 +396,60 @@ pub fn history_into(
     });
 }
 
+/// [`history_into`] for `columns` histories at once (one per unit motion of
+/// [`super::coupling::Interface::step_response`]): the rings and `rhs` hold `columns` values per
+/// DOF, contiguous (`[(slot · dofs + d) · columns + c]`). `carries[b]` says whether node b can
+/// carry traction: G blocks of the others multiply a zero and are skipped.
+#[allow(clippy::too_many_arguments)]
+pub fn history_columns_into(
+    lags: &[LagMatrix],
+    damping: &[f64],
+    history: [&[f64]; 2],
+    n: usize,
+    first_lag: usize,
+    columns: usize,
+    carries: &[bool],
+    rhs: &mut [f64],
+) {
+    use rayon::prelude::*;
+    let ring = lags.len();
+    let r = columns;
+    let width = rhs.len();
+    let active = first_lag..ring.min(n);
+    rhs.par_chunks_mut(3 * r).enumerate().for_each(|(a, out)| {
+        out.fill(0.0);
+        for q in active.clone() {
+            let m = &lags[q];
+            let d = damping[q];
+            let s = (n - q) % ring;
+            let p = &history[1][s * width..(s + 1) * width];
+            let u = &history[0][s * width..(s + 1) * width];
+            for j in m.row(a) {
+                let b = m.columns[j];
+                let (g, h) = (&m.g[j], &m.h[j]);
+                for k in 0..3 {
+                    let acc = &mut out[k * r..(k + 1) * r];
+                    for i in 0..3 {
+                        let at = (3 * b + i) * r;
+                        if q > 0 {
+                            let hv = d * h[3 * k + i];
+                            for (o, x) in acc.iter_mut().zip(&u[at..at + r]) {
+                                *o -= hv * x;
+                            }
+                        }
+                        if carries[b] {
+                            let gv = d * g[3 * k + i];
+                            for (o, x) in acc.iter_mut().zip(&p[at..at + r]) {
+                                *o += gv * x;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    });
+}
+
 /// Quadrature settings of [`Marching::new`]: 1/r² kernel, relative tolerance 1e-6, 4 to 16 points
 /// per direction, 8 per Duffy patch, at most 3 halvings at the wavefronts (patches down to 1/8 of
 /// the element side, where a jump costs an error of the order of that patch's area). On the Lamb

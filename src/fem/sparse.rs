@@ -236,6 +236,31 @@ pub fn diagonal(n: usize, dofs: &[usize], value: f64) -> SparseMatrix {
     SparseColMat::new(SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx), values)
 }
 
+/// The n × n matrix with the dense `block` (|dofs| × |dofs|) at rows and columns `dofs` (no
+/// repeats), the rest zero.
+pub fn dense_block(n: usize, dofs: &[usize], block: MatRef<'_, f64>) -> SparseMatrix {
+    let mut order: Vec<usize> = (0..dofs.len()).collect();
+    order.sort_unstable_by_key(|&k| dofs[k]);
+    let mut position = vec![usize::MAX; n];
+    for &k in &order {
+        position[dofs[k]] = k;
+    }
+    let mut col_ptr = Vec::with_capacity(n + 1);
+    let mut row_idx = Vec::with_capacity(dofs.len() * dofs.len());
+    let mut values = Vec::with_capacity(dofs.len() * dofs.len());
+    col_ptr.push(0usize);
+    for &c in &position {
+        if c != usize::MAX {
+            for &k in &order {
+                row_idx.push(dofs[k]);
+                values.push(block[(k, c)]);
+            }
+        }
+        col_ptr.push(row_idx.len());
+    }
+    SparseColMat::new(SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx), values)
+}
+
 /// Rayleigh damping in sparse form: α0 M + α1 K + C_discrete (paper Eqs. 3-5), the sparse
 /// counterpart of `Rayleigh::matrix` (same terms in the same order).
 pub fn rayleigh_sparse(r: &Rayleigh, m: &SparseMatrix, k: &SparseMatrix, extra_c: &SparseMatrix) -> SparseMatrix {

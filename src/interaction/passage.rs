@@ -190,7 +190,13 @@ pub enum PassageError {
     Vehicle,
     /// The static state could not be found.
     Statics(String),
+    /// The response grew without bound (an unstable model): time, s, and the output's
+    /// displacement, m.
+    Diverged { time: f64, displacement: f64 },
 }
+
+/// A deck displacement beyond this (m) is no railway bridge's: the march has gone unstable.
+pub const DIVERGED: f64 = 1.0;
 
 /// Everything a step needs to place the contacts: their weights and the unevenness.
 struct Contacts {
@@ -556,6 +562,14 @@ pub fn run<S: Structure>(
             *power = now;
         }
         record(&mut history, &state, &vstate, &f, t);
+        if let Some(u) = history
+            .outputs
+            .iter()
+            .map(|o| o[0][o[0].len() - 1])
+            .find(|u| !(u.abs() <= DIVERGED))
+        {
+            return Err(PassageError::Diverged { time: t, displacement: u });
+        }
     }
     if let Some((start, _, work)) = energy {
         history.energy = Some(Energy {

@@ -389,8 +389,8 @@ pub struct ModalStructure {
     omega2: Vec<f64>,
     /// Φᵀ C Φ (N × N).
     cq: Mat<f64>,
-    /// Lower Cholesky factor of K̂_q = Ω² + a0 I + a1 Φᵀ C Φ.
-    khat: Mat<f64>,
+    /// K̂_q = Ω² + a0 I + a1 Φᵀ C Φ (+ the soil's Bᵀ(1.5 D_0 − E_∞)B), factorised.
+    khat: Effective,
     rail: Vec<usize>,
     /// Φ at the rail DOFs (R × N).
     phi_rail: Mat<f64>,
@@ -406,9 +406,70 @@ pub struct ModalStructure {
     residual_out: Mat<f64>,
     /// F_res = (K⁻¹)_RR − Φ_R Ω⁻² Φ_Rᵀ.
     residual_rail: Mat<f64>,
+    /// The reduced soil under the footings, and B = P Φ_b (r × N): the footings' rigid motions
+    /// per mode.
+    soil: Option<(crate::analysis::footings::FootingResponse, Mat<f64>)>,
     /// Number of modes kept and the highest frequency, Hz.
     pub modes: usize,
     pub highest: f64,
+}
+
+/// The modal effective matrix factorised: Cholesky when symmetric (fixed base), LU with partial
+/// pivoting on the soil (its step stiffness is unsymmetric). Solves allocate nothing.
+enum Effective {
+    /// Lower factor L, K̂ = L Lᵀ.
+    Cholesky(Mat<f64>),
+    /// P K̂ = L U with unit lower L; `forward[i]` the row of K̂ in row i of P K̂.
+    Lu { l: Mat<f64>, u: Mat<f64>, forward: Vec<usize> },
+}
+
+impl Effective {
+    fn new(khat: Mat<f64>, symmetric: bool) -> Result<Self, FemError> {
+        if symmetric {
+            let l = khat
+                .llt(Side::Lower)
+                .map_err(|_| FemError::NotPositiveDefinite {
+                    what: "modal Newmark effective matrix",
+                })?
+                .L()
+                .to_owned();
+            return Ok(Effective::Cholesky(l));
+        }
+        let lu = khat.partial_piv_lu();
+        let (l, u) = (lu.L().to_owned(), lu.U().to_owned());
+        if (0..u.nrows()).any(|i| !(u[(i, i)].is_finite() && u[(i, i)] != 0.0)) {
+            return Err(FemError::NotPositiveDefinite {
+                what: "modal Newmark effective matrix on the soil",
+            });
+        }
+        let forward = lu.P().arrays().0.to_vec();
+        Ok(Effective::Lu { l, u, forward })
+    }
+
+    /// Solves K̂ X = B in place; `scratch` has one entry per row.
+    fn solve(&self, mut b: faer::MatMut<'_, f64>, scratch: &mut [f64]) {
+        use faer::linalg::triangular_solve::{
+            solve_lower_triangular_in_place, solve_unit_lower_triangular_in_place, solve_upper_triangular_in_place,
+        };
+        match self {
+            Effective::Cholesky(l) => {
+                solve_lower_triangular_in_place(l.as_ref(), b.as_mut(), Par::Seq);
+                solve_upper_triangular_in_place(l.transpose(), b.as_mut(), Par::Seq);
+            }
+            Effective::Lu { l, u, forward } => {
+                for c in 0..b.ncols() {
+                    for (i, &f) in forward.iter().enumerate() {
+                        scratch[i] = b[(f, c)];
+                    }
+                    for (i, v) in scratch.iter().enumerate() {
+                        b[(i, c)] = *v;
+                    }
+                }
+                solve_unit_lower_triangular_in_place(l.as_ref(), b.as_mut(), Par::Seq);
+                solve_upper_triangular_in_place(u.as_ref(), b.as_mut(), Par::Seq);
+            }
+        }
+    }
 }
 
 /// State of a passage on the modal path.
@@ -431,6 +492,10 @@ pub struct ModalState {
     residual_new: Vec<f64>,
     /// u_{n−1} and u_{n−2} of the residual.
     residual_previous: Vec<[f64; 2]>,
+    /// The reduced soil's state, and its motions q = B η (scratch).
+    soil: Option<(crate::analysis::footings::FootingState, Vec<f64>)>,
+    /// Scratch of the effective matrix's solve.
+    scratch: Vec<f64>,
 }
 
 impl ModalStructure {
@@ -445,6 +510,25 @@ impl ModalStructure {
         dt: f64,
         rail: Vec<usize>,
         outputs: Vec<usize>,
+    ) -> Result<Self, FemError> {
+        Self::with_soil(k, c, shapes, omega, dt, rail, outputs, None)
+    }
+
+    /// As [`ModalStructure::new`] on the reduced soil (`analysis::footings`): `k` is then the
+    /// stiffness with the soil's static stiffness, K + Pᵀ E_∞ P, and the modes are of it. The
+    /// soil's dynamic part enters in modal coordinates: with q = B η the footings' motions,
+    /// Bᵀ(Q(t) + E_∞ q) is the modal force beyond the static stiffness, its instantaneous part
+    /// Bᵀ(E_∞ − 1.5 D_0)B joins K̂_q (moved to the left) and the rest is known each step.
+    #[allow(clippy::too_many_arguments)]
+    pub fn with_soil(
+        k: &SparseMatrix,
+        c: &SparseMatrix,
+        shapes: faer::MatRef<'_, f64>,
+        omega: &[f64],
+        dt: f64,
+        rail: Vec<usize>,
+        outputs: Vec<usize>,
+        soil: Option<crate::analysis::footings::FootingResponse>,
     ) -> Result<Self, FemError> {
         let a = coefficients(NewmarkParams::default(), dt);
         let n = k.nrows();
@@ -473,17 +557,21 @@ impl ModalStructure {
         for i in 0..nm {
             khat[(i, i)] += omega2[i] + a[0];
         }
-        let khat = khat
-            .llt(Side::Lower)
-            .map_err(|_| FemError::NotPositiveDefinite {
-                what: "modal Newmark effective matrix",
-            })?
-            .L()
-            .to_owned();
+        let soil = soil.map(|response| {
+            let phi_base = Mat::<f64>::from_fn(response.dofs.len(), nm, |r, j| shapes[(response.dofs[r], j)]);
+            let b = &response.map * &phi_base;
+            (response, b)
+        });
+        if let Some((response, b)) = &soil {
+            let step = &response.kernel[0] * faer::Scale(1.5) - &response.statics;
+            khat += b.transpose() * &step * b;
+        }
+        let khat = Effective::new(khat, soil.is_none())?;
+        let mut scratch = vec![0.0; nm];
         let phi_rail = Mat::<f64>::from_fn(rail.len(), nm, |r, j| shapes[(rail[r], j)]);
         let phi_out = Mat::<f64>::from_fn(outputs.len(), nm, |r, j| shapes[(outputs[r], j)]);
         let mut zq = phi_rail.transpose().to_owned();
-        solve_llt(khat.as_ref(), zq.as_mut());
+        khat.solve(zq.as_mut(), &mut scratch);
         let static_cols = {
             let kf = SparseFactor::with_settings(k, "stiffness matrix", faer::get_global_parallelism())?;
             unit_solves(&kf, n, &rail)
@@ -514,6 +602,7 @@ impl ModalStructure {
             static_flex,
             residual_out,
             residual_rail,
+            soil,
         })
     }
 
@@ -521,13 +610,6 @@ impl ModalStructure {
     pub fn residual_flexibility(&self, r: usize, s: usize) -> f64 {
         self.residual_rail[(r, s)]
     }
-}
-
-/// Solves L Lᵀ X = B in place.
-fn solve_llt(l: faer::MatRef<'_, f64>, mut b: faer::MatMut<'_, f64>) {
-    use faer::linalg::triangular_solve::{solve_lower_triangular_in_place, solve_upper_triangular_in_place};
-    solve_lower_triangular_in_place(l, b.as_mut(), Par::Seq);
-    solve_upper_triangular_in_place(l.transpose(), b.as_mut(), Par::Seq);
 }
 
 impl Structure for ModalStructure {
@@ -557,7 +639,6 @@ impl Structure for ModalStructure {
             .map(|k| g.iter().map(|&(r, f)| self.residual_out[(k, r)] * f).sum())
             .collect();
         ModalState {
-            q,
             qd: vec![0.0; nm],
             qdd: vec![0.0; nm],
             y: vec![0.0; nm],
@@ -571,6 +652,16 @@ impl Structure for ModalStructure {
             ],
             residual_new: vec![0.0; self.phi_out.nrows()],
             residual_previous: residual_u.iter().map(|&x| [x, x]).collect(),
+            soil: self.soil.as_ref().map(|(response, b)| {
+                let mut state = crate::analysis::footings::FootingState::new(response);
+                let motions: Vec<f64> = (0..b.nrows())
+                    .map(|i| (0..nm).map(|j| b[(i, j)] * q[j]).sum())
+                    .collect();
+                state.hold(response, &motions);
+                (state, motions)
+            }),
+            scratch: vec![0.0; nm],
+            q,
         }
     }
 
@@ -590,9 +681,19 @@ impl Structure for ModalStructure {
             }
             s.y[i] = v;
         }
-        solve_llt(
-            self.khat.as_ref(),
+        if let (Some((response, b)), Some((state, _))) = (&self.soil, &mut s.soil) {
+            let known = state.known(response);
+            for (i, &f) in known.iter().enumerate() {
+                if f != 0.0 {
+                    for j in 0..nm {
+                        s.y[j] += b[(i, j)] * f;
+                    }
+                }
+            }
+        }
+        self.khat.solve(
             faer::MatMut::from_column_major_slice_mut(&mut s.y, nm, 1),
+            &mut s.scratch,
         );
     }
 
@@ -615,6 +716,12 @@ impl Structure for ModalStructure {
             s.qd[j] += a[6] * s.qdd[j] + a[7] * acc;
             s.qdd[j] = acc;
             s.q[j] = s.y[j];
+        }
+        if let (Some((response, b)), Some((state, motions))) = (&self.soil, &mut s.soil) {
+            for (i, m) in motions.iter_mut().enumerate() {
+                *m = (0..self.modes).map(|j| b[(i, j)] * s.q[j]).sum();
+            }
+            state.advance(response, motions);
         }
         s.g.clear();
         s.g.extend_from_slice(g);
@@ -655,5 +762,36 @@ impl Structure for ModalStructure {
             .map(|j| s.qd[j] * s.qd[j] + self.omega2[j] * s.q[j] * s.q[j])
             .sum();
         Some(0.5 * e)
+    }
+}
+
+#[cfg(test)]
+mod effective_tests {
+    use super::*;
+
+    /// The LU branch solves an unsymmetric system that needs pivoting, and the Cholesky branch a
+    /// symmetric one: residuals at round-off.
+    #[test]
+    fn effective_solves_both_kinds() {
+        let n = 7;
+        let a = Mat::<f64>::from_fn(n, n, |i, j| {
+            let x = ((i * 7 + j * 3) % 11) as f64 - 5.0;
+            if i == j { x * 0.01 } else { x }
+        });
+        let b = Mat::<f64>::from_fn(n, 2, |i, j| (i + 2 * j) as f64 - 3.0);
+        let mut scratch = vec![0.0; n];
+        let lu = Effective::new(a.clone(), false).unwrap();
+        let mut x = b.clone();
+        lu.solve(x.as_mut(), &mut scratch);
+        let r = &a * &x - &b;
+        let worst = r.col_iter().flat_map(|c| c.iter().copied()).fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!(worst < 1e-10, "LU residual {worst}");
+        let spd = a.transpose() * &a + Mat::<f64>::identity(n, n);
+        let ch = Effective::new(spd.clone(), true).unwrap();
+        let mut x = b.clone();
+        ch.solve(x.as_mut(), &mut scratch);
+        let r = &spd * &x - &b;
+        let worst = r.col_iter().flat_map(|c| c.iter().copied()).fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!(worst < 1e-9, "Cholesky residual {worst}");
     }
 }

@@ -7,8 +7,9 @@
 
 use super::reference::SimplySupportedBeam;
 use super::{Check, Measure, Settings, check, failed};
-use crate::analysis::modal::{assemble_case, damping_fit, solve_until_deck_mode};
-use crate::analysis::passage::{Prepared, Solver, acceleration_cutoff, case_options, transmitted_load};
+use crate::analysis::modal::{Assembled, DampingFit, ModalSolution, assemble_case, damping_fit, solve_until_deck_mode};
+use crate::analysis::footings::FootingResponse;
+use crate::analysis::passage::{Prepared, SoilModel, Solver, acceleration_cutoff, case_options, transmitted_load};
 use crate::bridge::model::Parts;
 use crate::case::{BogieType, Car, CarEnd, Case, PassageOptions, TrainSpec, VehicleModel};
 use crate::excitation::unevenness::Profile;
@@ -133,15 +134,30 @@ fn soil(out: &mut Vec<Check>, settings: Settings) {
         ));
         return;
     };
-    let coupling = match crate::analysis::soil::couple(&a.bridge, &a.system.dofs, block, options.dt) {
+    let mut coupling = match crate::analysis::soil::couple(&a.bridge, &a.system.dofs, block, options.dt) {
         Ok(c) => c,
         Err(e) => {
             out.push(failed(id, "a passage on the soil", &e.0));
             return;
         }
     };
+    let response = FootingResponse::new(
+        &mut coupling,
+        &a.bridge.foundations,
+        &a.system.dofs,
+        Default::default(),
+        &|_| {},
+    );
     options.free_vibration = 0.0;
-    let Ok(p) = Prepared::new_on_soil(&a, &modes, &fit, &tr, &options, coupling) else {
+    let Ok(p) = Prepared::new_on_soil(
+        &a,
+        &modes,
+        &fit,
+        &tr,
+        &options,
+        SoilModel::BoundaryElements(coupling),
+        Solver::Full,
+    ) else {
         out.push(failed(id, "a passage on the soil", "the passage's set-up"));
         return;
     };
@@ -177,6 +193,91 @@ fn soil(out: &mut Vec<Check>, settings: Settings) {
         1e-6,
         "relative to the static displacement: round-off of the coupled step and of the static solve; before the static solve was refined (Woodbury on the nearly singular K of free footings loses digits) this was 1.2e-4, the structure settling to the true equilibrium",
     ));
+    reduced_soil(out, &options, (&a, &modes, &fit, &tr), &p, response);
+}
+
+/// The reduced path on the soil (modes of the structure on the soil's static stiffness, the soil
+/// reduced to the footings' rigid motions and convolved) against the full path on the boundary
+/// elements, at and away from V_1,2, moving forces of the train's first ten axles (a short train
+/// keeps the boundary elements' passages to a minute on the test case).
+fn reduced_soil(
+    out: &mut Vec<Check>,
+    options: &PassageOptions,
+    (a, modes, fit, tr): (&Assembled, &ModalSolution, &DampingFit, &Train),
+    full: &Prepared<'_>,
+    response: Result<FootingResponse, crate::analysis::AnalysisError>,
+) {
+    let id = |name: &str| format!("passage.soil_reduced_vs_full_{name}");
+    let response = match response {
+        Ok(r) => r,
+        Err(e) => {
+            out.push(failed(&id("resonance"), "the soil reduced to the footings", &e.0));
+            return;
+        }
+    };
+    let (length, settled, skew) = (response.length(), response.settled, response.skew);
+    let modal = match Prepared::new_on_soil(
+        a,
+        modes,
+        fit,
+        tr,
+        options,
+        SoilModel::Footings(response),
+        Solver::Modal {
+            cutoff: options.modal_cutoff,
+        },
+    ) {
+        Ok(p) => p,
+        Err(e) => {
+            out.push(failed(&id("resonance"), "the reduced path on the soil", &e.0));
+            return;
+        }
+    };
+    let short = Train {
+        name: format!("{} (first ten axles, moving forces)", tr.name),
+        axles: tr.axles.iter().take(10).cloned().collect(),
+        multibody: None,
+        ..tr.clone()
+    };
+    let (Some((vf, sf)), Some((vm, sm))) = (
+        full.other_level(&short, VehicleModel::Force),
+        modal.other_level(&short, VehicleModel::Force),
+    ) else {
+        out.push(failed(&id("resonance"), "the reduced path on the soil", "the short train"));
+        return;
+    };
+    let Some(m1) = modes.deck_mode(1) else { return };
+    let v12 = modes.frequencies[m1] * tr.characteristic_distance() / 2.0;
+    for (name, v) in [("resonance", v12), ("away", 0.8 * v12)] {
+        let steps = full.steps_for(v, short.axle_span());
+        let (rf, rm) = match (
+            full.run_with(&vf, &sf, &[], v, steps, None),
+            modal.run_with(&vm, &sm, &[], v, steps, None),
+        ) {
+            (Ok(f), Ok(m)) => (f, m),
+            (Err(e), _) | (_, Err(e)) => {
+                out.push(failed(&id(name), "a passage on the soil", &e.0));
+                continue;
+            }
+        };
+        out.push(check(
+            &id(name),
+            &format!(
+                "max |a| at {} in the band up to {:.0} Hz, the first ten axles as moving forces at {v:.2} m/s ({}), on the soil: the reduced path ({}; the soil's step response over {length} steps, settled to {settled:.1e}, skew part {skew:.1e} dropped) against the full path on the boundary elements",
+                options.points[0].name,
+                full.cutoff,
+                if name == "resonance" { "V_1,2 = f1 d / 2 of the fixed base" } else { "0.8 V_1,2" },
+                modal.solver_name(),
+            ),
+            "the full path with the boundary elements marched in every step (the reference on the soil)",
+            rm.peaks[0].acceleration_filtered,
+            rf.peaks[0].acceleration_filtered,
+            "m/s²",
+            Measure::Relative,
+            0.02,
+            "the issue's requirement for the reduced path (2 %); it holds three approximations, each measured on the test case with the multibody train at 80 m/s: the footings taken as rigid for the soil (0.2 %), the step response's tail (settled to 1e-3) and the modes up to the cut-off (0.2 %)",
+        ));
+    }
 }
 
 /// One force P crossing the pair of rails at α = 0.6, undamped: the full and the modal path
