@@ -170,6 +170,14 @@ fn run_writes_modes_receptance_passage_and_sweep_results() {
     let sweep = &summary["sweep"];
     assert_eq!(sweep["speeds_m_s"].as_array().unwrap().len(), 9);
     assert_eq!(sweep["characteristic_distance_m"].as_f64(), Some(18.7));
+    // `soil = both`: the fixed base and the soil reduced to the footings, every speed on each.
+    for ground in ["fixed_base", "soil"] {
+        let a = sweep[ground]["max_az_band_m_s2"].as_array().unwrap();
+        assert_eq!(a.len(), 9, "{ground}");
+        assert!(a.iter().all(|x| x.as_f64().is_some_and(|v| v > 0.01 && v < 50.0)), "{ground}: {a:?}");
+    }
+    assert!(sweep["soil"]["footings"]["steps"].as_u64().unwrap() > 10);
+    assert_ne!(sweep["soil"]["max_az_band_m_s2"], sweep["fixed_base"]["max_az_band_m_s2"]);
     let peak = summary["passage"]["speeds"][0]["peaks"][0]["peaks"]["acceleration_filtered"]
         .as_f64()
         .unwrap();

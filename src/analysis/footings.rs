@@ -31,7 +31,6 @@
 
 use faer::Mat;
 
-use crate::bem::coupling::Interface;
 use crate::bridge::model::Foundation as Footing;
 use crate::fem::sparse::{InterfaceStiffness, SparseMatrix};
 
@@ -379,19 +378,91 @@ impl crate::interaction::structure::Foundation for ReducedFoundation {
     }
 }
 
-/// The footing response of a bare interface under given footprint shapes, for the checks: the
-/// same march as [`FootingResponse::new`] without a structure.
-pub fn response_of(interface: &Interface, shapes: faer::MatRef<'_, f64>, settings: Settings) -> (Vec<Mat<f64>>, Mat<f64>) {
-    let limit = interface.static_limit();
-    let e_inf = shapes.transpose() * &limit.stiffness * shapes;
-    let mut run = 0usize;
-    let steps = interface.step_response(shapes, settings.max_steps, &mut |e: &[Mat<f64>]| {
-        if distance(e.last().expect("a step"), &e_inf) < settings.tolerance {
-            run += 1;
-        } else {
-            run = 0;
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn one_motion(steps: &[f64], limit: f64) -> FootingResponse {
+        let e: Vec<Mat<f64>> = steps.iter().map(|&v| Mat::from_fn(1, 1, |_, _| v)).collect();
+        FootingResponse::from_steps(vec![0], Mat::from_fn(1, 1, |_, _| 1.0), &e, &Mat::from_fn(1, 1, |_, _| limit), 1e-3)
+    }
+
+    /// A spring k with a dashpot c, discretised as the soil's mid-step force is (the dashpot on
+    /// the step's mean velocity): its step response is E_0 = k + c/Δt, then k. The convolution
+    /// gives Q^n = −k q^n − c (q^n − q^{n−1})/Δt for any motion, and Q(t_n) = 1.5 Q^n − 0.5 Q^{n−1}
+    /// once the known part is added to −1.5 D_0 q^n.
+    #[test]
+    fn a_spring_and_dashpot_is_convolved_exactly() {
+        let (k, c, dt) = (3.0e8, 2.0e6, 1e-3);
+        let r = one_motion(&[k + c / dt, k, k, k], k);
+        assert_eq!(r.length(), 4);
+        let sum: f64 = r.kernel.iter().map(|d| d[(0, 0)]).sum();
+        assert!((sum - k).abs() < 1e-6 * k, "Σ D_k = E_∞");
+        let mut state = FootingState::new(&r);
+        let q = |n: usize| 1e-3 * (0.37 * n as f64).sin() + 2e-4 * n as f64;
+        let mut previous = 0.0; // Q^{n−1}, at rest before
+        for n in 1..40 {
+            let known = state.known(&r)[0];
+            let qn = q(n);
+            let at_tn = known - 1.5 * r.kernel[0][(0, 0)] * qn;
+            let qm = if n > 1 { q(n - 1) } else { 0.0 };
+            let exact = -k * qn - c * (qn - qm) / dt;
+            assert!(
+                (at_tn - (1.5 * exact - 0.5 * previous)).abs() < 1e-9 * exact.abs().max(1.0),
+                "step {n}: {at_tn} against {}",
+                1.5 * exact - 0.5 * previous
+            );
+            state.advance(&r, &[qn]);
+            assert!((state.force()[0] - exact).abs() < 1e-9 * exact.abs().max(1.0), "Q^{n}");
+            previous = exact;
         }
-        run >= settings.hold
-    });
-    (steps, e_inf)
+    }
+
+    /// A footing held still keeps the static force, however the step response got there.
+    #[test]
+    fn a_held_footing_stays_put() {
+        let r = one_motion(&[5.0, -1.0, 2.5, 0.7, 1.3], 1.0);
+        let mut state = FootingState::new(&r);
+        state.hold(&r, &[0.2]);
+        for _ in 0..20 {
+            let known = state.known(&r)[0];
+            let at_tn = known - 1.5 * r.kernel[0][(0, 0)] * 0.2;
+            assert!((at_tn + 0.2).abs() < 1e-14, "{at_tn}");
+            state.advance(&r, &[0.2]);
+            assert!((state.force()[0] + 0.2).abs() < 1e-14);
+        }
+    }
+
+    /// The rigid fit gives back a rigid motion exactly (P R = I) on a footing grid.
+    #[test]
+    fn the_rigid_fit_inverts_the_rigid_motions() {
+        let f = Footing {
+            x: vec![-1.5, -0.5, 0.5, 1.5],
+            y: vec![0.0, 2.0, 4.0],
+            z: -3.0,
+            nodes: (0..12).collect(),
+            fixed: false,
+        };
+        // R as `rigid_motions` lays it out (node by node, x y z), about the base's centre.
+        let (xc, yc) = (0.0, 2.0);
+        let mut r = Mat::<f64>::zeros(36, 6);
+        for n in 0..12 {
+            let (dx, dy) = (f.x[n % 4] - xc, f.y[n / 4] - yc);
+            for c in 0..3 {
+                r[(3 * n + c, c)] = 1.0;
+            }
+            r[(3 * n, 5)] = -dy;
+            r[(3 * n + 1, 5)] = dx;
+            r[(3 * n + 2, 3)] = dy;
+            r[(3 * n + 2, 4)] = -dx;
+        }
+        let p = fit(&r).unwrap();
+        let pr = &p * &r;
+        for i in 0..6 {
+            for j in 0..6 {
+                let want = if i == j { 1.0 } else { 0.0 };
+                assert!((pr[(i, j)] - want).abs() < 1e-12, "({i}, {j}) {}", pr[(i, j)]);
+            }
+        }
+    }
 }

@@ -80,6 +80,10 @@ pub struct Prepared<'a> {
     pub modal: Option<(usize, f64)>,
     /// What the structure stands on.
     pub ground: Ground,
+    /// The first deck frequency of the structure the passages run on, Hz: the case's fixed-base
+    /// f1, or on the soil's modal path that of the modes on the soil's static stiffness (None on
+    /// the full path on the soil, which has no modes).
+    pub first_deck_frequency: Option<f64>,
 }
 
 /// What a passage's structure stands on.
@@ -210,6 +214,8 @@ impl<'a> Prepared<'a> {
         }
         let c = rayleigh_sparse(&fit.rayleigh(), &sys.m, &sys.k, &sys.c);
         let rail_dofs = rails.dofs().to_vec();
+        let fixed_f1 = modes.deck_mode(1).map(|i| modes.frequencies[i]);
+        let mut first_deck_frequency = if soil.is_none() { fixed_f1 } else { None };
         let (path, modal) = match solver {
             Solver::Full => {
                 type Side = Box<dyn crate::interaction::structure::Foundation>;
@@ -246,6 +252,11 @@ impl<'a> Prepared<'a> {
                     Some(r) => {
                         let k_soil = r.stiffness_on_soil(&sys.k);
                         let (shapes, omega) = modes_up_to(&k_soil, &sys.m, cutoff, 64)?;
+                        let info = crate::bridge::classify::classify(bm, &sys.dofs, shapes.as_ref());
+                        first_deck_frequency = info
+                            .iter()
+                            .position(|i| i.deck_number == Some(1))
+                            .map(|i| omega[i] / std::f64::consts::TAU);
                         ModalStructure::with_soil(
                             &k_soil,
                             &c,
@@ -284,6 +295,7 @@ impl<'a> Prepared<'a> {
             cutoff: acceleration_cutoff(modes),
             modal,
             ground,
+            first_deck_frequency,
             vehicle,
         })
     }

@@ -42,16 +42,6 @@ fn train_of(case: &Case) -> Result<Train, AnalysisError> {
     crate::train::build(spec).map_err(|e| AnalysisError(format!("the train cannot be built: {e:?}")))
 }
 
-fn soil_note(options: &PassageOptions, out: &mut RunOutput) {
-    if options.soil != SoilSetting::Off {
-        let _ = writeln!(
-            out.text,
-            "  note: `soil = {}` asked, but a sweep on the soil needs the reduced path on the soil, which is not built yet (the full path costs minutes a passage); the sweep runs on the fixed base only",
-            if options.soil == SoilSetting::On { "on" } else { "both" }
-        );
-    }
-}
-
 fn speed_tag(v: f64) -> String {
     let s = format!("{v:.1}");
     format!("{}ms", s.trim_end_matches(".0").replace('.', "p"))
@@ -118,10 +108,10 @@ pub(super) fn passage_analysis(
     let on_soil = match (&soil_model, &case.soil) {
         (Some(a_soil), Some(block)) => {
             log("passage: assembling the boundary elements of the soil");
-            let coupling = super::soil::couple(&a_soil.bridge, &a_soil.system.dofs, block, options.dt)?;
+            let mut coupling = super::soil::couple(&a_soil.bridge, &a_soil.system.dofs, block, options.dt)?;
             let _ = writeln!(
                 out.text,
-                "  on the soil: {} boundary elements, {} nodes, β = {:.3}, {} lags, {:.0} MB of lag matrices, step {} s, full path",
+                "  on the soil: {} boundary elements, {} nodes, β = {:.3}, {} lags, {:.0} MB of lag matrices, step {} s",
                 coupling.mesh.elements.len(),
                 coupling.mesh.nodes.len(),
                 coupling.beta,
@@ -132,7 +122,29 @@ pub(super) fn passage_analysis(
             if options.soil == SoilSetting::On {
                 let _ = writeln!(out.text, "  (the fixed base runs too, for the comparison)");
             }
-            Some(Prepared::new_on_soil(a_soil, modes, fit, &train, options, SoilModel::BoundaryElements(coupling), Solver::Full)?)
+            // The full path marches the boundary elements; the modal path runs on the soil reduced
+            // to the footings.
+            let solver = Solver::of(options);
+            let soil = if solver == Solver::Full {
+                SoilModel::BoundaryElements(coupling)
+            } else {
+                log("passage: the soil's response to the footings' rigid motions");
+                let r = super::footings::FootingResponse::new(
+                    &mut coupling,
+                    &a_soil.bridge.foundations,
+                    &a_soil.system.dofs,
+                    Default::default(),
+                    &|_| {},
+                )?;
+                let _ = writeln!(
+                    out.text,
+                    "  the soil reduced to the footings' rigid motions: step response over {} steps (settled to {:.1e})",
+                    r.length(),
+                    r.settled
+                );
+                SoilModel::Footings(r)
+            };
+            Some(Prepared::new_on_soil(a_soil, modes, fit, &train, options, soil, solver)?)
         }
         _ => None,
     };
@@ -489,31 +501,38 @@ pub fn resonance_speeds(f: f64, d: f64, lo: f64, hi: f64) -> Vec<(usize, f64)> {
         .collect()
 }
 
-#[allow(clippy::too_many_arguments)]
-pub(super) fn sweep_analysis(
-    case: &Case,
-    label: &str,
-    range: [f64; 3],
-    options: &PassageOptions,
-    limit: f64,
-    a: &Assembled,
-    modes: &ModalSolution,
-    fit: &DampingFit,
+/// One sweep's curve: the passages at every speed on one ground.
+struct Curve {
+    /// "fixed base" or "on the soil".
+    ground: &'static str,
+    solver: String,
+    results: Vec<super::passage::Passage>,
+    /// The first deck frequency the resonance speeds are drawn from, Hz, and where it comes from.
+    f1: f64,
+    f1_source: &'static str,
+    cutoff: f64,
+    prepare_seconds: f64,
+    sweep_seconds: f64,
+}
+
+impl Curve {
+    fn column(&self, k: usize, f: fn(&super::passage::Peaks) -> f64) -> Vec<f64> {
+        self.results.iter().map(|r| f(&r.peaks[k])).collect()
+    }
+}
+
+/// The sweep's passages on one prepared path, with the progress line.
+fn sweep_curve(
+    prepared: &Prepared<'_>,
+    speeds: &[f64],
+    profile: Option<&Profile>,
+    ground: &'static str,
+    prepare_seconds: f64,
+    fallback_f1: f64,
     log: &mut dyn FnMut(&str),
-    out: &mut RunOutput,
-) -> Result<(), AnalysisError> {
-    let train = train_of(case)?;
-    let speeds = crate::case::sweep_speeds(range);
-    log(&format!("sweep: preparing the {} path", path_word(options)));
-    let started = std::time::Instant::now();
-    let prepared = Prepared::new(a, modes, fit, &train, options, Solver::of(options))?;
-    let prepare_seconds = started.elapsed().as_secs_f64();
-    let profile = match (&case.unevenness, options.unevenness) {
-        (Some(u), true) => Some(Profile::new(u)),
-        _ => None,
-    };
+) -> Result<Curve, AnalysisError> {
     log(&format!(
-        "sweep: {} passages on {} threads",
+        "sweep: {} passages {ground} on {} threads",
         speeds.len(),
         rayon::current_num_threads()
     ));
@@ -521,61 +540,121 @@ pub(super) fn sweep_analysis(
     let terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
     let progress = move |done: usize| {
         if terminal {
-            eprint!("\r  sweep: {done}/{total} passages");
+            eprint!("\r  sweep {ground}: {done}/{total} passages");
             if done == total {
                 eprintln!();
             }
         }
     };
     let started = std::time::Instant::now();
-    let results = prepared.sweep(&speeds, profile.as_ref(), &progress)?;
-    let sweep_seconds = started.elapsed().as_secs_f64();
-    let n_points = prepared.points.len();
-    let column = |k: usize, f: fn(&super::passage::Peaks) -> f64| -> Vec<f64> {
-        results.iter().map(|r| f(&r.peaks[k])).collect()
+    let results = prepared.sweep(speeds, profile, &progress)?;
+    let (f1, f1_source) = match (prepared.first_deck_frequency, prepared.is_on_soil()) {
+        (Some(f), false) => (f, "the fixed-base modes"),
+        (Some(f), true) => (f, "the modes on the soil's static stiffness"),
+        (None, _) => (fallback_f1, "the fixed-base modes (the full path has none on the soil)"),
     };
-    // Resonance speeds from the model's deck modes and the train's characteristic distance.
-    let d = train.characteristic_distance();
-    let (lo, hi) = (range[0], range[1]);
-    let deck_f: Vec<(usize, f64)> = (1..=4)
-        .filter_map(|n| modes.deck_mode(n).map(|i| (n, modes.frequencies[i])))
-        .collect();
-    let f1 = deck_f.first().map_or(0.0, |x| x.1);
-    let v1 = resonance_speeds(f1, d, lo, hi);
-    let a0 = column(0, |p| p.acceleration_filtered);
-    let amax = a0.iter().cloned().fold(0.0, f64::max);
-    let observed: Vec<usize> = local_peaks(&a0, 0.05 * amax);
-    let _ = writeln!(
-        out.text,
-        "\nanalysis {label}: {} from {lo} to {hi} m/s every {} m/s ({} passages), {:?} train model{}, solver {}",
-        train.name,
-        range[2],
-        speeds.len(),
-        options.model,
-        if profile.is_some() {
-            ", with unevenness"
-        } else {
-            ", smooth track"
-        },
-        prepared.solver_name()
-    );
-    soil_note(options, out);
-    let _ = writeln!(
-        out.text,
-        "  {:.1} s to prepare, {:.1} s for the passages ({:.2} s each on {} threads)",
+    Ok(Curve {
+        ground,
+        solver: prepared.solver_name(),
+        results,
+        f1,
+        f1_source,
+        cutoff: prepared.cutoff,
         prepare_seconds,
-        sweep_seconds,
-        sweep_seconds * rayon::current_num_threads() as f64 / speeds.len().max(1) as f64,
+        sweep_seconds: started.elapsed().as_secs_f64(),
+    })
+}
+
+/// The soil's side of a sweep: the model with free footing bases, its boundary elements reduced
+/// to the footings (`analysis::footings`), and the path the options ask for on it.
+struct SoilSweep {
+    model: Assembled,
+    response: super::footings::FootingResponse,
+    assemble_seconds: f64,
+    response_seconds: f64,
+    lag_bytes: usize,
+}
+
+fn soil_for_sweep(case: &Case, options: &PassageOptions, log: &mut dyn FnMut(&str)) -> Result<SoilSweep, AnalysisError> {
+    let block = case
+        .soil
+        .as_ref()
+        .ok_or_else(|| AnalysisError("`soil = on` needs a `soil` block in the case".into()))?;
+    let started = std::time::Instant::now();
+    log("sweep: building the model on the soil");
+    let model = super::modal::assemble_case(
+        case,
+        crate::bridge::model::Parts {
+            soil: true,
+            ..Default::default()
+        },
+    )?;
+    log("sweep: assembling the boundary elements of the soil");
+    let mut coupling = super::soil::couple(&model.bridge, &model.system.dofs, block, options.dt)?;
+    let assemble_seconds = started.elapsed().as_secs_f64();
+    let lag_bytes = coupling.lag_bytes();
+    log(&format!(
+        "sweep: the soil's response to the footings' rigid motions ({} lags of {:.0} MB)",
+        coupling.interface.lag_count(),
+        lag_bytes as f64 / 1e6
+    ));
+    let started = std::time::Instant::now();
+    let terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let response = super::footings::FootingResponse::new(
+        &mut coupling,
+        &model.bridge.foundations,
+        &model.system.dofs,
+        Default::default(),
+        &|n| {
+            if terminal && n % 10 == 0 {
+                eprint!("\r  the soil's step response: step {n}");
+            }
+        },
+    );
+    if terminal {
+        eprintln!();
+    }
+    let response = response?;
+    Ok(SoilSweep {
+        model,
+        response,
+        assemble_seconds,
+        response_seconds: started.elapsed().as_secs_f64(),
+        lag_bytes,
+    })
+}
+
+/// The table of one curve: V_1,i against the nearest peak, the largest value, the limit.
+fn report_curve(
+    out: &mut RunOutput,
+    curve: &Curve,
+    point: &str,
+    speeds: &[f64],
+    d: f64,
+    range: [f64; 3],
+    limit: f64,
+) -> Vec<f64> {
+    let (lo, hi) = (range[0], range[1]);
+    let a0 = curve.column(0, |p| p.acceleration_filtered);
+    let v1 = resonance_speeds(curve.f1, d, lo, hi);
+    let _ = writeln!(
+        out.text,
+        "  {}: solver {}; {:.1} s to prepare, {:.1} s for the passages ({:.2} s each on {} threads)",
+        curve.ground,
+        curve.solver,
+        curve.prepare_seconds,
+        curve.sweep_seconds,
+        curve.sweep_seconds * rayon::current_num_threads() as f64 / speeds.len().max(1) as f64,
         rayon::current_num_threads()
     );
     let _ = writeln!(
         out.text,
-        "  characteristic distance d = {d:.2} m; f1 = {f1:.3} Hz; acceleration band up to {:.1} Hz",
-        prepared.cutoff
+        "    f1 = {:.3} Hz (from {}); acceleration band up to {:.1} Hz",
+        curve.f1, curve.f1_source, curve.cutoff
     );
     let _ = writeln!(
         out.text,
-        "  {:<10} {:>10}  {:>16}",
+        "    {:<10} {:>10}  {:>16}",
         "resonance", "V (m/s)", "nearest peak"
     );
     for &(i, v) in &v1 {
@@ -591,14 +670,14 @@ pub(super) fn sweep_analysis(
         let text = near.map_or("no peak within 4 %".to_string(), |k| {
             format!("{:.1} m/s: {:.3} m/s²", speeds[k], a0[k])
         });
-        let _ = writeln!(out.text, "  V_1,{i:<5} {v:>10.2}  {text:>16}");
+        let _ = writeln!(out.text, "    V_1,{i:<5} {v:>10.2}  {text:>16}");
     }
     let peak_index = (0..a0.len()).max_by(|&x, &y| a0[x].total_cmp(&a0[y]));
     if let Some(k) = peak_index {
         let _ = writeln!(
             out.text,
-            "  largest: {:.3} m/s² at {:.1} m/s ({} in the band up to {:.1} Hz)",
-            a0[k], speeds[k], prepared.points[0].name, prepared.cutoff
+            "    largest: {:.3} m/s² at {:.1} m/s ({} in the band up to {:.1} Hz)",
+            a0[k], speeds[k], point, curve.cutoff
         );
     }
     let over: Vec<f64> = speeds
@@ -608,25 +687,148 @@ pub(super) fn sweep_analysis(
         .map(|(v, _)| *v)
         .collect();
     if over.is_empty() {
-        let _ = writeln!(out.text, "  the limit {limit} m/s² is not exceeded at any speed");
+        let _ = writeln!(out.text, "    the limit {limit} m/s² is not exceeded at any speed");
     } else {
         let _ = writeln!(
             out.text,
-            "  the limit {limit} m/s² is exceeded at {} speed(s): {}",
+            "    the limit {limit} m/s² is exceeded at {} speed(s): {}",
             over.len(),
             ranges(&over, range[2])
+        );
+    }
+    over
+}
+
+#[allow(clippy::too_many_arguments)]
+pub(super) fn sweep_analysis(
+    case: &Case,
+    label: &str,
+    range: [f64; 3],
+    options: &PassageOptions,
+    limit: f64,
+    a: &Assembled,
+    modes: &ModalSolution,
+    fit: &DampingFit,
+    log: &mut dyn FnMut(&str),
+    out: &mut RunOutput,
+) -> Result<(), AnalysisError> {
+    let train = train_of(case)?;
+    let speeds = crate::case::sweep_speeds(range);
+    let profile = match (&case.unevenness, options.unevenness) {
+        (Some(u), true) => Some(Profile::new(u)),
+        _ => None,
+    };
+    let fixed_f1 = modes.deck_mode(1).map_or(0.0, |i| modes.frequencies[i]);
+    let mut curves = Vec::new();
+    if options.soil != SoilSetting::On {
+        log(&format!("sweep: preparing the {} path", path_word(options)));
+        let started = std::time::Instant::now();
+        let prepared = Prepared::new(a, modes, fit, &train, options, Solver::of(options))?;
+        let prepare = started.elapsed().as_secs_f64();
+        curves.push(sweep_curve(&prepared, &speeds, profile.as_ref(), "fixed base", prepare, fixed_f1, log)?);
+    }
+    let soil = match options.soil {
+        SoilSetting::Off => None,
+        SoilSetting::On | SoilSetting::Both => Some(soil_for_sweep(case, options, log)?),
+    };
+    if let Some(s) = &soil {
+        log(&format!("sweep: preparing the {} path on the soil", path_word(options)));
+        let started = std::time::Instant::now();
+        let prepared = Prepared::new_on_soil(
+            &s.model,
+            modes,
+            fit,
+            &train,
+            options,
+            SoilModel::Footings(s.response.clone()),
+            Solver::of(options),
+        )?;
+        let prepare = started.elapsed().as_secs_f64() + s.assemble_seconds + s.response_seconds;
+        curves.push(sweep_curve(&prepared, &speeds, profile.as_ref(), "on the soil", prepare, fixed_f1, log)?);
+    }
+    let points = &options.points;
+    let d = train.characteristic_distance();
+    let (lo, hi) = (range[0], range[1]);
+    let _ = writeln!(
+        out.text,
+        "\nanalysis {label}: {} from {lo} to {hi} m/s every {} m/s ({} passages{}), {:?} train model{}",
+        train.name,
+        range[2],
+        speeds.len(),
+        if curves.len() > 1 { " on each ground" } else { "" },
+        options.model,
+        if profile.is_some() {
+            ", with unevenness"
+        } else {
+            ", smooth track"
+        },
+    );
+    let _ = writeln!(out.text, "  characteristic distance d = {d:.2} m");
+    if let Some(s) = &soil {
+        let r = &s.response;
+        let _ = writeln!(
+            out.text,
+            "  the soil reduced to the footings' rigid motions ({} motions): the boundary elements ({:.0} MB of lags) \
+             assembled in {:.1} s, their step response marched over {} steps of {} s in {:.1} s (settled to {:.1e}; \
+             skew part {:.1e} of the static stiffness dropped)",
+            r.motions(),
+            s.lag_bytes as f64 / 1e6,
+            s.assemble_seconds,
+            r.length(),
+            r.dt,
+            s.response_seconds,
+            r.settled,
+            r.skew
+        );
+    }
+    let mut summaries = Vec::new();
+    for curve in &curves {
+        let over = report_curve(out, curve, &points[0].name, &speeds, d, range, limit);
+        let a0 = curve.column(0, |p| p.acceleration_filtered);
+        let observed: Vec<f64> = local_peaks(&a0, 0.05 * a0.iter().cloned().fold(0.0, f64::max))
+            .iter()
+            .map(|&k| speeds[k])
+            .collect();
+        let v1 = resonance_speeds(curve.f1, d, lo, hi);
+        summaries.push((curve.ground, json!({
+            "solver": curve.solver,
+            "first_deck_frequency_hz": curve.f1,
+            "first_deck_frequency_from": curve.f1_source,
+            "resonance_speeds_mode_1": v1.iter().map(|(i, v)| json!({"i": i, "speed_m_s": v})).collect::<Vec<_>>(),
+            "observed_peaks_m_s": observed,
+            "exceeded_at_m_s": over,
+            "acceleration_band_hz": curve.cutoff,
+            "max_az_band_m_s2": a0,
+            "seconds": {"prepare": curve.prepare_seconds, "passages": curve.sweep_seconds},
+        })));
+    }
+    if curves.len() == 2 {
+        let (f, s) = (curves[0].column(0, |p| p.acceleration_filtered), curves[1].column(0, |p| p.acceleration_filtered));
+        let (kf, ks) = (argmax(&f), argmax(&s));
+        let _ = writeln!(
+            out.text,
+            "  soil against fixed base at {}: largest {:.3} m/s² at {:.1} m/s against {:.3} m/s² at {:.1} m/s ({:+.1} %)",
+            points[0].name,
+            s[ks],
+            speeds[ks],
+            f[kf],
+            speeds[kf],
+            100.0 * (s[ks] / f[kf] - 1.0)
         );
     }
     // Files.
     let mut headers = vec!["speed_m_s".to_string()];
     let mut cols: Vec<Vec<f64>> = vec![speeds.clone()];
-    for (k, p) in prepared.points.iter().enumerate() {
-        headers.push(format!("{}_max_az_band_m_s2", p.name));
-        cols.push(column(k, |x| x.acceleration_filtered));
-        headers.push(format!("{}_max_az_raw_m_s2", p.name));
-        cols.push(column(k, |x| x.acceleration));
-        headers.push(format!("{}_max_uz_m", p.name));
-        cols.push(column(k, |x| x.displacement));
+    for curve in &curves {
+        let tag = if curve.ground == "on the soil" { "_soil" } else { "" };
+        for (k, p) in points.iter().enumerate() {
+            headers.push(format!("{}{tag}_max_az_band_m_s2", p.name));
+            cols.push(curve.column(k, |x| x.acceleration_filtered));
+            headers.push(format!("{}{tag}_max_az_raw_m_s2", p.name));
+            cols.push(curve.column(k, |x| x.acceleration));
+            headers.push(format!("{}{tag}_max_uz_m", p.name));
+            cols.push(curve.column(k, |x| x.displacement));
+        }
     }
     let h_refs: Vec<&str> = headers.iter().map(String::as_str).collect();
     let c_refs: Vec<&[f64]> = cols.iter().map(Vec::as_slice).collect();
@@ -636,39 +838,55 @@ pub(super) fn sweep_analysis(
         "train speed (m/s)",
         "max |a| (m/s²)",
     );
-    for (k, p) in prepared.points.iter().enumerate().take(n_points) {
-        plot.series.push(svg::Series::line(
-            format!("{} (band up to {:.0} Hz)", p.name, prepared.cutoff),
-            speeds.clone(),
-            column(k, |x| x.acceleration_filtered),
-        ));
+    for curve in &curves {
+        for (k, p) in points.iter().enumerate() {
+            let mut series = svg::Series::line(
+                format!("{}, {} (band up to {:.0} Hz)", p.name, curve.ground, curve.cutoff),
+                speeds.clone(),
+                curve.column(k, |x| x.acceleration_filtered),
+            );
+            if curve.ground == "on the soil" {
+                series.style = svg::Style::Dashed;
+            }
+            plot.series.push(series);
+        }
     }
     plot.hlines.push((limit, format!("limit {limit} m/s²")));
-    for &(i, v) in &v1 {
-        plot.vlines.push((v, format!("V1,{i}")));
+    for curve in &curves {
+        let mark = if curve.ground == "on the soil" { " (soil)" } else { "" };
+        for &(i, v) in &resonance_speeds(curve.f1, d, lo, hi) {
+            plot.vlines.push((v, format!("V1,{i}{mark}")));
+        }
     }
     out.file(format!("{label}.svg"), svg::render(&plot));
-    out.summary.insert(
-        label.to_string(),
-        json!({
-            "kind": "sweep",
-            "train": train.name,
-            "model": format!("{:?}", options.model),
-            "solver": prepared.solver_name(),
-            "unevenness": profile.is_some(),
-            "speeds_m_s": speeds,
-            "characteristic_distance_m": d,
-            "deck_frequencies_hz": deck_f,
-            "resonance_speeds_mode_1": v1.iter().map(|(i, v)| json!({"i": i, "speed_m_s": v})).collect::<Vec<_>>(),
-            "observed_peaks_m_s": observed.iter().map(|&k| speeds[k]).collect::<Vec<_>>(),
-            "limit_m_s2": limit,
-            "exceeded_at_m_s": over,
-            "acceleration_band_hz": prepared.cutoff,
-            "max_az_band_m_s2": a0,
-            "seconds": {"prepare": prepare_seconds, "passages": sweep_seconds},
-        }),
-    );
+    let mut summary = json!({
+        "kind": "sweep",
+        "train": train.name,
+        "model": format!("{:?}", options.model),
+        "unevenness": profile.is_some(),
+        "speeds_m_s": speeds,
+        "characteristic_distance_m": d,
+        "limit_m_s2": limit,
+    });
+    for (ground, s) in summaries {
+        let key = if ground == "on the soil" { "soil" } else { "fixed_base" };
+        summary[key] = s;
+    }
+    if let Some(s) = &soil {
+        summary["soil"]["footings"] = json!({
+            "motions": s.response.motions(),
+            "steps": s.response.length(),
+            "settled": s.response.settled,
+            "skew": s.response.skew,
+            "seconds": {"assemble": s.assemble_seconds, "response": s.response_seconds},
+        });
+    }
+    out.summary.insert(label.to_string(), summary);
     Ok(())
+}
+
+fn argmax(x: &[f64]) -> usize {
+    (0..x.len()).max_by(|&a, &b| x[a].total_cmp(&x[b])).unwrap_or(0)
 }
 
 /// Speeds as ranges: "80-85, 90 m/s".
