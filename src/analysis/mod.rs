@@ -55,6 +55,7 @@ pub fn run_case(case: &Case, log: &mut dyn FnMut(&str)) -> Result<RunOutput, Ana
     }
     let mut assembled = None;
     let mut modal_cache: Option<modal::ModalSolution> = None;
+    let mut soil_cache = soil::SoilCache::default();
     for analysis in &case.analyses {
         match analysis {
             Analysis::Modes {
@@ -85,7 +86,7 @@ pub fn run_case(case: &Case, log: &mut dyn FnMut(&str)) -> Result<RunOutput, Ana
                     convergence_output(label, &levels, &mut out);
                 }
                 if *soil != SoilSetting::Off {
-                    modes_on_soil(case, label, a, &s, &fit, log, &mut out)?;
+                    modes_on_soil(case, label, a, &s, &fit, &mut soil_cache, log, &mut out)?;
                 }
                 modal_cache = Some(s);
             }
@@ -119,7 +120,15 @@ pub fn run_case(case: &Case, log: &mut dyn FnMut(&str)) -> Result<RunOutput, Ana
                     fixed = Some(r);
                 }
                 if *soil != SoilSetting::Off {
-                    let r = soil_receptance(case, &reference, &fit, [*load, *pulse, *duration, *dt], points, log)?;
+                    let r = soil_receptance(
+                        case,
+                        &reference,
+                        &fit,
+                        [*load, *pulse, *duration, *dt],
+                        points,
+                        &mut soil_cache,
+                        log,
+                    )?;
                     receptance_output(&format!("{label}-soil"), "on the soil", &r, &mut out);
                     if let Some(f) = &fixed {
                         ssi_comparison(label, f, &r, &mut out);
@@ -134,7 +143,7 @@ pub fn run_case(case: &Case, log: &mut dyn FnMut(&str)) -> Result<RunOutput, Ana
                 }
                 let s = modal_cache.as_ref().ok_or_else(|| AnalysisError("no modes".into()))?;
                 let fit = modal::damping_fit(&case.bridge, s)?;
-                passage_output::passage_analysis(case, label, speeds, options, a, s, &fit, log, &mut out)?;
+                passage_output::passage_analysis(case, label, speeds, options, a, s, &fit, &mut soil_cache, log, &mut out)?;
             }
             Analysis::Sweep {
                 label,
@@ -149,7 +158,19 @@ pub fn run_case(case: &Case, log: &mut dyn FnMut(&str)) -> Result<RunOutput, Ana
                 }
                 let s = modal_cache.as_ref().ok_or_else(|| AnalysisError("no modes".into()))?;
                 let fit = modal::damping_fit(&case.bridge, s)?;
-                passage_output::sweep_analysis(case, label, *speeds, options, *limit, a, s, &fit, log, &mut out)?;
+                passage_output::sweep_analysis(
+                    case,
+                    label,
+                    *speeds,
+                    options,
+                    *limit,
+                    a,
+                    s,
+                    &fit,
+                    &mut soil_cache,
+                    log,
+                    &mut out,
+                )?;
             }
         }
     }
@@ -533,6 +554,7 @@ fn soil_receptance(
     fit: &modal::DampingFit,
     run: [f64; 4],
     points: &[crate::case::Point],
+    cache: &mut soil::SoilCache,
     log: &mut dyn FnMut(&str),
 ) -> Result<receptance::Receptance, AnalysisError> {
     let [load, pulse, duration, dt] = run;
@@ -549,7 +571,7 @@ fn soil_receptance(
         },
     )?;
     log("receptance: assembling the boundary elements of the soil");
-    let mut coupling = soil::couple(&a.bridge, &a.system.dofs, soil, dt)?;
+    let mut coupling = soil::couple_cached(cache, &a.bridge, &a.system.dofs, soil, dt)?;
     log(&format!(
         "receptance: soil of {} nodes, {} lags, {:.0} MB; {} steps of {} s",
         coupling.mesh.nodes.len(),
@@ -619,12 +641,14 @@ fn ssi_comparison(label: &str, fixed: &receptance::Receptance, soil: &receptance
 /// `modes` with the soil: the fixed-base modes stand; the first mode's frequency and damping on
 /// the soil are identified from a receptance (the case's own on the soil if it has one, else the
 /// paper's: −1 N on both rails at midspan for 0.045 s, 1 s at 1 ms).
+#[allow(clippy::too_many_arguments)]
 fn modes_on_soil(
     case: &Case,
     label: &str,
     a: &modal::Assembled,
     s: &modal::ModalSolution,
     fit: &modal::DampingFit,
+    cache: &mut soil::SoilCache,
     log: &mut dyn FnMut(&str),
     out: &mut RunOutput,
 ) -> Result<(), AnalysisError> {
@@ -659,7 +683,7 @@ fn modes_on_soil(
         std::slice::from_ref(&point),
         None,
     )?;
-    let soil = soil_receptance(case, &reference, fit, run, std::slice::from_ref(&point), log)?;
+    let soil = soil_receptance(case, &reference, fit, run, std::slice::from_ref(&point), cache, log)?;
     ssi_comparison(label, &fixed, &soil, out);
     Ok(())
 }

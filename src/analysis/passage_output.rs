@@ -56,6 +56,7 @@ pub(super) fn passage_analysis(
     a: &Assembled,
     modes: &ModalSolution,
     fit: &DampingFit,
+    cache: &mut super::soil::SoilCache,
     log: &mut dyn FnMut(&str),
     out: &mut RunOutput,
 ) -> Result<(), AnalysisError> {
@@ -105,10 +106,11 @@ pub(super) fn passage_analysis(
         }
         _ => None,
     };
+    let mut reduced_on_soil = None;
     let on_soil = match (&soil_model, &case.soil) {
         (Some(a_soil), Some(block)) => {
             log("passage: assembling the boundary elements of the soil");
-            let mut coupling = super::soil::couple(&a_soil.bridge, &a_soil.system.dofs, block, options.dt)?;
+            let mut coupling = super::soil::couple_cached(cache, &a_soil.bridge, &a_soil.system.dofs, block, options.dt)?;
             let _ = writeln!(
                 out.text,
                 "  on the soil: {} boundary elements, {} nodes, β = {:.3}, {} lags, {:.0} MB of lag matrices, step {} s",
@@ -123,26 +125,50 @@ pub(super) fn passage_analysis(
                 let _ = writeln!(out.text, "  (the fixed base runs too, for the comparison)");
             }
             // The full path marches the boundary elements; the modal path runs on the soil reduced
-            // to the footings.
+            // to the footings. The full path also runs the reduced one beside it, as a check the
+            // user sees on the case's own soil (the step response does not touch the soil's state).
             let solver = Solver::of(options);
-            let soil = if solver == Solver::Full {
-                SoilModel::BoundaryElements(coupling)
-            } else {
-                log("passage: the soil's response to the footings' rigid motions");
-                let r = super::footings::FootingResponse::new(
-                    &mut coupling,
-                    &a_soil.bridge.foundations,
-                    &a_soil.system.dofs,
-                    Default::default(),
-                    &|_| {},
-                )?;
-                let _ = writeln!(
-                    out.text,
-                    "  the soil reduced to the footings' rigid motions: step response over {} steps (settled to {:.1e})",
-                    r.length(),
-                    r.settled
-                );
-                SoilModel::Footings(r)
+            log("passage: the soil's response to the footings' rigid motions");
+            let response = super::footings::FootingResponse::new(
+                &mut coupling,
+                &a_soil.bridge.foundations,
+                &a_soil.system.dofs,
+                Default::default(),
+                &|_| {},
+            );
+            let response = match (solver, response) {
+                (_, Ok(r)) => {
+                    let _ = writeln!(
+                        out.text,
+                        "  the soil reduced to the footings' rigid motions: step response over {} steps (settled to {:.1e})",
+                        r.length(),
+                        r.settled
+                    );
+                    Some(r)
+                }
+                (Solver::Full, Err(e)) => {
+                    let _ = writeln!(out.text, "  (no reduced path on this soil: {})", e.0);
+                    None
+                }
+                (_, Err(e)) => return Err(e),
+            };
+            let (soil, reduced) = match (solver, response) {
+                (Solver::Full, r) => (SoilModel::BoundaryElements(coupling), r),
+                (_, r) => (SoilModel::Footings(r.expect("refused above")), None),
+            };
+            reduced_on_soil = match reduced {
+                Some(r) => Some(Prepared::new_on_soil(
+                    a_soil,
+                    modes,
+                    fit,
+                    &train,
+                    options,
+                    SoilModel::Footings(r),
+                    Solver::Modal {
+                        cutoff: options.modal_cutoff,
+                    },
+                )?),
+                None => None,
             };
             Some(Prepared::new_on_soil(a_soil, modes, fit, &train, options, soil, solver)?)
         }
@@ -405,6 +431,10 @@ pub(super) fn passage_analysis(
                 1e3 * pk.displacement
             );
         }
+        let reduced_run = match (&reduced_on_soil, &soil_run) {
+            (Some(p), Some(_)) => Some(p.run(v, profile.as_ref())?),
+            _ => None,
+        };
         if let Some(sr) = &soil_run {
             for (k, pnt) in prepared.points.iter().enumerate() {
                 let (fixed, soil) = (main.peaks[k].acceleration_filtered, sr.peaks[k].acceleration_filtered);
@@ -416,6 +446,19 @@ pub(super) fn passage_analysis(
                     100.0 * (soil / fixed - 1.0),
                     1e3 * sr.peaks[k].displacement
                 );
+            }
+            if let (Some(rr), Some(p)) = (&reduced_run, &reduced_on_soil) {
+                for (k, pnt) in prepared.points.iter().enumerate() {
+                    let (full, reduced) = (sr.peaks[k].acceleration_filtered, rr.peaks[k].acceleration_filtered);
+                    let _ = writeln!(
+                        out.text,
+                        "    {:<24} check, the reduced path on the soil ({}): max |a| {:.3} m/s² in band ({:+.2} % from the boundary elements)",
+                        pnt.name,
+                        p.solver_name(),
+                        reduced,
+                        100.0 * (reduced / full - 1.0)
+                    );
+                }
             }
         }
         let (fmin, fmax) = h
@@ -461,6 +504,7 @@ pub(super) fn passage_analysis(
             "peaks": prepared.points.iter().zip(&main.peaks).map(|(p, k)| json!({"point": p.name, "peaks": k})).collect::<Vec<_>>(),
             "quasi_static_peaks": total.as_ref().map(|_| smooth.peaks.clone()),
             "soil_peaks": soil_run.as_ref().map(|r| r.peaks.clone()),
+            "soil_reduced_peaks": reduced_run.as_ref().map(|r| r.peaks.clone()),
             "axle_force_min_n": fmin,
             "axle_force_max_n": fmax,
             "lost_contact_steps": h.lost_steps,
@@ -575,7 +619,12 @@ struct SoilSweep {
     lag_bytes: usize,
 }
 
-fn soil_for_sweep(case: &Case, options: &PassageOptions, log: &mut dyn FnMut(&str)) -> Result<SoilSweep, AnalysisError> {
+fn soil_for_sweep(
+    case: &Case,
+    options: &PassageOptions,
+    cache: &mut super::soil::SoilCache,
+    log: &mut dyn FnMut(&str),
+) -> Result<SoilSweep, AnalysisError> {
     let block = case
         .soil
         .as_ref()
@@ -590,7 +639,7 @@ fn soil_for_sweep(case: &Case, options: &PassageOptions, log: &mut dyn FnMut(&st
         },
     )?;
     log("sweep: assembling the boundary elements of the soil");
-    let mut coupling = super::soil::couple(&model.bridge, &model.system.dofs, block, options.dt)?;
+    let mut coupling = super::soil::couple_cached(cache, &model.bridge, &model.system.dofs, block, options.dt)?;
     let assemble_seconds = started.elapsed().as_secs_f64();
     let lag_bytes = coupling.lag_bytes();
     log(&format!(
@@ -709,6 +758,7 @@ pub(super) fn sweep_analysis(
     a: &Assembled,
     modes: &ModalSolution,
     fit: &DampingFit,
+    cache: &mut super::soil::SoilCache,
     log: &mut dyn FnMut(&str),
     out: &mut RunOutput,
 ) -> Result<(), AnalysisError> {
@@ -729,7 +779,7 @@ pub(super) fn sweep_analysis(
     }
     let soil = match options.soil {
         SoilSetting::Off => None,
-        SoilSetting::On | SoilSetting::Both => Some(soil_for_sweep(case, options, log)?),
+        SoilSetting::On | SoilSetting::Both => Some(soil_for_sweep(case, options, cache, log)?),
     };
     if let Some(s) = &soil {
         log(&format!("sweep: preparing the {} path on the soil", path_word(options)));
@@ -768,8 +818,8 @@ pub(super) fn sweep_analysis(
         let r = &s.response;
         let _ = writeln!(
             out.text,
-            "  the soil reduced to the footings' rigid motions ({} motions): the boundary elements ({:.0} MB of lags) \
-             assembled in {:.1} s, their step response marched over {} steps of {} s in {:.1} s (settled to {:.1e}; \
+            "  the soil reduced to the footings' rigid motions ({} motions): the boundary elements ({:.0} MB of lags, \
+             ready in {:.1} s: assembled, or shared with an earlier analysis), their step response marched over {} steps of {} s in {:.1} s (settled to {:.1e}; \
              skew part {:.1e} of the static stiffness dropped)",
             r.motions(),
             s.lag_bytes as f64 / 1e6,

@@ -116,6 +116,43 @@ pub fn couple(bridge: &BridgeModel, dofs: &Dofs, soil: &Soil, dt: f64) -> Result
     couple_foundations(&bridge.foundations, dofs, soil, dt)
 }
 
+/// The soil assembled by the first analysis of a case that needs it, for the others: the
+/// boundary elements depend only on the mesh, the soil and the coupled step.
+#[derive(Default)]
+pub struct SoilCache {
+    entry: Option<(String, Interface)>,
+}
+
+/// [`couple`] through `cache`: the lag matrices are assembled once per mesh, soil and step.
+pub fn couple_cached(
+    cache: &mut SoilCache,
+    bridge: &BridgeModel,
+    dofs: &Dofs,
+    soil: &Soil,
+    dt: f64,
+) -> Result<SoilCoupling, AnalysisError> {
+    let mesh = soil_mesh(&bridge.foundations, soil)?;
+    let key = format!("{:?} {:?} {:?} {:e}", mesh.nodes, mesh.elements, soil, coupled_step(soil, dt));
+    let interface = match &cache.entry {
+        Some((k, interface)) if *k == key => interface.at_rest(),
+        _ => {
+            let interface = new_interface(&mesh, soil, dt);
+            cache.entry = Some((key, interface.at_rest()));
+            interface
+        }
+    };
+    coupling_of(&bridge.foundations, dofs, soil, dt, mesh, interface)
+}
+
+fn new_interface(mesh: &SurfaceMesh, soil: &Soil, dt: f64) -> Interface {
+    let medium = Medium {
+        cs: soil.cs,
+        cp: soil.cp,
+        rho: soil.rho,
+    };
+    Interface::new(mesh, medium, coupled_step(soil, dt), soil.damping)
+}
+
 /// Builds the soil under free `foundations` (any FE model: their nodes index its `dofs`).
 pub fn couple_foundations(
     foundations: &[Foundation],
@@ -129,13 +166,24 @@ pub fn couple_foundations(
         ));
     }
     let mesh = soil_mesh(foundations, soil)?;
+    let interface = new_interface(&mesh, soil, dt);
+    coupling_of(foundations, dofs, soil, dt, mesh, interface)
+}
+
+fn coupling_of(
+    foundations: &[Foundation],
+    dofs: &Dofs,
+    soil: &Soil,
+    dt: f64,
+    mesh: SurfaceMesh,
+    interface: Interface,
+) -> Result<SoilCoupling, AnalysisError> {
+    if foundations.iter().any(|f| f.fixed) {
+        return Err(AnalysisError(
+            "the footings' bases are fixed: build the model with the soil".into(),
+        ));
+    }
     let dt = coupled_step(soil, dt);
-    let medium = Medium {
-        cs: soil.cs,
-        cp: soil.cp,
-        rho: soil.rho,
-    };
-    let interface = Interface::new(&mesh, medium, dt, soil.damping);
     let mut stiffness = interface_map(foundations, dofs, &mesh, &interface)?;
     // f(t_n) = 1.5 f^n − 0.5 f^{n−1} (module docs): the instantaneous part is 1.5 S.
     for v in stiffness.s.col_iter_mut().flat_map(|c| c.iter_mut()) {

@@ -53,7 +53,8 @@ pub struct Interface {
     footprint: Vec<usize>,
     /// Index in `footprint` of each BEM node.
     slot: Vec<Option<usize>>,
-    lags: Vec<LagMatrix>,
+    /// The lag matrices, shared by the interfaces made by [`Interface::at_rest`].
+    lags: std::sync::Arc<Vec<LagMatrix>>,
     damping: Vec<f64>,
     lu: PartialPivLu<f64>,
     /// X = A⁻¹ M_F, 3N × 3n_F.
@@ -110,7 +111,7 @@ impl Interface {
             dt,
             footprint,
             slot,
-            lags,
+            lags: std::sync::Arc::new(lags),
             damping,
             lu,
             response,
@@ -121,6 +122,30 @@ impl Interface {
             pending: Mat::zeros(dofs, 1),
             prepared: false,
             force: vec![0.0; 3 * nf],
+            step: 0,
+        }
+    }
+
+    /// A new interface on the same soil, at rest: it shares the lag matrices (the costly part,
+    /// 1.5 GB for the paper's soil) and copies the step's factorisation, so the analyses of one
+    /// case assemble their soil once.
+    pub fn at_rest(&self) -> Interface {
+        Interface {
+            nodes: self.nodes,
+            dt: self.dt,
+            footprint: self.footprint.clone(),
+            slot: self.slot.clone(),
+            lags: self.lags.clone(),
+            damping: self.damping.clone(),
+            lu: self.lu.clone(),
+            response: self.response.clone(),
+            stiffness: self.stiffness.clone(),
+            weights: self.weights.clone(),
+            history_u: vec![0.0; self.history_u.len()],
+            history_p: vec![0.0; self.history_p.len()],
+            pending: Mat::zeros(self.pending.nrows(), 1),
+            prepared: false,
+            force: vec![0.0; self.force.len()],
             step: 0,
         }
     }

@@ -1060,14 +1060,14 @@ const SOLVER_FULL: Field = f(
     Choice(&["full", "modal"]),
     Word("full"),
     Any,
-    "Structure path: `full`, the physical-coordinate reference (one sparse solve a step), or `modal`, the reduced path (modes up to `modal_cutoff` with the rails' residual flexibility).",
+    "Structure path: `full`, the physical-coordinate reference (one sparse solve a step; on the soil the boundary elements march with it), or `modal`, the reduced path (modes up to `modal_cutoff` with the rails' residual flexibility; on the soil, the soil reduced to the footings' rigid motions, whose response is marched once).",
 );
 const SOLVER_MODAL: Field = f(
     "solver",
     Choice(&["full", "modal"]),
     Word("modal"),
     Any,
-    "Structure path: `modal`, the reduced path (modes up to `modal_cutoff` with the rails' residual flexibility), or `full`, the physical-coordinate reference (one sparse solve a step).",
+    "Structure path: `modal`, the reduced path (modes up to `modal_cutoff` with the rails' residual flexibility; on the soil, the soil reduced to the footings' rigid motions, whose response is marched once), or `full`, the physical-coordinate reference (one sparse solve a step; on the soil, the same reduced soil).",
 );
 const MODAL_CUTOFF: Field = f(
     "modal_cutoff",
