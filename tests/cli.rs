@@ -174,10 +174,16 @@ fn run_writes_modes_receptance_passage_and_sweep_results() {
     for ground in ["fixed_base", "soil"] {
         let a = sweep[ground]["max_az_band_m_s2"].as_array().unwrap();
         assert_eq!(a.len(), 9, "{ground}");
-        assert!(a.iter().all(|x| x.as_f64().is_some_and(|v| v > 0.01 && v < 50.0)), "{ground}: {a:?}");
+        assert!(
+            a.iter().all(|x| x.as_f64().is_some_and(|v| v > 0.01 && v < 50.0)),
+            "{ground}: {a:?}"
+        );
     }
     assert!(sweep["soil"]["footings"]["steps"].as_u64().unwrap() > 10);
-    assert_ne!(sweep["soil"]["max_az_band_m_s2"], sweep["fixed_base"]["max_az_band_m_s2"]);
+    assert_ne!(
+        sweep["soil"]["max_az_band_m_s2"],
+        sweep["fixed_base"]["max_az_band_m_s2"]
+    );
     let peak = summary["passage"]["speeds"][0]["peaks"][0]["peaks"]["acceleration_filtered"]
         .as_f64()
         .unwrap();

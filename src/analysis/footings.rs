@@ -83,7 +83,10 @@ pub struct FootingResponse {
 
 /// R (n_b × 6 per footing) in the order of the bases' DOFs (footing, node, component), and those
 /// DOFs' model indices.
-fn rigid_motions(footings: &[Footing], dofs: &crate::fem::model::Dofs) -> Result<(Vec<usize>, Mat<f64>), AnalysisError> {
+fn rigid_motions(
+    footings: &[Footing],
+    dofs: &crate::fem::model::Dofs,
+) -> Result<(Vec<usize>, Mat<f64>), AnalysisError> {
     let mut model = Vec::new();
     let mut rows: Vec<(usize, usize, [f64; 2])> = Vec::new();
     for (f_index, f) in footings.iter().enumerate() {
@@ -127,7 +130,9 @@ fn fit(r: &Mat<f64>) -> Result<Mat<f64>, AnalysisError> {
     let mut p = r.transpose().to_owned();
     lu.solve_in_place(p.as_mut());
     if p.col_iter().flat_map(|c| c.iter().copied()).any(|v| !v.is_finite()) {
-        return Err(AnalysisError("a footing base cannot fix its rigid motions (too few nodes)".into()));
+        return Err(AnalysisError(
+            "a footing base cannot fix its rigid motions (too few nodes)".into(),
+        ));
     }
     Ok(p)
 }
@@ -384,7 +389,13 @@ mod tests {
 
     fn one_motion(steps: &[f64], limit: f64) -> FootingResponse {
         let e: Vec<Mat<f64>> = steps.iter().map(|&v| Mat::from_fn(1, 1, |_, _| v)).collect();
-        FootingResponse::from_steps(vec![0], Mat::from_fn(1, 1, |_, _| 1.0), &e, &Mat::from_fn(1, 1, |_, _| limit), 1e-3)
+        FootingResponse::from_steps(
+            vec![0],
+            Mat::from_fn(1, 1, |_, _| 1.0),
+            &e,
+            &Mat::from_fn(1, 1, |_, _| limit),
+            1e-3,
+        )
     }
 
     /// A spring k with a dashpot c, discretised as the soil's mid-step force is (the dashpot on

@@ -143,7 +143,18 @@ pub fn run_case(case: &Case, log: &mut dyn FnMut(&str)) -> Result<RunOutput, Ana
                 }
                 let s = modal_cache.as_ref().ok_or_else(|| AnalysisError("no modes".into()))?;
                 let fit = modal::damping_fit(&case.bridge, s)?;
-                passage_output::passage_analysis(case, label, speeds, options, a, s, &fit, &mut soil_cache, log, &mut out)?;
+                passage_output::passage_analysis(
+                    case,
+                    label,
+                    speeds,
+                    options,
+                    a,
+                    s,
+                    &fit,
+                    &mut soil_cache,
+                    log,
+                    &mut out,
+                )?;
             }
             Analysis::Sweep {
                 label,

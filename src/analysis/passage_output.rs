@@ -110,7 +110,8 @@ pub(super) fn passage_analysis(
     let on_soil = match (&soil_model, &case.soil) {
         (Some(a_soil), Some(block)) => {
             log("passage: assembling the boundary elements of the soil");
-            let mut coupling = super::soil::couple_cached(cache, &a_soil.bridge, &a_soil.system.dofs, block, options.dt)?;
+            let mut coupling =
+                super::soil::couple_cached(cache, &a_soil.bridge, &a_soil.system.dofs, block, options.dt)?;
             let _ = writeln!(
                 out.text,
                 "  on the soil: {} boundary elements, {} nodes, β = {:.3}, {} lags, {:.0} MB of lag matrices, step {} s",
@@ -170,7 +171,9 @@ pub(super) fn passage_analysis(
                 )?),
                 None => None,
             };
-            Some(Prepared::new_on_soil(a_soil, modes, fit, &train, options, soil, solver)?)
+            Some(Prepared::new_on_soil(
+                a_soil, modes, fit, &train, options, soil, solver,
+            )?)
         }
         _ => None,
     };
@@ -775,7 +778,15 @@ pub(super) fn sweep_analysis(
         let started = std::time::Instant::now();
         let prepared = Prepared::new(a, modes, fit, &train, options, Solver::of(options))?;
         let prepare = started.elapsed().as_secs_f64();
-        curves.push(sweep_curve(&prepared, &speeds, profile.as_ref(), "fixed base", prepare, fixed_f1, log)?);
+        curves.push(sweep_curve(
+            &prepared,
+            &speeds,
+            profile.as_ref(),
+            "fixed base",
+            prepare,
+            fixed_f1,
+            log,
+        )?);
     }
     let soil = match options.soil {
         SoilSetting::Off => None,
@@ -794,7 +805,15 @@ pub(super) fn sweep_analysis(
             Solver::of(options),
         )?;
         let prepare = started.elapsed().as_secs_f64() + s.assemble_seconds + s.response_seconds;
-        curves.push(sweep_curve(&prepared, &speeds, profile.as_ref(), "on the soil", prepare, fixed_f1, log)?);
+        curves.push(sweep_curve(
+            &prepared,
+            &speeds,
+            profile.as_ref(),
+            "on the soil",
+            prepare,
+            fixed_f1,
+            log,
+        )?);
     }
     let points = &options.points;
     let d = train.characteristic_distance();
@@ -840,20 +859,26 @@ pub(super) fn sweep_analysis(
             .map(|&k| speeds[k])
             .collect();
         let v1 = resonance_speeds(curve.f1, d, lo, hi);
-        summaries.push((curve.ground, json!({
-            "solver": curve.solver,
-            "first_deck_frequency_hz": curve.f1,
-            "first_deck_frequency_from": curve.f1_source,
-            "resonance_speeds_mode_1": v1.iter().map(|(i, v)| json!({"i": i, "speed_m_s": v})).collect::<Vec<_>>(),
-            "observed_peaks_m_s": observed,
-            "exceeded_at_m_s": over,
-            "acceleration_band_hz": curve.cutoff,
-            "max_az_band_m_s2": a0,
-            "seconds": {"prepare": curve.prepare_seconds, "passages": curve.sweep_seconds},
-        })));
+        summaries.push((
+            curve.ground,
+            json!({
+                "solver": curve.solver,
+                "first_deck_frequency_hz": curve.f1,
+                "first_deck_frequency_from": curve.f1_source,
+                "resonance_speeds_mode_1": v1.iter().map(|(i, v)| json!({"i": i, "speed_m_s": v})).collect::<Vec<_>>(),
+                "observed_peaks_m_s": observed,
+                "exceeded_at_m_s": over,
+                "acceleration_band_hz": curve.cutoff,
+                "max_az_band_m_s2": a0,
+                "seconds": {"prepare": curve.prepare_seconds, "passages": curve.sweep_seconds},
+            }),
+        ));
     }
     if curves.len() == 2 {
-        let (f, s) = (curves[0].column(0, |p| p.acceleration_filtered), curves[1].column(0, |p| p.acceleration_filtered));
+        let (f, s) = (
+            curves[0].column(0, |p| p.acceleration_filtered),
+            curves[1].column(0, |p| p.acceleration_filtered),
+        );
         let (kf, ks) = (argmax(&f), argmax(&s));
         let _ = writeln!(
             out.text,

@@ -132,7 +132,13 @@ pub fn couple_cached(
     dt: f64,
 ) -> Result<SoilCoupling, AnalysisError> {
     let mesh = soil_mesh(&bridge.foundations, soil)?;
-    let key = format!("{:?} {:?} {:?} {:e}", mesh.nodes, mesh.elements, soil, coupled_step(soil, dt));
+    let key = format!(
+        "{:?} {:?} {:?} {:e}",
+        mesh.nodes,
+        mesh.elements,
+        soil,
+        coupled_step(soil, dt)
+    );
     let interface = match &cache.entry {
         Some((k, interface)) if *k == key => interface.at_rest(),
         _ => {

@@ -620,7 +620,11 @@ mod static_tests {
         let vertical = rigid_vertical_history(&mut marched, 1, steps);
         let scale = vertical.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         for (k, v) in vertical.iter().enumerate() {
-            assert!((e[k][(0, 0)] - v).abs() < 1e-10 * scale, "step {k}: {} against {v}", e[k][(0, 0)]);
+            assert!(
+                (e[k][(0, 0)] - v).abs() < 1e-10 * scale,
+                "step {k}: {} against {v}",
+                e[k][(0, 0)]
+            );
             // Column 2 = column 0 + column 1, row by row.
             for row in 0..3 {
                 let sum = e[k][(row, 0)] + e[k][(row, 1)];

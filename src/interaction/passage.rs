@@ -568,7 +568,10 @@ pub fn run<S: Structure>(
             .map(|o| o[0][o[0].len() - 1])
             .find(|u| !(u.abs() <= DIVERGED))
         {
-            return Err(PassageError::Diverged { time: t, displacement: u });
+            return Err(PassageError::Diverged {
+                time: t,
+                displacement: u,
+            });
         }
     }
     if let Some((start, _, work)) = energy {

@@ -420,7 +420,11 @@ enum Effective {
     /// Lower factor L, K̂ = L Lᵀ.
     Cholesky(Mat<f64>),
     /// P K̂ = L U with unit lower L; `forward[i]` the row of K̂ in row i of P K̂.
-    Lu { l: Mat<f64>, u: Mat<f64>, forward: Vec<usize> },
+    Lu {
+        l: Mat<f64>,
+        u: Mat<f64>,
+        forward: Vec<usize>,
+    },
 }
 
 impl Effective {
@@ -784,14 +788,20 @@ mod effective_tests {
         let mut x = b.clone();
         lu.solve(x.as_mut(), &mut scratch);
         let r = &a * &x - &b;
-        let worst = r.col_iter().flat_map(|c| c.iter().copied()).fold(0.0f64, |m, v| m.max(v.abs()));
+        let worst = r
+            .col_iter()
+            .flat_map(|c| c.iter().copied())
+            .fold(0.0f64, |m, v| m.max(v.abs()));
         assert!(worst < 1e-10, "LU residual {worst}");
         let spd = a.transpose() * &a + Mat::<f64>::identity(n, n);
         let ch = Effective::new(spd.clone(), true).unwrap();
         let mut x = b.clone();
         ch.solve(x.as_mut(), &mut scratch);
         let r = &spd * &x - &b;
-        let worst = r.col_iter().flat_map(|c| c.iter().copied()).fold(0.0f64, |m, v| m.max(v.abs()));
+        let worst = r
+            .col_iter()
+            .flat_map(|c| c.iter().copied())
+            .fold(0.0f64, |m, v| m.max(v.abs()));
         assert!(worst < 1e-9, "Cholesky residual {worst}");
     }
 }

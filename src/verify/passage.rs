@@ -7,8 +7,8 @@
 
 use super::reference::SimplySupportedBeam;
 use super::{Check, Measure, Settings, check, failed};
-use crate::analysis::modal::{Assembled, DampingFit, ModalSolution, assemble_case, damping_fit, solve_until_deck_mode};
 use crate::analysis::footings::FootingResponse;
+use crate::analysis::modal::{Assembled, DampingFit, ModalSolution, assemble_case, damping_fit, solve_until_deck_mode};
 use crate::analysis::passage::{Prepared, SoilModel, Solver, acceleration_cutoff, case_options, transmitted_load};
 use crate::bridge::model::Parts;
 use crate::case::{BogieType, Car, CarEnd, Case, PassageOptions, TrainSpec, VehicleModel};
@@ -243,7 +243,11 @@ fn reduced_soil(
         full.other_level(&short, VehicleModel::Force),
         modal.other_level(&short, VehicleModel::Force),
     ) else {
-        out.push(failed(&id("resonance"), "the reduced path on the soil", "the short train"));
+        out.push(failed(
+            &id("resonance"),
+            "the reduced path on the soil",
+            "the short train",
+        ));
         return;
     };
     let Some(m1) = modes.deck_mode(1) else { return };
