@@ -87,20 +87,14 @@ fn rigid_motions(
     footings: &[Footing],
     dofs: &crate::fem::model::Dofs,
 ) -> Result<(Vec<usize>, Mat<f64>), AnalysisError> {
-    let mut model = Vec::new();
-    let mut rows: Vec<(usize, usize, [f64; 2])> = Vec::new();
+    let model = super::soil::base_dofs(footings, dofs)?;
+    let mut rows: Vec<(usize, usize, [f64; 2])> = Vec::with_capacity(model.len());
     for (f_index, f) in footings.iter().enumerate() {
         let xc = 0.5 * (f.x[0] + f.x[f.x.len() - 1]);
         let yc = 0.5 * (f.y[0] + f.y[f.y.len() - 1]);
-        for (n, &node) in f.nodes.iter().enumerate() {
+        for n in 0..f.nodes.len() {
             let (i, j) = (n % f.x.len(), n / f.x.len());
             for comp in 0..3 {
-                let d = dofs
-                    .index((node, comp))
-                    .ok()
-                    .flatten()
-                    .ok_or_else(|| AnalysisError("a footing base node is fixed".into()))?;
-                model.push(d);
                 rows.push((f_index, comp, [f.x[i] - xc, f.y[j] - yc]));
             }
         }

@@ -208,15 +208,9 @@ fn coupling_of(
     })
 }
 
-/// T (3 per footprint BEM node × the footing bases' DOFs) and Tᵀ S T's S.
-fn interface_map(
-    foundations: &[Foundation],
-    dofs: &Dofs,
-    mesh: &SurfaceMesh,
-    interface: &Interface,
-) -> Result<InterfaceStiffness, AnalysisError> {
-    let mut model_dofs = Vec::new();
-    let mut column = std::collections::HashMap::new();
+/// The model DOFs of the footing bases: footing by footing, node by node, x y z.
+pub(crate) fn base_dofs(foundations: &[Foundation], dofs: &Dofs) -> Result<Vec<usize>, AnalysisError> {
+    let mut out = Vec::new();
     for f in foundations {
         for &node in &f.nodes {
             for comp in 0..3 {
@@ -225,11 +219,22 @@ fn interface_map(
                     .ok()
                     .flatten()
                     .ok_or_else(|| AnalysisError("a footing base node is fixed".into()))?;
-                column.insert(d, model_dofs.len());
-                model_dofs.push(d);
+                out.push(d);
             }
         }
     }
+    Ok(out)
+}
+
+/// T (3 per footprint BEM node × the footing bases' DOFs) and Tᵀ S T's S.
+fn interface_map(
+    foundations: &[Foundation],
+    dofs: &Dofs,
+    mesh: &SurfaceMesh,
+    interface: &Interface,
+) -> Result<InterfaceStiffness, AnalysisError> {
+    let model_dofs = base_dofs(foundations, dofs)?;
+    let column: std::collections::HashMap<usize, usize> = model_dofs.iter().enumerate().map(|(c, &d)| (d, c)).collect();
     let nodes = interface.footprint_nodes();
     let mut t = Mat::<f64>::zeros(3 * nodes.len(), model_dofs.len());
     for (k, &a) in nodes.iter().enumerate() {

@@ -783,25 +783,21 @@ mod effective_tests {
             if i == j { x * 0.01 } else { x }
         });
         let b = Mat::<f64>::from_fn(n, 2, |i, j| (i + 2 * j) as f64 - 3.0);
-        let mut scratch = vec![0.0; n];
-        let lu = Effective::new(a.clone(), false).unwrap();
-        let mut x = b.clone();
-        lu.solve(x.as_mut(), &mut scratch);
-        let r = &a * &x - &b;
-        let worst = r
-            .col_iter()
-            .flat_map(|c| c.iter().copied())
-            .fold(0.0f64, |m, v| m.max(v.abs()));
-        assert!(worst < 1e-10, "LU residual {worst}");
+        let residual = |m: &Mat<f64>, symmetric: bool| {
+            let mut scratch = vec![0.0; n];
+            let mut x = b.clone();
+            Effective::new(m.clone(), symmetric)
+                .unwrap()
+                .solve(x.as_mut(), &mut scratch);
+            let r = m * &x - &b;
+            r.col_iter()
+                .flat_map(|c| c.iter().copied())
+                .fold(0.0f64, |w, v| w.max(v.abs()))
+        };
+        let lu = residual(&a, false);
+        assert!(lu < 1e-10, "LU residual {lu}");
         let spd = a.transpose() * &a + Mat::<f64>::identity(n, n);
-        let ch = Effective::new(spd.clone(), true).unwrap();
-        let mut x = b.clone();
-        ch.solve(x.as_mut(), &mut scratch);
-        let r = &spd * &x - &b;
-        let worst = r
-            .col_iter()
-            .flat_map(|c| c.iter().copied())
-            .fold(0.0f64, |m, v| m.max(v.abs()));
-        assert!(worst < 1e-9, "Cholesky residual {worst}");
+        let ch = residual(&spd, true);
+        assert!(ch < 1e-9, "Cholesky residual {ch}");
     }
 }

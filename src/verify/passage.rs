@@ -5,6 +5,8 @@
 //! force and multibody models at the bogie and axle passing frequencies (paper Fig. 9), and the
 //! sweep's resonance peak at V = f1 d / 2 (paper Eq. 19).
 
+use std::f64::consts::PI;
+
 use super::reference::SimplySupportedBeam;
 use super::{Check, Measure, Settings, check, failed};
 use crate::analysis::footings::FootingResponse;
@@ -102,6 +104,7 @@ fn history_error(computed: &[f64], reference: &[f64]) -> f64 {
 pub fn checks(settings: Settings) -> Vec<Check> {
     let mut out = Vec::new();
     fryba(&mut out, settings);
+    beam_equivalent(&mut out, settings);
     rigid_track(&mut out);
     energy(&mut out, settings);
     bridge(&mut out, settings);
@@ -280,6 +283,139 @@ fn reduced_soil(
             Measure::Relative,
             0.02,
             "the issue's requirement for the reduced path (2 %); it holds three approximations, each measured on the test case with the multibody train at 80 m/s: the footings taken as rigid for the soil (0.2 %), the step response's tail (settled to 1e-3) and the modes up to the cut-off (0.2 %)",
+        ));
+    }
+}
+
+/// Moving forces on the paper's track-bridge against the same on a beam model: the train's axle
+/// loads crossing the 3D model (full path, fixed base) against Frýba's series for a simply
+/// supported beam of the same span whose first mode is the 3D model's first deck mode (its
+/// frequency, its modal mass at midspan m L / 2 = 1/φ_mid² for the M-normalised shape, and its
+/// damping ratio φᵀCφ/2ω), the beam's first mode only.
+fn beam_equivalent(out: &mut Vec<Check>, settings: Settings) {
+    let (case, mut options) = bridge_case(settings);
+    options.free_vibration = 0.5;
+    options.model = VehicleModel::Force;
+    let id = |name: &str| format!("passage.moving_forces_3d_vs_beam_{name}");
+    let (Ok(a), Some(Ok(tr))) = (
+        assemble_case(&case, Parts::default()),
+        case.train.as_ref().map(train::build),
+    ) else {
+        out.push(failed(
+            &id("away"),
+            "moving forces against a beam",
+            "the model or the train",
+        ));
+        return;
+    };
+    let (Ok(modes), Some(point)) = (
+        solve_until_deck_mode(&a, 12, case.bridge.damping.modes[1], 96),
+        options.points.first().cloned(),
+    ) else {
+        out.push(failed(&id("away"), "moving forces against a beam", "the modes"));
+        return;
+    };
+    let (Ok(fit), Some(m1), Some(node)) = (
+        damping_fit(&case.bridge, &modes),
+        modes.deck_mode(1),
+        a.bridge.locate(&point),
+    ) else {
+        out.push(failed(
+            &id("away"),
+            "moving forces against a beam",
+            "the first deck mode",
+        ));
+        return;
+    };
+    let Some(dof) = a.system.dofs.index((node, 2)).ok().flatten() else {
+        return;
+    };
+    let Ok(p) = Prepared::new(&a, &modes, &fit, &tr, &options, Solver::Full) else {
+        out.push(failed(
+            &id("away"),
+            "moving forces against a beam",
+            "the passage's set-up",
+        ));
+        return;
+    };
+    let n = a.system.dofs.len();
+    let phi: Vec<f64> = (0..n).map(|i| modes.shapes[(i, m1)]).collect();
+    let c = crate::fem::sparse::rayleigh_sparse(&fit.rayleigh(), &a.system.m, &a.system.k, &a.system.c);
+    let mut cphi = vec![0.0; n];
+    crate::fem::sparse::sparse_mul(&c, &phi, &mut cphi);
+    let omega = modes.omega[m1];
+    let zeta = phi.iter().zip(&cphi).map(|(x, y)| x * y).sum::<f64>() / (2.0 * omega);
+    let span = a.bridge.span;
+    let mass = 2.0 / (span * phi[dof] * phi[dof]);
+    let k = PI * PI / (span * span);
+    let beam = SimplySupportedBeam {
+        span,
+        ei: mass * (omega / k).powi(2),
+        mass_per_length: mass,
+        zeta: vec![zeta],
+        modes: 1,
+    };
+    let loads: Vec<(f64, f64)> = p.vehicle.axles.iter().map(|x| (x.offset, x.static_load)).collect();
+    let x_bearing = a.bridge.model_x(0.0);
+    let v12 = modes.frequencies[m1] * tr.characteristic_distance() / 2.0;
+    // The deck's mode at its end over the bearings, against midspan: the bearings' compliance,
+    // which the beam's sine leaves out.
+    let end = crate::case::Point {
+        name: "deck end".into(),
+        x: 0.0,
+        ..point.clone()
+    };
+    let at_end = a
+        .bridge
+        .locate(&end)
+        .and_then(|nd| a.system.dofs.index((nd, 2)).ok().flatten())
+        .map_or(f64::NAN, |d| phi[d] / phi[dof]);
+    // Not at V_1,2: there the beam on rigid supports is no reference for this deck. With
+    // θ = ω1 L / v = 8.06 the sine's harmonic of one crossing nearly cancels (cos θ/2 = −0.63),
+    // so the mode's 8 % at the bearings (their compliance) changes the resonant input by tens of
+    // per cent (about −30 % for a uniform 8 % offset over the span): the 3D deck's resonant
+    // peak is 12 % under the beam's. Off resonance the quasi-static influence line dominates.
+    for (name, v) in [("away", 0.8 * v12), ("slow", 0.6 * v12)] {
+        let Ok(r) = p.run(v, None) else {
+            out.push(failed(&id(name), "moving forces against a beam", "the passage failed"));
+            continue;
+        };
+        let u = &r.history.outputs[0][0];
+        let u0 = u[0];
+        let computed = u.iter().fold(0.0f64, |m, x| m.max((x - u0).abs()));
+        // The first axle enters the span at t₀ = (x_bearing − start)/v.
+        let t0 = (x_bearing - p.start) / v;
+        let expected = r
+            .history
+            .time
+            .iter()
+            .map(|&t| {
+                if t >= t0 {
+                    beam.moving_forces(&loads, v, 0.5 * span, t - t0).0.abs()
+                } else {
+                    0.0
+                }
+            })
+            .fold(0.0f64, f64::max);
+        out.push(check(
+            &id(name),
+            &format!(
+                "max |u| at {} (change from the start), the train's {} axle loads as moving forces at {v:.2} m/s ({}) on the 3D track-bridge (full path, fixed base) against a simply supported beam with the 3D model's first deck mode ({:.3} Hz, modal mass {:.0} kg, ζ {:.3} %; the 3D mode at the deck's end is {:.1} % of midspan)",
+                point.name,
+                loads.len(),
+                if name == "away" { "0.8 V_1,2" } else { "0.6 V_1,2" },
+                modes.frequencies[m1],
+                mass * span / 2.0,
+                100.0 * zeta,
+                100.0 * at_end
+            ),
+            "Frýba's series for a row of moving forces on a simply supported beam, its first mode (module reference)",
+            computed,
+            expected,
+            "m",
+            Measure::Relative,
+            0.05,
+            "the beam's one mode leaves out the higher deck modes (the third gives 1.2 % of a beam's static midspan deflection), the bearings' compliance (the mode's 8 % at the deck's ends) and the track, whose rails spread each load over about a metre and carry it a little beyond the bearings; at V_1,2 these change the resonant input by tens of per cent, so the check is off resonance",
         ));
     }
 }
