@@ -521,8 +521,9 @@ impl ModalStructure {
     /// As [`ModalStructure::new`] on the reduced soil (`analysis::footings`): `k` is then the
     /// stiffness with the soil's static stiffness, K + Pᵀ E_∞ P, and the modes are of it. The
     /// soil's dynamic part enters in modal coordinates: with q = B η the footings' motions,
-    /// Bᵀ(Q(t) + E_∞ q) is the modal force beyond the static stiffness, its instantaneous part
-    /// Bᵀ(E_∞ − 1.5 D_0)B joins K̂_q (moved to the left) and the rest is known each step.
+    /// Bᵀ(Q(t) + E_∞ q) is the modal force beyond the static stiffness; its instantaneous part
+    /// −Bᵀ(1.5 D_0 − E_∞)B q goes to the left, K̂_q += Bᵀ(1.5 D_0 − E_∞)B, and the rest is known
+    /// each step.
     #[allow(clippy::too_many_arguments)]
     pub fn with_soil(
         k: &SparseMatrix,
