@@ -623,7 +623,7 @@ mod tests {
     /// A report run on the paper case (not a check): the modal path against the full path.
     /// HST_SPEEDS="80,87.9", HST_CUTOFFS="100,150", HST_MODEL=force|mass|multibody, HST_UNEVEN=1.
     #[test]
-    #[ignore]
+    #[ignore = "a report run on the paper case (full against modal), minutes long"]
     fn explore() {
         let case = paper();
         let t0 = std::time::Instant::now();
@@ -704,7 +704,7 @@ mod soil_tests {
     /// HST_CASE=paper for the paper case, HST_SPEEDS="80,88", HST_BEM=0 to skip the boundary
     /// elements' passages, HST_UNEVEN=1.
     #[test]
-    #[ignore]
+    #[ignore = "a report run on the soil (boundary elements against the reduced soil), minutes long"]
     fn soil_probe() {
         let env = |k: &str, d: &str| std::env::var(k).unwrap_or(d.into());
         let case = if env("HST_CASE", "small") == "paper" {

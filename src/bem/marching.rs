@@ -742,7 +742,7 @@ mod tests {
     /// with ELEM (element size, m), DEPTH (quadrature halvings), SUB (reference sub-squares, 0 for
     /// none), BETA and STEPS from the environment.
     #[test]
-    #[ignore]
+    #[ignore = "a report run on the Lamb mesh, for a person to read"]
     fn explore() {
         let env = |k: &str, d: f64| std::env::var(k).map(|s| s.parse().unwrap()).unwrap_or(d);
         let (size, depth, sub, beta, steps) = (

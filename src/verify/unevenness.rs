@@ -603,7 +603,7 @@ mod tests {
 
     /// The full setting (`hst verify`), ~10× the ensembles: `cargo test -- --ignored`.
     #[test]
-    #[ignore]
+    #[ignore = "the full setting, about 10 times the ensembles; `hst verify` runs it"]
     fn full_checks_pass() {
         run(false);
     }
