@@ -5,9 +5,10 @@
 //! u_z and the rotations θ_x, θ_y, θ_z about the centre of its base) with base displacements
 //! u_b = R q. The structure's bases stay elastic; the soil sees their least-squares rigid fit
 //! q = P u_b, P = (RᵀR)⁻¹Rᵀ per footing, and gives back the forces Pᵀ Q, so the two exchange the
-//! same work and a rigid motion is passed on exactly (P R = I). A 1 m concrete footing on the
-//! paper's soil is about 70 times stiffer than the soil (E 20 GPa against 0.8 GPa over its 3 m),
-//! so the rigid fit is the usual engineering model of it.
+//! same work and a rigid motion is passed on exactly (P R = I). The paper's footing is 1 m of
+//! concrete 25 times stiffer than its soil (E 20 GPa against 2ρC_s²(1 + ν) = 0.81 GPa) over a
+//! 3 m length, and a rigid footing is the usual engineering model of such; on the test case the
+//! rigid fit changes the deck's peak by 0.2 % (ARCHITECTURE).
 //!
 //! **Response.** The soil is linear and time-invariant, so its generalised force Q^n (mid-step,
 //! as the boundary elements' traction, module `soil`) is a convolution of the footings' past
