@@ -130,13 +130,8 @@ pub(super) fn passage_analysis(
             // user sees on the case's own soil (the step response does not touch the soil's state).
             let solver = Solver::of(options);
             log("passage: the soil's response to the footings' rigid motions");
-            let response = super::footings::FootingResponse::new(
-                &mut coupling,
-                &a_soil.bridge.foundations,
-                &a_soil.system.dofs,
-                Default::default(),
-                &|_| {},
-            );
+            let response =
+                cache.footing_response(&mut coupling, &a_soil.bridge.foundations, &a_soil.system.dofs, &|_| {});
             let response = match (solver, response) {
                 (_, Ok(r)) => {
                     let _ = writeln!(
@@ -652,17 +647,11 @@ fn soil_for_sweep(
     ));
     let started = std::time::Instant::now();
     let terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
-    let response = super::footings::FootingResponse::new(
-        &mut coupling,
-        &model.bridge.foundations,
-        &model.system.dofs,
-        Default::default(),
-        &|n| {
-            if terminal && n % 10 == 0 {
-                eprint!("\r  the soil's step response: step {n}");
-            }
-        },
-    );
+    let response = cache.footing_response(&mut coupling, &model.bridge.foundations, &model.system.dofs, &|n| {
+        if terminal && n % 10 == 0 {
+            eprint!("\r  the soil's step response: step {n}");
+        }
+    });
     if terminal {
         eprintln!();
     }
@@ -838,7 +827,7 @@ pub(super) fn sweep_analysis(
         let _ = writeln!(
             out.text,
             "  the soil reduced to the footings' rigid motions ({} motions): the boundary elements ({:.0} MB of lags, \
-             ready in {:.1} s: assembled, or shared with an earlier analysis), their step response marched over {} steps of {} s in {:.1} s (settled to {:.1e}; \
+             ready in {:.1} s: assembled, or shared with an earlier analysis), their step response over {} steps of {} s (ready in {:.1} s: marched, or shared with an earlier analysis; settled to {:.1e}; \
              skew part {:.1e} of the static stiffness dropped)",
             r.motions(),
             s.lag_bytes as f64 / 1e6,

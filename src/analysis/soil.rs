@@ -120,7 +120,34 @@ pub fn couple(bridge: &BridgeModel, dofs: &Dofs, soil: &Soil, dt: f64) -> Result
 /// boundary elements depend only on the mesh, the soil and the coupled step.
 #[derive(Default)]
 pub struct SoilCache {
-    entry: Option<(String, Interface)>,
+    /// The key of the last soil, its interface at rest, and its footing response once made.
+    entry: Option<(String, Interface, Option<crate::analysis::footings::FootingResponse>)>,
+}
+
+impl SoilCache {
+    /// The footing response of the soil last coupled through this cache
+    /// ([`FootingResponse::new`](crate::analysis::footings::FootingResponse::new) with the
+    /// default settings), marched once and then shared by the analyses.
+    pub fn footing_response(
+        &mut self,
+        coupling: &mut SoilCoupling,
+        footings: &[Foundation],
+        dofs: &Dofs,
+        progress: &dyn Fn(usize),
+    ) -> Result<crate::analysis::footings::FootingResponse, AnalysisError> {
+        use crate::analysis::footings::FootingResponse;
+        if let Some((_, _, Some(r))) = &self.entry
+            && r.dofs == coupling.stiffness.dofs
+            && r.dt == coupling.dt
+        {
+            return Ok(r.clone());
+        }
+        let r = FootingResponse::new(coupling, footings, dofs, Default::default(), progress)?;
+        if let Some((_, _, slot)) = &mut self.entry {
+            *slot = Some(r.clone());
+        }
+        Ok(r)
+    }
 }
 
 /// [`couple`] through `cache`: the lag matrices are assembled once per mesh, soil and step.
@@ -140,10 +167,10 @@ pub fn couple_cached(
         coupled_step(soil, dt)
     );
     let interface = match &cache.entry {
-        Some((k, interface)) if *k == key => interface.at_rest(),
+        Some((k, interface, _)) if *k == key => interface.at_rest(),
         _ => {
             let interface = new_interface(&mesh, soil, dt);
-            cache.entry = Some((key, interface.at_rest()));
+            cache.entry = Some((key, interface.at_rest(), None));
             interface
         }
     };

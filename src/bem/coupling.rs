@@ -430,6 +430,7 @@ impl Interface {
         let mut history_p = vec![0.0; ring * width];
         let mut rhs = vec![0.0; width];
         let mut x = Mat::<f64>::zeros(dofs, r);
+        let mut minus_f = Mat::<f64>::zeros(3 * nf, r);
         let mut out = Vec::with_capacity(steps);
         for n in 1..=steps {
             super::marching::history_columns_into(
@@ -474,7 +475,7 @@ impl Interface {
                 }
             }
             // −f = W R x at the footprint nodes, then E = shapesᵀ (−f).
-            let mut minus_f = Mat::<f64>::zeros(3 * nf, r);
+            minus_f.fill(0.0);
             for row in 0..nf {
                 for (col, &b) in self.footprint.iter().enumerate() {
                     let w = self.weights[(row, col)];
