@@ -72,7 +72,7 @@ enum Command {
     },
     /// Print the language reference (Markdown), generated from the schema.
     Doc,
-    /// Run the verification checks; write report.md and report.json; exit 1 if any fails.
+    /// Run the verification checks; write report.md, report.json and figures/*.svg; exit 1 if any fails.
     Verify {
         /// Folder for the report.
         #[arg(long, default_value = "verification-report")]
@@ -234,24 +234,22 @@ fn verify(out: &Path, quick: bool, only: Option<&str>, io: &mut Io) -> Exit {
         return Exit::Usage;
     }
     let settings = verify::Settings { quick };
-    let checks = verify::run(settings, only);
-    let _ = write!(io.stdout, "{}", verify::summary_table(&checks));
-    let written = std::fs::create_dir_all(out).and_then(|()| {
-        write_atomically(
-            &out.join("report.md"),
-            verify::report_markdown(&checks, settings).as_bytes(),
-        )?;
-        write_atomically(
-            &out.join("report.json"),
-            verify::report_json(&checks, settings).as_bytes(),
-        )
+    let run = verify::run_timed(settings, only);
+    let _ = write!(io.stdout, "{}", verify::summary_table(&run.checks));
+    let figures = verify::figures(&run.checks);
+    let written = std::fs::create_dir_all(out.join("figures")).and_then(|()| {
+        for (file, svg) in &figures {
+            write_atomically(&out.join(file), svg.as_bytes())?;
+        }
+        write_atomically(&out.join("report.json"), verify::report_json(&run).as_bytes())?;
+        write_atomically(&out.join("report.md"), verify::report_markdown(&run).as_bytes())
     });
     if let Err(e) = written {
         let _ = writeln!(io.stderr, "error: cannot write the report in {}: {e}", out.display());
         return Exit::Usage;
     }
     let _ = writeln!(io.stdout, "report: {}", out.join("report.md").display());
-    if checks.iter().all(|c| c.passed) {
+    if run.passed() == run.checks.len() {
         Exit::Ok
     } else {
         Exit::Invalid

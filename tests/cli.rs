@@ -252,16 +252,36 @@ fn readme_examples_are_true() {
     }
 }
 
+/// `hst verify` writes the report, its JSON and the figures, and exits 0 when every check passes.
+/// One quick family (the boundary elements', 3 s in release): every check itself runs in
+/// `tests/verification.rs`, so this tests the command, not the checks.
 #[test]
 fn verify_writes_the_report_and_passes() {
     let dir = std::env::temp_dir().join(format!("hst-verify-test-{}", std::process::id()));
-    let (code, stdout, stderr) = hst(&["verify", "--quick", "--out", dir.to_str().unwrap()]);
+    let (code, stdout, stderr) = hst(&["verify", "--quick", "--only", "bem", "--out", dir.to_str().unwrap()]);
     assert_eq!(code, 0, "{stdout}{stderr}");
     assert!(stdout.contains("0 failed"), "{stdout}");
     let md = std::fs::read_to_string(dir.join("report.md")).unwrap();
-    assert!(md.contains("train.axle_loads_sum_to_weight"), "{md}");
+    assert!(md.contains("bem.lamb_patch_centre"), "{md}");
+    assert!(md.contains("checks passed** (quick setting"), "{md}");
+    assert!(md.contains("![bem.lamb_patch_centre: "), "{md}");
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
     assert_eq!(json["passed"], json["total"]);
+    assert_eq!(json["families"][0]["family"], "bem");
+    let checks = json["checks"].as_array().unwrap();
+    for c in checks {
+        assert_eq!(c["topic"], "bem", "{c}");
+        assert!(c["seconds"].as_f64().unwrap() > 0.0, "{c}");
+    }
+    let figure = checks
+        .iter()
+        .find(|c| c["id"] == "bem.lamb_patch_offset")
+        .and_then(|c| c["figure"].as_str())
+        .unwrap();
+    let svg = std::fs::read_to_string(dir.join(figure)).unwrap();
+    assert!(svg.starts_with("<?xml") || svg.starts_with("<svg"), "{svg}");
+    assert!(svg.contains("Lamb"), "{svg}");
     assert_eq!(hst(&["verify", "--only", "nope", "--out", dir.to_str().unwrap()]).0, 2);
+    let _ = std::fs::remove_dir_all(&dir);
 }

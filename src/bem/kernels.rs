@@ -615,53 +615,8 @@ mod tests {
         assert!(worst < 1e-6, "max relative error {worst:e}");
     }
 
-    /// Test 2. Σ_q G_q = Kelvin displacement and Σ_q H_q = Kelvin traction (∫u* dt is the static
-    /// solution, shared/references.md §5; Σ_q Λ(σ − q) = 1 for σ ≥ 0). Tolerance 1e-11 relative:
-    /// up to ~60 lags whose terms reach ~τ times the sum, each to a few ε.
-    #[test]
-    fn lag_sums_are_the_kelvin_kernels() {
-        let mut rng = Rng(0x5eed_0002);
-        let (mut worst_g, mut worst_h): (f64, f64) = (0.0, 0.0);
-        for medium in [SOIL, quarter()] {
-            for _ in 0..40 {
-                let r_vec = rng.point(0.05, 40.0);
-                let normal = rng.unit();
-                let r = distance(r_vec);
-                let (mut sum_g, mut sum_h) = (ZERO, ZERO);
-                for lag in nonzero_lags(&medium, r, DT) {
-                    add(&mut sum_g, &g_kernel(&medium, r_vec, DT, lag));
-                    add(&mut sum_h, &h_kernel(&medium, r_vec, normal, DT, lag));
-                }
-                let kg = kelvin_displacement(&medium, r_vec);
-                let kh = kelvin_traction(&medium, r_vec, normal);
-                worst_g = worst_g.max(max_diff(&sum_g, &kg) / max_abs(&kg));
-                worst_h = worst_h.max(max_diff(&sum_h, &kh) / max_abs(&kh));
-            }
-        }
-        // Wavefronts exactly on step boundaries (C_s Δt = 1 m exactly, r = 3 m ⇒ τ2 = 3): the
-        // breakpoint convention must keep every δ and δ' in exactly one lag.
-        let medium = Medium {
-            cs: 4.0,
-            cp: 8.0,
-            rho: 2000.0,
-        };
-        let dt = 0.25;
-        for r_vec in [[3.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, 0.6, 0.8]] {
-            let normal = [0.6, 0.0, 0.8];
-            let (mut sum_g, mut sum_h) = (ZERO, ZERO);
-            for lag in nonzero_lags(&medium, distance(r_vec), dt) {
-                add(&mut sum_g, &g_kernel(&medium, r_vec, dt, lag));
-                add(&mut sum_h, &h_kernel(&medium, r_vec, normal, dt, lag));
-            }
-            let kg = kelvin_displacement(&medium, r_vec);
-            let kh = kelvin_traction(&medium, r_vec, normal);
-            worst_g = worst_g.max(max_diff(&sum_g, &kg) / max_abs(&kg));
-            worst_h = worst_h.max(max_diff(&sum_h, &kh) / max_abs(&kh));
-        }
-        println!("test 2: max relative error, G {worst_g:.2e}, H {worst_h:.2e}");
-        assert!(worst_g < 1e-11, "G: {worst_g:e}");
-        assert!(worst_h < 1e-11, "H: {worst_h:e}");
-    }
+    // Test 2, Σ_q G_q and Σ_q H_q against the Kelvin kernels, is the verification check
+    // `bem.lag_sums_kelvin_g` / `_h` (verify::bem).
 
     /// Test 3. For r ≤ C_s Δt the current-step kernels are the Kelvin kernels and every history lag
     /// vanishes: exactly in the public kernels (they return the Kelvin kernels there), and to

@@ -652,75 +652,9 @@ fn kelvin_principal_value(
 mod tests {
     use super::*;
     use crate::bem::element::surface_mesh;
-    use crate::verify::lamb::patch_vertical;
+    use crate::verify::bem::{lamb_mesh as mesh, lamb_reference as reference, lamb_rule as test_rule, patch_tractions};
 
     const SOIL: Medium = crate::bem::kernels::PAPER_SOIL;
-
-    /// Square mesh of 1 m elements over [−half, half]², the 1 m × 1 m patch centred on one element.
-    fn mesh(half: f64) -> SurfaceMesh {
-        surface_mesh(0.0, &[([-0.5, 0.5], [-0.5, 0.5])], &[], half - 0.5, 1.0)
-    }
-
-    /// Nodal tractions of a downward pressure q on the patch |x|, |y| ≤ 0.5: p_z = −q at the
-    /// patch's nodes (continuous interpolation: it tapers to zero over the ring of elements around).
-    fn patch_tractions(mesh: &SurfaceMesh, q: f64) -> Vec<f64> {
-        let mut p = vec![0.0; 3 * mesh.nodes.len()];
-        for (a, x) in mesh.nodes.iter().enumerate() {
-            if x[0].abs() <= 0.5 + 1e-9 && x[1].abs() <= 0.5 + 1e-9 {
-                p[3 * a + 2] = -q;
-            }
-        }
-        p
-    }
-
-    /// Reference for the interpolated load: the patch element exactly (one square), the
-    /// tapering ring as `sub`×`sub` uniform squares per element at the interpolated centre value.
-    fn reference(mesh: &SurfaceMesh, p: &[f64], sub: usize, x_obs: [f64; 2], t: f64) -> f64 {
-        let g = SOIL.shear_modulus();
-        let nu = SOIL.poisson();
-        let mut total = 0.0;
-        for e in 0..mesh.elements.len() {
-            let coords = mesh.element_coords(e);
-            let nodal: Vec<f64> = mesh.elements[e].iter().map(|&b| -p[3 * b + 2]).collect();
-            if nodal.iter().all(|&v| v == 0.0) {
-                continue;
-            }
-            let side = coords[1][0] - coords[0][0];
-            if nodal.iter().all(|&v| v == nodal[0]) {
-                let c = coords[8];
-                total += patch_vertical(nodal[0], side, g, nu, SOIL.cs, [x_obs[0] - c[0], x_obs[1] - c[1]], t);
-                continue;
-            }
-            let h = 2.0 / sub as f64;
-            for i in 0..sub {
-                for j in 0..sub {
-                    let (xi, eta) = (-1.0 + (i as f64 + 0.5) * h, -1.0 + (j as f64 + 0.5) * h);
-                    // Cell average of the biquadratic load (3×3 Gauss is exact), so the total load is exact.
-                    let gauss = gauss_legendre(3);
-                    let mut value = 0.0;
-                    for (&s, &ws) in gauss.points().iter().zip(gauss.weights()) {
-                        for (&t, &wt) in gauss.points().iter().zip(gauss.weights()) {
-                            let pt = surface_point(&coords, xi + 0.5 * h * s, eta + 0.5 * h * t);
-                            let at: f64 = pt.shape.iter().zip(&nodal).map(|(n, v)| n * v).sum();
-                            value += 0.25 * ws * wt * at;
-                        }
-                    }
-                    let pt = surface_point(&coords, xi, eta);
-                    let c = pt.position;
-                    total += patch_vertical(
-                        value,
-                        side / sub as f64,
-                        g,
-                        nu,
-                        SOIL.cs,
-                        [x_obs[0] - c[0], x_obs[1] - c[1]],
-                        t,
-                    );
-                }
-            }
-        }
-        total
-    }
 
     /// The estimate of the stored entries is within 10 % of what the assembly keeps.
     #[test]
@@ -784,69 +718,6 @@ mod tests {
                 line += &format!("  {:+.4e} {:+.4e}", -u[3 * a + 2], r);
             }
             eprintln!("{line}");
-        }
-    }
-
-    /// Quadrature of the committed tests: at most 2 halvings at the wavefronts. On the Lamb mesh
-    /// below the responses at depth 2, 3, 4 and 6 agree to 0.5 % of the peak (run `explore` with
-    /// DEPTH=…), far below the discretisation error, and depth 2 assembles ~8× faster than 4.
-    fn test_rule() -> AdaptiveRule {
-        AdaptiveRule {
-            max_depth: 2,
-            ..default_rule()
-        }
-    }
-
-    /// Reference for the interpolated patch load, Richardson-extrapolated from 4×4 and 8×8
-    /// sub-squares per tapering element (cell averages: the error is O(h²); 4/8/16 give a static
-    /// centre value of 1.6414, 1.6525, 1.6554 nm/Pa, so the extrapolation is good to ~0.05 %).
-    fn extrapolated_reference(mesh: &SurfaceMesh, p: &[f64], x_obs: [f64; 2], t: f64) -> f64 {
-        (4.0 * reference(mesh, p, 8, x_obs, t) - reference(mesh, p, 4, x_obs, t)) / 3.0
-    }
-
-    /// Lamb's problem for a patch step load (verify::lamb::patch_vertical, Kausel's closed form
-    /// convolved over the patch). 5 m × 5 m mesh of 1 m elements, load p_z = −q on the 9 nodes of
-    /// the centre element (tapering to zero over the ring of elements around it, the reference
-    /// convolves the same interpolated load), β = C_pΔt/l = 0.5.
-    ///
-    /// Window: the truncation is felt at an observation point once a P wave has gone from the
-    /// load (which reaches |x| = 1.5 m) to the mesh edge (|x| = 2.5 m) and back to it:
-    /// t_w = (1 m + d_edge)/C_p, 4.4 ms (7 steps) at the centre, 3.1 ms (5 steps) at (1, 0). Over
-    /// the window the centre goes from rest through the P, S and Rayleigh arrivals to within
-    /// 1.5 % of static, so the whole transient is compared.
-    ///
-    /// Tolerance 4 % (relative L2 over the window): the response rises over 3-4 steps with
-    /// C_sΔt = 0.25 m and 0.5 m node spacing; the observed 1-3 % are the linear-in-time and
-    /// quadratic-in-space interpolation errors (halving l at the same β, 441 nodes, by hand with
-    /// `explore`: 0.77 % and 1.7 %, against 1.3 % and 2.8 % here), the quadrature contributes < 0.5 % and the reference < 0.05 %.
-    #[test]
-    fn lamb_patch_step_load() {
-        let mesh = mesh(2.5);
-        let dt = 0.5 / SOIL.cp;
-        let mut bem = Marching::with_rule(&mesh, SOIL, dt, 0.0, &test_rule());
-        // ⌈D/(C_sΔt)⌉ + 1 lags, D = 5√2 m (kernels::nonzero_lags).
-        assert_eq!(bem.lag_count(), 30);
-        let p = patch_tractions(&mesh, 1.0);
-        let cases = [([0.0, 0.0], 7), ([1.0, 0.0], 5)];
-        let ids: Vec<usize> = cases.iter().map(|(o, _)| mesh.node_at(o[0], o[1]).unwrap()).collect();
-        let mut errors = [0.0; 2];
-        let mut norms = [0.0; 2];
-        for n in 1..=7 {
-            let u = bem.step(&p).to_vec();
-            for (c, ((x_obs, window), &a)) in cases.iter().zip(&ids).enumerate() {
-                if n > *window {
-                    continue;
-                }
-                let expected = extrapolated_reference(&mesh, &p, *x_obs, n as f64 * dt);
-                let got = -u[3 * a + 2];
-                errors[c] += (got - expected).powi(2);
-                norms[c] += expected * expected;
-            }
-        }
-        for c in 0..2 {
-            let relative = (errors[c] / norms[c]).sqrt();
-            eprintln!("Lamb patch, x = {:?}: relative L2 error {relative:.4}", cases[c].0);
-            assert!(relative < 0.04, "x = {:?}: relative L2 error {relative}", cases[c].0);
         }
     }
 

@@ -5,7 +5,7 @@
 use faer::Col;
 
 use super::reference::{TimoshenkoBeam, eccentric_support_factor};
-use super::{Check, Measure, Settings, check, failed};
+use super::{Check, Measure, Settings, check, failed, timed};
 use crate::analysis::modal::{assemble_case, convergence, damping_fit, refined, solve_until_deck_mode};
 use crate::analysis::receptance;
 use crate::bridge::deck::{Deck, add_deck};
@@ -15,6 +15,7 @@ use crate::case::{Case, Point, Surface};
 use crate::fem::model::Model;
 use crate::fem::modes::SubspaceSettings;
 use crate::fem::sparse::{SparseFactor, assemble_sparse, lowest_modes_sparse};
+use crate::output::svg::{Plot, Series};
 
 /// The paper's case (bundled with the crate).
 pub fn paper_case() -> Case {
@@ -28,10 +29,10 @@ pub fn paper_case() -> Case {
 pub fn checks(settings: Settings) -> Vec<Check> {
     let case = paper_case();
     let mut out = Vec::new();
-    mass(&case, &mut out);
-    deck_against_beam(&case, settings, &mut out);
-    mesh_convergence(&case, settings, &mut out);
-    receptance_identification(&case, settings, &mut out);
+    timed(&mut out, |out| mass(&case, out));
+    timed(&mut out, |out| deck_against_beam(&case, settings, out));
+    timed(&mut out, |out| mesh_convergence(&case, settings, out));
+    timed(&mut out, |out| receptance_identification(&case, settings, out));
     out
 }
 
@@ -223,6 +224,31 @@ fn mesh_convergence(case: &Case, settings: Settings, out: &mut Vec<Check>) {
         Err(e) => return out.push(failed("bridge.mesh_convergence_f1", "mesh convergence", &e.0)),
     };
     let [.., medium, fine] = levels.as_slice() else { return };
+    let mut plot = Plot::new(
+        "Mesh convergence of the deck's modes: change from the finest mesh",
+        "degrees of freedom",
+        "|f − f_finest| / f_finest (%)",
+    );
+    plot.x_log = true;
+    let dofs: Vec<f64> = levels.iter().map(|l| l.counts.dofs as f64).collect();
+    let modes = levels
+        .iter()
+        .map(|l| l.deck_frequencies.len())
+        .min()
+        .unwrap_or(0)
+        .min(4);
+    for m in 0..modes {
+        let finest = fine.deck_frequencies[m];
+        plot.series.push(Series::line(
+            format!("deck mode {} ({finest:.2} Hz on the finest)", m + 1),
+            dofs.clone(),
+            levels
+                .iter()
+                .map(|l| 100.0 * (l.deck_frequencies[m] - finest).abs() / finest)
+                .collect(),
+        ));
+    }
+    plot.hlines.push((1.0, "the criterion for f1: 1 %".into()));
     out.push(check(
         "bridge.mesh_convergence_f1",
         &format!(
@@ -246,7 +272,7 @@ fn mesh_convergence(case: &Case, settings: Settings, out: &mut Vec<Check>) {
         Measure::Relative,
         0.01,
         "issue 5's convergence criterion: the default mesh is converged when halving the elements moves f1 by < 1 %",
-    ));
+    ).with_plot(plot));
 }
 
 fn receptance_identification(case: &Case, settings: Settings, out: &mut Vec<Check>) {

@@ -7,7 +7,7 @@ use faer::linalg::solvers::{DenseSolveCore, Solve};
 use faer::{Col, Mat, Par};
 
 use super::reference::{self, SimplySupportedBeam, WinklerBeam};
-use super::{Check, Measure, Settings, check};
+use super::{Check, Measure, Settings, check, timed};
 use crate::fem::assembly::{System, assemble};
 use crate::fem::beam::Section;
 use crate::fem::damping::Rayleigh;
@@ -21,6 +21,7 @@ use crate::fem::sparse::{
     SparseFactor, SparseMatrix, SparseNewmark, assemble_sparse, combine, lowest_modes_sparse, rayleigh_sparse,
     sparse_mul,
 };
+use crate::output::svg::{Plot, Series, Style};
 use crate::signal::filter::lowpass_zero_phase;
 
 const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
@@ -138,6 +139,39 @@ fn passage(
     out
 }
 
+/// A log-log convergence plot: the errors against the step or mesh size, and the line of the
+/// expected order through the finest point (`order` is the slope: 2 for Δt², −4 for h⁴ against
+/// the element count).
+pub(crate) fn convergence_plot(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    x: &[f64],
+    errors: &[f64],
+    order: f64,
+    expected: &str,
+) -> Plot {
+    let mut plot = Plot::new(title, x_label, y_label);
+    plot.x_log = true;
+    plot.y_log = true;
+    plot.series.push(Series {
+        label: "computed".into(),
+        x: x.to_vec(),
+        y: errors.to_vec(),
+        style: Style::Points,
+    });
+    if let (Some(&x_last), Some(&e_last)) = (x.last(), errors.last()) {
+        let slope: Vec<f64> = x.iter().map(|&xi| e_last * (xi / x_last).powf(order)).collect();
+        plot.series.push(Series {
+            label: format!("expected order: {expected}"),
+            x: x.to_vec(),
+            y: slope,
+            style: Style::Dashed,
+        });
+    }
+    plot
+}
+
 /// max |a − b| / max |b| over a history.
 fn history_error(computed: &[f64], reference: &[f64]) -> f64 {
     let scale = reference.iter().fold(0.0f64, |m, x| m.max(x.abs()));
@@ -150,16 +184,16 @@ fn history_error(computed: &[f64], reference: &[f64]) -> f64 {
 
 pub fn checks(settings: Settings) -> Vec<Check> {
     let mut out = Vec::new();
-    beam_frequencies(&mut out);
-    solid_checks(&mut out, settings);
-    moving_force(&mut out, settings);
-    row_of_forces(&mut out, settings);
-    rayleigh(&mut out);
-    newmark(&mut out);
-    winkler(&mut out, settings);
-    partial_eigen(&mut out);
-    moving_mass(&mut out);
-    sparse_path(&mut out, settings);
+    timed(&mut out, beam_frequencies);
+    timed(&mut out, |out| solid_checks(out, settings));
+    timed(&mut out, |out| moving_force(out, settings));
+    timed(&mut out, |out| row_of_forces(out, settings));
+    timed(&mut out, rayleigh);
+    timed(&mut out, newmark);
+    timed(&mut out, |out| winkler(out, settings));
+    timed(&mut out, partial_eigen);
+    timed(&mut out, moving_mass);
+    timed(&mut out, |out| sparse_path(out, settings));
     out
 }
 
@@ -196,6 +230,15 @@ fn beam_frequencies(out: &mut Vec<Check>) {
     };
     let (e4, e8, e16) = (err(4), err(8), err(16));
     let order = ((e8 / e16).log2() + (e4 / e8).log2()) / 2.0;
+    let plot = convergence_plot(
+        "Simply supported beam, mode 3: frequency error against the mesh",
+        "elements along the span",
+        "relative error of f3",
+        &[4.0, 8.0, 16.0],
+        &[e4, e8, e16],
+        -4.0,
+        "h⁴ (Strang & Fix)",
+    );
     out.push(check(
         "fem.ss_beam_convergence_order",
         &format!(
@@ -208,7 +251,7 @@ fn beam_frequencies(out: &mut Vec<Check>) {
         Measure::Absolute,
         0.3,
         "the asymptotic rate is approached from the coarse side; ±0.3 accepts pre-asymptotic meshes",
-    ));
+    ).with_plot(plot));
 }
 
 /// A box of hexahedra `nx × ny × nz` over [0, lx] × [0, ly] × [0, lz], alone in a model.
@@ -425,6 +468,30 @@ fn moving_force(out: &mut Vec<Check>, settings: Settings) {
             let a: Vec<f64> = hist.iter().map(|h| h.2).collect();
             let a_ref = lowpass_zero_phase(&a_ref, dt, cutoff, 4);
             let a = lowpass_zero_phase(&a, dt, cutoff, 4);
+            let t: Vec<f64> = hist.iter().map(|h| h.0).collect();
+            let history_plot = |quantity: &str, unit: &str, scale: f64, computed: &[f64], reference: &[f64]| {
+                let mut plot = Plot::new(
+                    format!("Frýba's moving force: midspan {quantity}, α = {alpha}, ζ = {zeta}"),
+                    "time (s)",
+                    format!("midspan {quantity}, downwards ({unit})"),
+                );
+                let scaled = |v: &[f64]| v.iter().map(|x| x * scale).collect::<Vec<f64>>();
+                plot.series.push(Series::line(
+                    format!("finite elements ({n} beams, Newmark)"),
+                    t.clone(),
+                    scaled(computed),
+                ));
+                plot.series.push(Series {
+                    label: "Frýba (1972), modal closed form".into(),
+                    x: t.clone(),
+                    y: scaled(reference),
+                    style: Style::Dashed,
+                });
+                plot.vlines.push((t_on, "the force leaves the span".into()));
+                plot
+            };
+            let deflection_plot = history_plot("deflection", "mm", 1e3, &w, &w_ref);
+            let acceleration_plot = history_plot("acceleration", "m/s²", 1.0, &a, &a_ref);
             out.push(check(
                 &format!("fem.fryba_deflection_alpha{alpha}_zeta{zeta}"),
                 &format!("midspan deflection history, one moving force, α = {alpha}, ζ = {zeta} ({n} elements, T1/2000 steps, on the span and 2 periods after)"),
@@ -435,7 +502,7 @@ fn moving_force(out: &mut Vec<Check>, settings: Settings) {
                 Measure::Absolute,
                 5e-4,
                 "max |w − w_ref| / max |w_ref|: Newmark's period error (ωΔt)²/12 at T1/2000 is 1e-5 for mode 1 and 8e-4 for mode 3 per radian, whose share of the deflection is about 1 %",
-            ));
+            ).with_plot(deflection_plot));
             out.push(check(
                 &format!("fem.fryba_acceleration_alpha{alpha}_zeta{zeta}"),
                 &format!("midspan acceleration history, the same passage, both low-passed at max(30 Hz, 1.5 f1, f3) = {cutoff:.0} Hz"),
@@ -446,7 +513,7 @@ fn moving_force(out: &mut Vec<Check>, settings: Settings) {
                 Measure::Absolute,
                 5e-3,
                 "max |a − a_ref| / max |a_ref|: mode 3's Newmark phase drift ω3 t (ω3Δt)²/12 reaches about 1e-3 by the end; the filter treats both alike",
-            ));
+            ).with_plot(acceleration_plot));
         }
     }
     // Dynamic amplification against α (undamped), FE against the closed form.
@@ -652,6 +719,15 @@ fn newmark(out: &mut Vec<Check>) {
     };
     let (e1, e2, e3) = (error_at(0.01), error_at(0.005), error_at(0.0025));
     let order = ((e1 / e2).log2() + (e2 / e3).log2()) / 2.0;
+    let plot = convergence_plot(
+        "Newmark, one degree of freedom: displacement error at 1.25 periods",
+        "time step Δt (s)",
+        "|u − cos 2πt|",
+        &[0.01, 0.005, 0.0025],
+        &[e1, e2, e3],
+        2.0,
+        "Δt² (second order)",
+    );
     out.push(check(
         "fem.newmark_order_sdof",
         &format!("observed order of the displacement error at 1.25 periods, Δt = T/100, T/200, T/400 (errors {e1:.2e}, {e2:.2e}, {e3:.2e})"),
@@ -662,7 +738,7 @@ fn newmark(out: &mut Vec<Check>) {
         Measure::Absolute,
         0.05,
         "asymptotic range: the ratio is 4 to within 2 %",
-    ));
+    ).with_plot(plot));
     // The beam: free vibration from a mix of its modes 1 and 3 (1 mm and 0.3 mm at their
     // peaks), against modal superposition of the same discrete system, exact in time.
     let (model, nodes) = simply_supported(16, SPAN, EI, MASS);
@@ -708,6 +784,15 @@ fn newmark(out: &mut Vec<Check>) {
     let t3 = TWO_PI / modes.omega[2];
     let (b1, b2, b3) = (err(t3 / 200.0), err(t3 / 400.0), err(t3 / 800.0));
     let order = ((b1 / b2).log2() + (b2 / b3).log2()) / 2.0;
+    let plot = convergence_plot(
+        "Newmark, beam in free vibration in modes 1 and 3: largest midspan error over 0.1 s",
+        "time step Δt (s)",
+        "largest |w − w_exact| / w(0)",
+        &[t3 / 200.0, t3 / 400.0, t3 / 800.0],
+        &[b1, b2, b3],
+        2.0,
+        "Δt² (second order)",
+    );
     out.push(check(
         "fem.newmark_order_beam",
         &format!("observed order on the 16-element beam in free vibration in modes 1 and 3, largest midspan error over 0.1 s, Δt = T3/200, /400, /800 (errors {b1:.2e}, {b2:.2e}, {b3:.2e})"),
@@ -718,7 +803,7 @@ fn newmark(out: &mut Vec<Check>) {
         Measure::Absolute,
         0.1,
         "asymptotic range: at 200 steps or more per period of the faster mode the ratio is 4 within 7 %",
-    ));
+    ).with_plot(plot));
     // Energy: undamped free vibration conserves ½vᵀMv + ½uᵀKu exactly (average acceleration).
     let energy = |u: &Col<f64>, v: &Col<f64>| -> f64 {
         let ku = &sys.k * u;

@@ -47,7 +47,8 @@ use std::f64::consts::PI;
 
 use rustfft::num_complex::Complex64;
 
-use super::{Check, Measure, Settings, check};
+use super::{Check, Measure, Settings, check, timed};
+use crate::output::svg::{Plot, Series, Style};
 
 /// κ = C_s²/C_p² = (1 − 2ν)/(2(1 − ν)).
 fn kappa_of(nu: f64) -> f64 {
@@ -611,6 +612,12 @@ pub fn patch_vertical(q: f64, side: f64, g: f64, nu: f64, cs: f64, x_obs: [f64; 
 /// report (not yet listed in `FAMILIES`).
 pub fn checks(_settings: Settings) -> Vec<Check> {
     let mut out = Vec::new();
+    timed(&mut out, all);
+    out
+}
+
+/// Every check of the family: they take milliseconds, so they are timed together.
+fn all(out: &mut Vec<Check>) {
     out.push(check(
         "lamb.rayleigh_ratio_nu_0.333",
         "C_R/C_s, exact root of the Rayleigh cubic, ν = 0.333",
@@ -628,17 +635,42 @@ pub fn checks(_settings: Settings) -> Vec<Check> {
         .filter(|tau| (tau - quarter.tau_r).abs() > 1e-3)
         .map(|tau| (pekeris_factor(tau) - quarter.displacement_factor(tau)).abs())
         .fold(0.0, f64::max);
-    out.push(check(
-        "lamb.kausel_vs_pekeris",
-        "max |w_Kausel − w_Pekeris| over τ ∈ (0.5, 2), ν = 1/4 (w = u_z G r/P)",
-        "Pekeris 1955 closed form in surds",
-        pekeris_max,
-        0.0,
-        "",
-        Measure::Absolute,
-        1e-11,
-        "rounding near the Rayleigh singularity (|τ − τ_R| ≥ 1e-3)",
+    let taus: Vec<f64> = (1..400)
+        .map(|i| 0.5 + 1.5 * i as f64 / 400.0)
+        .filter(|tau| (tau - quarter.tau_r).abs() > 1e-3)
+        .collect();
+    let mut plot = Plot::new(
+        "Lamb's problem, point step load, ν = 1/4: surface displacement",
+        "τ = C_s t / r",
+        "w = u_z G r / P",
+    );
+    plot.series.push(Series::line(
+        "Kausel's closed form (hst)",
+        taus.clone(),
+        taus.iter().map(|&t| quarter.displacement_factor(t)).collect(),
     ));
+    plot.series.push(Series {
+        label: "Pekeris (1955), closed form in surds".into(),
+        x: taus.clone(),
+        y: taus.iter().map(|&t| pekeris_factor(t)).collect(),
+        style: Style::Dashed,
+    });
+    plot.y_range = Some((-0.3, 0.3));
+    plot.vlines.push((quarter.tau_r, "Rayleigh wave".into()));
+    out.push(
+        check(
+            "lamb.kausel_vs_pekeris",
+            "max |w_Kausel − w_Pekeris| over τ ∈ (0.5, 2), ν = 1/4 (w = u_z G r/P)",
+            "Pekeris 1955 closed form in surds",
+            pekeris_max,
+            0.0,
+            "",
+            Measure::Absolute,
+            1e-11,
+            "rounding near the Rayleigh singularity (|τ − τ_R| ≥ 1e-3)",
+        )
+        .with_plot(plot),
+    );
     let (centre, _) = uniform_square_settlement(1.0, 1.0, 1.0, 0.0);
     out.push(check(
         "lamb.square_centre",
@@ -651,7 +683,6 @@ pub fn checks(_settings: Settings) -> Vec<Check> {
         5e-5,
         "reference printed to 4 digits",
     ));
-    out
 }
 
 #[cfg(test)]

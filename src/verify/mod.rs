@@ -1,11 +1,16 @@
 //! The verification suite: each check compares a computed value with an independent reference
 //! (a closed form, a standard, the paper's printed equation, a second method), with a tolerance
-//! and the reason for it. `cargo test` runs every check (`tests/verification.rs`); `hst verify`
-//! runs them and writes `report.md` and `report.json`.
+//! and the reason for it. `cargo test` runs every check at the quick setting
+//! (`tests/verification.rs`); `hst verify` runs them and writes `report.md`, `report.json` and
+//! the figures of the checks that have one (`figures/<id>.svg`: the computed curve against its
+//! reference).
 //!
-//! A check is a function returning [`Check`] records; a family is a module listing its checks in
-//! [`FAMILIES`].
+//! A family is a module whose `checks` function returns [`Check`] records, listed in
+//! [`FAMILIES`]; the family runs its computations through [`timed`], so each check carries the
+//! run time of the computation that produced it. Every check also belongs to one of the
+//! [`TOPICS`], the report's index by physical capability.
 
+pub mod bem;
 pub mod bridge;
 pub mod fem;
 pub mod lamb;
@@ -19,6 +24,8 @@ pub mod unevenness;
 use std::time::Instant;
 
 use serde::Serialize;
+
+use crate::output::svg::{self, Plot};
 
 /// How the error of a check is measured.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -52,8 +59,140 @@ pub struct Check {
     /// Why this tolerance.
     pub tolerance_reason: String,
     pub passed: bool,
-    /// Seconds taken by the family that produced it (shared by its checks).
+    /// Seconds taken by the computation that produced it ([`timed`]); checks computed together
+    /// share it.
     pub seconds: f64,
+    /// The topic of [`TOPICS`] it belongs to (from its id, [`topic_of`]); "" if none.
+    pub topic: &'static str,
+    /// The figure's file, relative to the report's folder, if it has one.
+    pub figure: Option<String>,
+    /// The figure: the computed curve against its reference.
+    #[serde(skip)]
+    pub plot: Option<Box<Plot>>,
+}
+
+impl Check {
+    /// The check with a figure, written as `figures/<id>.svg` beside the report.
+    pub fn with_plot(mut self, plot: Plot) -> Self {
+        self.figure = Some(format!("figures/{}.svg", file_stem(&self.id)));
+        self.plot = Some(Box::new(plot));
+        self
+    }
+}
+
+/// `id` with every character other than letters, digits, `.`, `_` and `-` replaced by `_`.
+fn file_stem(id: &str) -> String {
+    id.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || matches!(c, '.' | '_' | '-') {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+/// Runs `f`, which pushes checks onto `out`, and gives each check it pushed the run time of `f`.
+pub fn timed(out: &mut Vec<Check>, f: impl FnOnce(&mut Vec<Check>)) {
+    let first = out.len();
+    let start = Instant::now();
+    f(out);
+    let seconds = start.elapsed().as_secs_f64();
+    for c in &mut out[first..] {
+        c.seconds = seconds;
+    }
+}
+
+/// A physical capability the checks verify, as the verification issue lists them.
+pub struct Topic {
+    pub name: &'static str,
+    pub doc: &'static str,
+}
+
+/// The topics, in report order.
+pub const TOPICS: &[Topic] = &[
+    Topic {
+        name: "moving_load",
+        doc: "moving-load analytic solutions (Frýba's beam, the beam on a Winkler foundation, a moving mass)",
+    },
+    Topic {
+        name: "damping",
+        doc: "modal damping: Rayleigh's α0, α1 and the damping identified from a receptance",
+    },
+    Topic {
+        name: "resonance",
+        doc: "resonance and cancellation speeds V = f·d/i",
+    },
+    Topic {
+        name: "unevenness",
+        doc: "track unevenness: PSD statistics, Gaussianity",
+    },
+    Topic {
+        name: "elements",
+        doc: "finite elements, mesh convergence and eigensolvers, the bridge model",
+    },
+    Topic {
+        name: "newmark",
+        doc: "Newmark time integration: order, energy, the sparse step",
+    },
+    Topic {
+        name: "train",
+        doc: "the multibody train and its loads",
+    },
+    Topic {
+        name: "bem",
+        doc: "boundary elements: kernels, Lamb's problem, static limits, stability",
+    },
+    Topic {
+        name: "coupling",
+        doc: "coupling: structure with soil, train with structure",
+    },
+    Topic {
+        name: "reduced",
+        doc: "the reduced paths against their reference paths",
+    },
+];
+
+/// Id prefixes and their topic; the first that matches wins.
+const TOPIC_PREFIXES: &[(&str, &str)] = &[
+    ("fem.fryba_", "moving_load"),
+    ("fem.dynamic_amplification", "moving_load"),
+    ("fem.winkler_", "moving_load"),
+    ("fem.moving_mass", "moving_load"),
+    ("passage.fryba_", "moving_load"),
+    ("passage.moving_forces_3d_vs_beam", "moving_load"),
+    ("fem.rayleigh_", "damping"),
+    ("bridge.receptance_damping", "damping"),
+    ("fem.row_of_forces_resonance", "resonance"),
+    ("fem.cancellation_speed", "resonance"),
+    ("passage.sweep_peak", "resonance"),
+    ("unevenness.", "unevenness"),
+    ("fem.newmark_", "newmark"),
+    ("fem.sparse_newmark", "newmark"),
+    ("fem.", "elements"),
+    ("bridge.", "elements"),
+    ("train.", "train"),
+    ("passage.rigid_track", "train"),
+    ("passage.fig9_", "train"),
+    ("lamb.", "bem"),
+    ("bem.", "bem"),
+    ("soil.rigid_square", "bem"),
+    ("soil.beta_stability", "bem"),
+    ("soil.coupled_block", "coupling"),
+    ("soil.", "coupling"),
+    ("passage.energy_balance", "coupling"),
+    ("passage.soil_starts_at_rest", "coupling"),
+    ("passage.modal_vs_full", "reduced"),
+    ("passage.soil_reduced_vs_full", "reduced"),
+];
+
+/// The topic of a check id, "" if none matches.
+pub fn topic_of(id: &str) -> &'static str {
+    TOPIC_PREFIXES
+        .iter()
+        .find(|(prefix, _)| id.starts_with(prefix))
+        .map_or("", |&(_, topic)| topic)
 }
 
 /// Settings of a run.
@@ -101,6 +240,9 @@ pub fn check(
         // NaN never passes.
         passed: passed && !error.is_nan(),
         seconds: 0.0,
+        topic: topic_of(id),
+        figure: None,
+        plot: None,
     }
 }
 
@@ -144,6 +286,11 @@ pub const FAMILIES: &[Family] = &[
         run: bridge::checks,
     },
     Family {
+        name: "bem",
+        doc: "the boundary elements' time-stepping kernels against the static Kelvin solution, and the marching against Lamb's problem for a patch step load",
+        run: bem::checks,
+    },
+    Family {
         name: "lamb",
         doc: "the half-space references the soil will be checked against: Rayleigh speed, Lamb's problem (Pekeris, Kausel, Cagniard-de Hoop quadrature), Boussinesq and the uniform square",
         run: lamb::checks,
@@ -165,19 +312,48 @@ pub const FAMILIES: &[Family] = &[
     },
 ];
 
-/// Runs the families (all, or those named in `only`).
-pub fn run(settings: Settings, only: Option<&str>) -> Vec<Check> {
-    let mut out = Vec::new();
+/// The outcome of a run: the checks, and each family's run time.
+pub struct Run {
+    pub settings: Settings,
+    pub checks: Vec<Check>,
+    /// (family, seconds), in the order run.
+    pub family_seconds: Vec<(&'static str, f64)>,
+}
+
+impl Run {
+    /// Checks passed.
+    pub fn passed(&self) -> usize {
+        self.checks.iter().filter(|c| c.passed).count()
+    }
+}
+
+/// Runs the families (all, or the one named `only`), each check timed.
+pub fn run_timed(settings: Settings, only: Option<&str>) -> Run {
+    let mut checks = Vec::new();
+    let mut family_seconds = Vec::new();
     for fam in FAMILIES.iter().filter(|f| only.is_none_or(|o| o == f.name)) {
         let start = Instant::now();
-        let mut checks = (fam.run)(settings);
-        let seconds = start.elapsed().as_secs_f64();
-        for c in &mut checks {
-            c.seconds = seconds;
-        }
-        out.extend(checks);
+        checks.extend((fam.run)(settings));
+        family_seconds.push((fam.name, start.elapsed().as_secs_f64()));
     }
-    out
+    Run {
+        settings,
+        checks,
+        family_seconds,
+    }
+}
+
+/// Runs the families (all, or the one named `only`).
+pub fn run(settings: Settings, only: Option<&str>) -> Vec<Check> {
+    run_timed(settings, only).checks
+}
+
+/// The figures of a run: (file relative to the report's folder, SVG document).
+pub fn figures(checks: &[Check]) -> Vec<(String, String)> {
+    checks
+        .iter()
+        .filter_map(|c| Some((c.figure.clone()?, svg::render(c.plot.as_deref()?))))
+        .collect()
 }
 
 fn number(x: f64) -> String {
@@ -191,22 +367,93 @@ fn number(x: f64) -> String {
     }
 }
 
-/// The report as Markdown: a summary line, then one table per family.
-pub fn report_markdown(checks: &[Check], settings: Settings) -> String {
-    let passed = checks.iter().filter(|c| c.passed).count();
+fn setting_name(settings: Settings) -> &'static str {
+    if settings.quick { "quick" } else { "full" }
+}
+
+fn seconds_text(s: f64) -> String {
+    if s < 0.01 {
+        format!("{:.1} ms", s * 1e3)
+    } else if s < 100.0 {
+        format!("{s:.2} s")
+    } else {
+        format!("{:.1} min", s / 60.0)
+    }
+}
+
+/// The report as Markdown: a summary, the checks by topic, then one table per family with its
+/// figures.
+pub fn report_markdown(run: &Run) -> String {
+    let checks = &run.checks;
+    let total_seconds: f64 = run.family_seconds.iter().map(|(_, s)| s).sum();
     let mut out = format!(
-        "# hst verification report\n\n{passed} of {} checks passed ({} setting).\n\n",
+        "# hst verification report\n\n**{} of {} checks passed** ({} setting, hst {}, {} in all).\n\n",
+        run.passed(),
         checks.len(),
-        if settings.quick { "quick" } else { "full" }
+        setting_name(run.settings),
+        env!("CARGO_PKG_VERSION"),
+        seconds_text(total_seconds),
     );
+    out.push_str(
+        "Each check compares a value computed by hst with a reference that does not come from the code under \
+         test: a closed form, a standard, a published value or a second method. Its error is measured as \
+         stated (rel.: |computed − reference|/|reference|; abs.: |computed − reference|; exact: equal) against \
+         a tolerance whose reason is given. The time is that of the computation that produced the check; \
+         checks computed together share it.\n\n",
+    );
+    let failed: Vec<&Check> = checks.iter().filter(|c| !c.passed).collect();
+    if !failed.is_empty() {
+        out.push_str("## Failed\n\n");
+        for c in &failed {
+            out.push_str(&format!(
+                "- `{}`: computed {}, reference {}, error {} > tolerance {}\n",
+                c.id,
+                number(c.computed),
+                number(c.expected),
+                number(c.error),
+                number(c.tolerance)
+            ));
+        }
+        out.push('\n');
+    }
+    out.push_str("## By topic\n\n| topic | checks | passed | figures |\n|---|---|---|---|\n");
+    for topic in TOPICS {
+        let rows: Vec<&Check> = checks.iter().filter(|c| c.topic == topic.name).collect();
+        if rows.is_empty() {
+            continue;
+        }
+        let figures = rows.iter().filter(|c| c.figure.is_some()).count();
+        out.push_str(&format!(
+            "| {} ({}) | {} | {} | {} |\n",
+            topic.doc,
+            topic.name,
+            rows.len(),
+            rows.iter().filter(|c| c.passed).count(),
+            figures
+        ));
+    }
+    out.push_str("\n## By family\n\n| family | checks | passed | run time |\n|---|---|---|---|\n");
+    for &(name, seconds) in &run.family_seconds {
+        let rows: Vec<&Check> = checks.iter().filter(|c| c.family == name).collect();
+        out.push_str(&format!(
+            "| [{name}](#{name}) | {} | {} | {} |\n",
+            rows.len(),
+            rows.iter().filter(|c| c.passed).count(),
+            seconds_text(seconds)
+        ));
+    }
+    out.push('\n');
     for fam in FAMILIES {
         let rows: Vec<&Check> = checks.iter().filter(|c| c.family == fam.name).collect();
         if rows.is_empty() {
             continue;
         }
-        out.push_str(&format!("## {} — {}\n\n", fam.name, fam.doc));
-        out.push_str("| check | what | reference | computed | expected | error | tolerance | result |\n|---|---|---|---|---|---|---|---|\n");
-        for c in rows {
+        out.push_str(&format!("## {}\n\n{}.\n\n", fam.name, capitalised(fam.doc)));
+        out.push_str(
+            "| check | what | reference | computed | expected | error | tolerance | time | result |\n\
+             |---|---|---|---|---|---|---|---|---|\n",
+        );
+        for c in &rows {
             let unit = if c.unit.is_empty() {
                 String::new()
             } else {
@@ -217,8 +464,9 @@ pub fn report_markdown(checks: &[Check], settings: Settings) -> String {
                 Measure::Absolute => "abs.",
                 Measure::Exact => "exact",
             };
+            let figure = c.figure.as_ref().map_or(String::new(), |f| format!(" [figure]({f})"));
             out.push_str(&format!(
-                "| `{}` | {} | {} | {}{unit} | {}{unit} | {} {measure} | {} ({}) | {} |\n",
+                "| `{}` | {}{figure} | {} | {}{unit} | {}{unit} | {} {measure} | {} ({}) | {} | {} |\n",
                 c.id,
                 c.what,
                 c.reference,
@@ -227,29 +475,56 @@ pub fn report_markdown(checks: &[Check], settings: Settings) -> String {
                 number(c.error),
                 number(c.tolerance),
                 c.tolerance_reason,
+                seconds_text(c.seconds),
                 if c.passed { "pass" } else { "**FAIL**" }
             ));
         }
-        let seconds = checks.iter().find(|c| c.family == fam.name).map_or(0.0, |c| c.seconds);
-        out.push_str(&format!("\nRun time of the family: {seconds:.3} s.\n\n"));
+        out.push('\n');
+        for c in rows.iter().filter(|c| c.figure.is_some()) {
+            let (Some(file), Some(plot)) = (&c.figure, &c.plot) else {
+                continue;
+            };
+            let title: String = plot.title.chars().filter(|ch| !matches!(ch, '[' | ']')).collect();
+            out.push_str(&format!("![{}: {title}]({file})\n\n", c.id));
+        }
     }
     out
 }
 
-/// The report as JSON.
-pub fn report_json(checks: &[Check], settings: Settings) -> String {
+fn capitalised(text: &str) -> String {
+    let mut chars = text.chars();
+    chars
+        .next()
+        .map_or(String::new(), |c| c.to_uppercase().chain(chars).collect())
+}
+
+/// The report as JSON: the setting, the counts, the families' run times and every check.
+pub fn report_json(run: &Run) -> String {
+    #[derive(Serialize)]
+    struct FamilyTime {
+        family: &'static str,
+        seconds: f64,
+    }
     #[derive(Serialize)]
     struct Report<'a> {
         setting: &'static str,
+        version: &'static str,
         passed: usize,
         total: usize,
+        families: Vec<FamilyTime>,
         checks: &'a [Check],
     }
     let r = Report {
-        setting: if settings.quick { "quick" } else { "full" },
-        passed: checks.iter().filter(|c| c.passed).count(),
-        total: checks.len(),
-        checks,
+        setting: setting_name(run.settings),
+        version: env!("CARGO_PKG_VERSION"),
+        passed: run.passed(),
+        total: run.checks.len(),
+        families: run
+            .family_seconds
+            .iter()
+            .map(|&(family, seconds)| FamilyTime { family, seconds })
+            .collect(),
+        checks: &run.checks,
     };
     serde_json::to_string_pretty(&r).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"))
 }
@@ -260,11 +535,12 @@ pub fn summary_table(checks: &[Check]) -> String {
     let mut out = String::new();
     for c in checks {
         out.push_str(&format!(
-            "{} {:<w$}  error {:>11} ≤ {:<10} {}\n",
+            "{} {:<w$}  error {:>11} ≤ {:<10} {:>9}  {}\n",
             if c.passed { "pass" } else { "FAIL" },
             c.id,
             number(c.error),
             number(c.tolerance),
+            seconds_text(c.seconds),
             c.what
         ));
     }

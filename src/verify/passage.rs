@@ -8,7 +8,7 @@
 use std::f64::consts::PI;
 
 use super::reference::SimplySupportedBeam;
-use super::{Check, Measure, Settings, check, failed};
+use super::{Check, Measure, Settings, check, failed, timed};
 use crate::analysis::footings::FootingResponse;
 use crate::analysis::modal::{Assembled, DampingFit, ModalSolution, assemble_case, damping_fit, solve_until_deck_mode};
 use crate::analysis::passage::{Prepared, SoilModel, Solver, acceleration_cutoff, case_options, transmitted_load};
@@ -23,6 +23,7 @@ use crate::interaction::contact::{Law, PAPER_HERTZ_STIFFNESS};
 use crate::interaction::passage::{self, History, Rails, Setup};
 use crate::interaction::structure::{FullStructure, ModalStructure, Structure};
 use crate::interaction::vehicle::{Vehicle, VehicleStepper};
+use crate::output::svg::{Plot, Series, Style};
 use crate::signal::octave::{band_of, third_octave};
 use crate::train::{self, Train};
 
@@ -103,12 +104,12 @@ fn history_error(computed: &[f64], reference: &[f64]) -> f64 {
 
 pub fn checks(settings: Settings) -> Vec<Check> {
     let mut out = Vec::new();
-    fryba(&mut out, settings);
-    beam_equivalent(&mut out, settings);
-    rigid_track(&mut out);
-    energy(&mut out, settings);
-    bridge(&mut out, settings);
-    soil(&mut out, settings);
+    timed(&mut out, |out| fryba(out, settings));
+    timed(&mut out, |out| beam_equivalent(out, settings));
+    timed(&mut out, rigid_track);
+    timed(&mut out, |out| energy(out, settings));
+    timed(&mut out, |out| bridge(out, settings));
+    timed(&mut out, |out| soil(out, settings));
     out
 }
 
@@ -467,6 +468,27 @@ fn fryba(out: &mut Vec<Check>, settings: Settings) {
         .collect();
     // No damping: the rails have no dashpots, and no Rayleigh term is added.
     let zero: SparseMatrix = combine(&[(0.0, &sys.c)]);
+    let fryba_plot = |path: &str, computed: &[f64]| {
+        let mut plot = Plot::new(
+            format!("One force crossing two rails of beams at α = {alpha}, {path}: midspan deflection"),
+            "time (s)",
+            "midspan vertical displacement (mm)",
+        );
+        let t: Vec<f64> = (0..computed.len()).map(|i| i as f64 * dt).collect();
+        plot.series.push(Series::line(
+            format!("hst, {path}"),
+            t.clone(),
+            computed.iter().map(|w| w * 1e3).collect(),
+        ));
+        plot.series.push(Series {
+            label: "Frýba (1972), modal closed form".into(),
+            x: t,
+            y: reference.iter().map(|w| w * 1e3).collect(),
+            style: Style::Dashed,
+        });
+        plot.vlines.push((span / speed, "the force leaves the span".into()));
+        plot
+    };
     if let Ok(full) = FullStructure::new(&sys.k, &sys.m, zero.clone(), dt, rl.dofs().to_vec(), vec![mid])
         && let Ok(h) = passage::run(&full, &rl, &vehicle, &stepper, &setup)
     {
@@ -483,7 +505,7 @@ fn fryba(out: &mut Vec<Check>, settings: Settings) {
                 Measure::Absolute,
                 5e-4,
                 "max |w − w_ref| / max |w_ref|, as fem.fryba_deflection: Newmark's period error at T1/2000 on the modes that carry the deflection",
-            ));
+            ).with_plot(fryba_plot("full path", &h.outputs[0][0])));
     }
     let count = 24;
     if let Ok((modes, _)) = lowest_modes_sparse(&sys.k, &sys.m, count, SubspaceSettings::default())
@@ -511,7 +533,7 @@ fn fryba(out: &mut Vec<Check>, settings: Settings) {
             Measure::Absolute,
             1e-3,
             "the full path's 5e-4 plus the residual flexibility's quasi-static stand-in for modes 13-60 (their dynamic share at α = 0.6 is below 1e-4 of the deflection)",
-        ));
+        ).with_plot(fryba_plot("reduced path", &h.outputs[0][0])));
     }
 }
 
@@ -934,6 +956,20 @@ fn bridge(out: &mut Vec<Check>, settings: Settings) {
                     .total_cmp(&y.peaks[0].acceleration_filtered)
             })
             .map_or(0.0, |r| r.speed);
+        let mut plot = Plot::new(
+            format!(
+                "Sweep: peak deck acceleration at {} against speed",
+                options.points[0].name
+            ),
+            "train speed (m/s)",
+            "max |a| (m/s², low-passed)",
+        );
+        plot.series.push(Series::line(
+            "hst, moving forces, reduced path",
+            results.iter().map(|r| r.speed).collect(),
+            results.iter().map(|r| r.peaks[0].acceleration_filtered).collect(),
+        ));
+        plot.vlines.push((v12, format!("V_1,2 = f1·d/2 = {v12:.2} m/s")));
         out.push(check(
             "passage.sweep_peak_at_v12",
             &format!(
@@ -949,6 +985,6 @@ fn bridge(out: &mut Vec<Check>, settings: Settings) {
             Measure::Absolute,
             step,
             "one speed step: the peak of a damped response to a row of loads lies at the resonance speed within a fraction of a percent",
-        ));
+        ).with_plot(plot));
     }
 }

@@ -4,7 +4,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::{Check, Measure, Settings, check};
+use super::{Check, Measure, Settings, check, timed};
 use crate::case::{BogieType, Car, CarEnd, TrainSpec};
 use crate::train::dynamics::{self, PAPER_HERTZ_STIFFNESS, Support};
 use crate::train::library::{self, HSLM_A};
@@ -86,6 +86,12 @@ fn frequencies_of(mb: &Multibody, support: Support, kind: dynamics::ModeKind) ->
 
 pub fn checks(_settings: Settings) -> Vec<Check> {
     let mut out = Vec::new();
+    timed(&mut out, all);
+    out
+}
+
+/// Every check of the family: they take milliseconds, so they are timed together.
+fn all(out: &mut Vec<Check>) {
     let paper = paper_train();
     let bogie = test_bogie();
     let car = single_car(&bogie);
@@ -529,5 +535,4 @@ pub fn checks(_settings: Settings) -> Vec<Check> {
             "a count",
         ));
     }
-    out
 }
