@@ -1,11 +1,12 @@
 //! The finite-element kernels at realistic sizes: assembly of a ~10 000-DOF solid model, dense
-//! factorisation of the effective matrix (faer against nalgebra where nalgebra is practical), one
-//! Newmark step, and the partial eigen solver for 20 modes.
+//! factorisation of the effective matrix (faer against nalgebra where nalgebra is practical), the
+//! solves with the factors, one Newmark step, and the partial eigen solver for 20 modes.
 
 use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use faer::linalg::solvers::Solve;
 use faer::{Col, Mat, Par, Side};
 use hst::fem::assembly::assemble;
 use hst::fem::damping::Rayleigh;
@@ -71,6 +72,22 @@ fn bench_fem(c: &mut Criterion) {
             });
         }
     }
+    g.finish();
+
+    // Solves with the factors at 4000: two triangular solves, n² entries of the factor read
+    // once each (128 MB), so bound by memory bandwidth.
+    let mut g = c.benchmark_group("fem/dense_solve");
+    let n = 4000;
+    let a = spd(n);
+    let rhs = Col::<f64>::from_fn(n, |i| (i as f64).cos());
+    let llt = a.llt(Side::Lower).unwrap();
+    let lu = a.partial_piv_lu();
+    g.bench_function(BenchmarkId::new("faer_cholesky_solve", n), |b| {
+        b.iter(|| llt.solve(black_box(&rhs)))
+    });
+    g.bench_function(BenchmarkId::new("faer_lu_solve", n), |b| {
+        b.iter(|| lu.solve(black_box(&rhs)))
+    });
     g.finish();
 
     // One Newmark step at 4000 DOFs: two products with n×n matrices and two triangular solves.

@@ -1,7 +1,7 @@
 //! The coupled vehicle-structure passage (`interaction`, `analysis::passage`): the contact solve
 //! of one step for the paper train's 52 contacts (linear and Hertz law), one Newmark step of the
-//! paper train's multibody model, one read of the paper case's unevenness profile (1000
-//! harmonics), and whole passages at 80 m/s on the modal path (small test case and paper case,
+//! paper train's multibody model, the generation of the paper case's unevenness profile (1000
+//! harmonics) and one read of it, and whole passages at 80 m/s on the modal path (small test case and paper case,
 //! smooth and uneven track) and on the full path (small test case). The passages' preparation
 //! (modes, factors, rail columns) is outside the timed loop; every passage bench reports its time
 //! steps as throughput, so criterion prints steps/s beside the time per passage.
@@ -183,6 +183,9 @@ fn bench_unevenness(c: &mut Criterion) {
     let case = load_case(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/paper-12m.hst"));
     let profile = Profile::new(case.unevenness.as_ref().unwrap());
     let mut group = c.benchmark_group("unevenness");
+    // Generation: 1000 harmonics' coefficients and the inverse FFT of the table a passage reads.
+    let spec = case.unevenness.clone().unwrap();
+    group.bench_function("generate_1000_harmonics", |b| b.iter(|| Profile::new(black_box(&spec))));
     // Along the track as an axle at 80 m/s and 1 ms steps, over the profile's whole period.
     let period = profile.period();
     let mut x = 0.0;

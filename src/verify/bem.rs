@@ -144,8 +144,14 @@ fn lag_sums(out: &mut Vec<Check>) {
 }
 
 /// Square mesh of 1 m elements over [−half, half]², the 1 m × 1 m patch centred on one element.
+#[cfg(test)]
 pub(crate) fn lamb_mesh(half: f64) -> SurfaceMesh {
-    surface_mesh(0.0, &[([-0.5, 0.5], [-0.5, 0.5])], &[], half - 0.5, 1.0)
+    lamb_mesh_of(half, 1.0)
+}
+
+/// Square mesh of elements of side `size` over [−half, half]², the 1 m × 1 m patch on its centre.
+fn lamb_mesh_of(half: f64, size: f64) -> SurfaceMesh {
+    surface_mesh(0.0, &[([-0.5, 0.5], [-0.5, 0.5])], &[], half - 0.5, size)
 }
 
 /// Nodal tractions of a downward pressure q on the patch |x|, |y| ≤ 0.5: p_z = −q at the
@@ -225,22 +231,33 @@ fn extrapolated_reference(mesh: &SurfaceMesh, p: &[f64], x_obs: [f64; 2], t: f64
     (4.0 * lamb_reference(mesh, p, 8, x_obs, t) - lamb_reference(mesh, p, 4, x_obs, t)) / 3.0
 }
 
-/// Lamb's problem for a patch step load: 5 m × 5 m mesh of 1 m elements, load p_z = −q on the 9
-/// nodes of the centre element (tapering to zero over the ring of elements around it; the
-/// reference convolves the same interpolated load), β = C_pΔt/l = 0.5.
+/// Lamb's problem for a patch step load: 5 m × 5 m mesh of 1 m elements (the full setting: 0.5 m),
+/// load p_z = −q on the nodes of the 1 m × 1 m patch (tapering to zero over the ring of elements
+/// around it; the reference convolves the same interpolated load), β = C_pΔt/l = 0.5.
 ///
 /// Window: the truncation is felt at an observation point once a P wave has gone from the load
-/// (which reaches |x| = 1.5 m) to the mesh edge (|x| = 2.5 m) and back to it:
-/// t_w = (1 m + d_edge)/C_p, 4.4 ms (7 steps) at the centre, 3.1 ms (5 steps) at (1, 0). Over the
-/// window the centre goes from rest through the P, S and Rayleigh arrivals to within 1.5 % of
-/// static, so the whole transient is compared. The figure goes on past the window (the full
-/// setting twice as far), where the truncated mesh is no longer Lamb's half-space.
+/// (which reaches |x| = 0.5 m + l) to the mesh edge (|x| = 2.5 m) and back to it:
+/// t_w = (2 m − l + d_edge)/C_p; with 1 m elements 4.4 ms (7 steps) at the centre and 3.1 ms (5
+/// steps) at (1, 0), with 0.5 m elements 16 and 12 steps. Over the window the centre goes from
+/// rest through the P, S and Rayleigh arrivals to within 1.5 % of static, so the whole transient
+/// is compared. The figure goes on past the window, where the truncated mesh is no longer Lamb's
+/// half-space.
 fn lamb_patch(out: &mut Vec<Check>, settings: Settings) {
-    let mesh = lamb_mesh(2.5);
-    let dt = 0.5 / SOIL.cp;
+    let half = 2.5;
+    let size = if settings.quick { 1.0 } else { 0.5 };
+    let mesh = lamb_mesh_of(half, size);
+    let beta = 0.5;
+    let dt = beta * size / SOIL.cp;
     let mut bem = Marching::with_rule(&mesh, SOIL, dt, 0.0, &lamb_rule());
     let p = patch_tractions(&mesh, 1.0);
-    let cases = [("centre", [0.0, 0.0], 7usize), ("offset", [1.0, 0.0], 5)];
+    let window = |x_obs: [f64; 2]| {
+        let d_edge = half - x_obs[0].abs().max(x_obs[1].abs());
+        ((half - 0.5 - size + d_edge) / (SOIL.cp * dt) + 1e-9).floor() as usize
+    };
+    let cases = [
+        ("centre", [0.0, 0.0], window([0.0, 0.0])),
+        ("offset", [1.0, 0.0], window([1.0, 0.0])),
+    ];
     let Some(ids) = cases
         .iter()
         .map(|(_, o, _)| mesh.node_at(o[0], o[1]))
@@ -253,7 +270,7 @@ fn lamb_patch(out: &mut Vec<Check>, settings: Settings) {
         ));
         return;
     };
-    let shown = if settings.quick { 12 } else { 24 };
+    let shown = (12.0 / size) as usize;
     // At rest before the load: both start at zero.
     let mut histories = vec![(vec![0.0], vec![0.0], vec![0.0]); cases.len()];
     for n in 1..=shown {
@@ -283,8 +300,11 @@ fn lamb_patch(out: &mut Vec<Check>, settings: Settings) {
             "time (ms)",
             "vertical displacement, downwards (nm)",
         );
-        plot.series
-            .push(Series::line("boundary elements (β = 0.5)", ms.clone(), nm(computed)));
+        plot.series.push(Series::line(
+            format!("boundary elements ({size} m elements, β = {beta})"),
+            ms.clone(),
+            nm(computed),
+        ));
         plot.series.push(Series {
             label: "Lamb's problem (Kausel's closed form over the patch)".into(),
             x: ms.clone(),
@@ -297,8 +317,11 @@ fn lamb_patch(out: &mut Vec<Check>, settings: Settings) {
                 &format!("bem.lamb_patch_{name}"),
                 &format!(
                     "relative L2 error of the vertical displacement history at ({}, {}) m under a 1 m × 1 m patch \
-                     step load, first {window} steps (until the mesh edge is felt), 5 m × 5 m mesh of 1 m elements, β = 0.5",
-                    x_obs[0], x_obs[1]
+                     step load, first {window} steps (until the mesh edge is felt), 5 m × 5 m mesh of {size} m elements \
+                     ({} nodes), β = {beta}",
+                    x_obs[0],
+                    x_obs[1],
+                    mesh.nodes.len()
                 ),
                 "Lamb's problem: Kausel's closed form (verify::lamb, itself checked against Pekeris 1955) convolved \
                  over the same interpolated load, Richardson from 4 and 8 sub-squares",
@@ -307,9 +330,9 @@ fn lamb_patch(out: &mut Vec<Check>, settings: Settings) {
                 "",
                 Measure::Absolute,
                 0.04,
-                "the response rises over 3-4 steps with C_sΔt = 0.25 m and 0.5 m node spacing: linear-in-time and \
-                 quadratic-in-space interpolation errors of 1-3 % (halving l at the same β: 0.77 % and 1.7 %, \
-                 against 1.3 % and 2.8 %); the quadrature adds < 0.5 %, the reference < 0.05 %",
+                "with 1 m elements the response rises over 3-4 steps with C_sΔt = 0.25 m and 0.5 m node spacing: \
+                 linear-in-time and quadratic-in-space interpolation errors of 1-3 % (1.3 % and 2.8 %; halving l at \
+                 the same β, the full setting, halves them); the quadrature adds < 0.5 %, the reference < 0.05 %",
             )
             .with_plot(plot),
         );
