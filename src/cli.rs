@@ -234,7 +234,17 @@ fn verify(out: &Path, quick: bool, only: Option<&str>, io: &mut Io) -> Exit {
         return Exit::Usage;
     }
     let settings = verify::Settings { quick };
-    let run = verify::run_timed(settings, only);
+    let stderr = &mut io.stderr;
+    let started = std::time::Instant::now();
+    let run = verify::run_reporting(settings, only, &mut |family, checks| {
+        let passed = checks.iter().filter(|c| c.passed).count();
+        let _ = writeln!(
+            stderr,
+            "verify: {family}: {passed} of {} passed ({} so far)",
+            checks.len(),
+            verify::seconds_text(started.elapsed().as_secs_f64())
+        );
+    });
     let _ = write!(io.stdout, "{}", verify::summary_table(&run.checks));
     let figures = verify::figures(&run.checks);
     let written = std::fs::create_dir_all(out.join("figures")).and_then(|()| {

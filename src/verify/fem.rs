@@ -665,6 +665,31 @@ fn rayleigh(out: &mut Vec<Check>) {
     let norm_a = a.norm_l2();
     let lambda1 = zetas.first().map_or(1.0, |x| x.0);
     let tolerance = 10.0 * f64::EPSILON * norm_a / lambda1;
+    let mut plot = Plot::new(
+        "Rayleigh damping of the beam: ζ = 2 % at modes 1 and 4",
+        "frequency (Hz)",
+        "damping ratio ζ (%)",
+    );
+    let tau = std::f64::consts::TAU;
+    let top = zetas.iter().take(6).last().map_or(1.0, |x| x.0);
+    let curve: Vec<f64> = (1..=200).map(|i| top * 1.1 * i as f64 / 200.0).collect();
+    plot.series.push(Series {
+        label: "hst, complex eigenvalues of the damped beam".into(),
+        x: zetas.iter().take(6).map(|x| x.0 / tau).collect(),
+        y: zetas.iter().take(6).map(|x| 100.0 * x.1).collect(),
+        style: Style::Points,
+    });
+    plot.series.push(Series {
+        label: "ζ(ω) = α0/(2ω) + α1ω/2 (paper Eq. 4)".into(),
+        x: curve.iter().map(|w| w / tau).collect(),
+        y: curve
+            .iter()
+            .map(|&w| 100.0 * reference::rayleigh_zeta(a0, a1, w))
+            .collect(),
+        style: Style::Dashed,
+    });
+    plot.y_range = Some((0.0, 10.0));
+    plot.hlines.push((2.0, "the target, 2 %".into()));
     out.push(check(
         "fem.rayleigh_modal_damping",
         "damping ratio of the 6 lowest modes from the complex eigenvalues of the damped beam (worst absolute difference)",
@@ -675,7 +700,7 @@ fn rayleigh(out: &mut Vec<Check>) {
         Measure::Absolute,
         tolerance,
         "10 ε ‖A‖ / |λ_1|: the eigenvalue perturbation of a backward-stable solver on the 2n state matrix",
-    ));
+    ).with_plot(plot));
     let z4 = zetas.get(3).map_or(f64::NAN, |x| x.1);
     out.push(check(
         "fem.rayleigh_exact_at_mode_4",

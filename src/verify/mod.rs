@@ -329,12 +329,19 @@ impl Run {
 
 /// Runs the families (all, or the one named `only`), each check timed.
 pub fn run_timed(settings: Settings, only: Option<&str>) -> Run {
+    run_reporting(settings, only, &mut |_, _| {})
+}
+
+/// As [`run_timed`], calling `done` after each family with its name and its checks.
+pub fn run_reporting(settings: Settings, only: Option<&str>, done: &mut dyn FnMut(&str, &[Check])) -> Run {
     let mut checks = Vec::new();
     let mut family_seconds = Vec::new();
     for fam in FAMILIES.iter().filter(|f| only.is_none_or(|o| o == f.name)) {
         let start = Instant::now();
+        let first = checks.len();
         checks.extend((fam.run)(settings));
         family_seconds.push((fam.name, start.elapsed().as_secs_f64()));
+        done(fam.name, &checks[first..]);
     }
     Run {
         settings,
@@ -371,7 +378,8 @@ fn setting_name(settings: Settings) -> &'static str {
     if settings.quick { "quick" } else { "full" }
 }
 
-fn seconds_text(s: f64) -> String {
+/// A duration for people: ms below 10 ms, s below 100 s, else minutes.
+pub fn seconds_text(s: f64) -> String {
     if s < 0.01 {
         format!("{:.1} ms", s * 1e3)
     } else if s < 100.0 {
