@@ -161,7 +161,7 @@ const TOPIC_PREFIXES: &[(&str, &str)] = &[
     ("fem.winkler_", "moving_load"),
     ("fem.moving_mass", "moving_load"),
     ("passage.fryba_", "moving_load"),
-    ("passage.moving_forces_3d_vs_beam", "moving_load"),
+    ("passage.moving_forces_", "moving_load"),
     ("fem.rayleigh_", "damping"),
     ("bridge.receptance_damping", "damping"),
     ("fem.row_of_forces_resonance", "resonance"),

@@ -288,64 +288,66 @@ fn reduced_soil(
     }
 }
 
-/// Moving forces on the paper's track-bridge against the same on a beam model: the train's axle
-/// loads crossing the 3D model (full path, fixed base) against Frýba's series for a simply
-/// supported beam of the same span whose first mode is the 3D model's first deck mode (its
-/// frequency, its modal mass at midspan m L / 2 = 1/φ_mid² for the M-normalised shape, and its
-/// damping ratio φᵀCφ/2ω), the beam's first mode only.
+/// Moving forces on the paper's track-bridge against the mode-acceleration solution (Williams
+/// 1945; Craig & Kurdila, *Fundamentals of Structural Dynamics*, §14.4): the deck's first mode
+/// dynamic, every other mode quasi-static. The quasi-static part is the output's static influence
+/// line along the rails, one static solve by reciprocity (K u = e_out gives the output's
+/// deflection under a unit load anywhere); the first mode's dynamic increment is a single degree
+/// of freedom under the mode's own generalised force Σ P φ1(x_a(t)), integrated exactly for a
+/// force linear between samples (`reference::sdof_piecewise_linear`), not by the Newmark
+/// scheme under test. The loads are placed on the rails exactly as the passage places them
+/// (the rails' shape functions, half the axle load per wheel, the preload beyond the model's
+/// ends).
+///
+/// The first version of this check compared with Frýba's simply supported beam with the 3D
+/// model's first mode (its frequency, modal mass and damping). That reference held within 5 %
+/// on the coarse test deck but not on the paper's refined one (6.5 % at 0.8 V_1,2, 8.4 % at
+/// 0.6): a 3D deck's midspan deflection is not one sine mode (the bearings' compliance, the
+/// slab's transverse bending under the rails, the higher modes' static share). The beam's value
+/// is still reported beside.
 fn beam_equivalent(out: &mut Vec<Check>, settings: Settings) {
     let (case, mut options) = bridge_case(settings);
     options.free_vibration = 0.5;
     options.model = VehicleModel::Force;
-    let id = |name: &str| format!("passage.moving_forces_3d_vs_beam_{name}");
+    let id = |name: &str| format!("passage.moving_forces_mode_acceleration_{name}");
+    let what = "moving forces against the mode-acceleration solution";
     let (Ok(a), Some(Ok(tr))) = (
         assemble_case(&case, Parts::default()),
         case.train.as_ref().map(train::build),
     ) else {
-        out.push(failed(
-            &id("away"),
-            "moving forces against a beam",
-            "the model or the train",
-        ));
+        out.push(failed(&id("away"), what, "the model or the train"));
         return;
     };
     let (Ok(modes), Some(point)) = (
         solve_until_deck_mode(&a, 12, case.bridge.damping.modes[1], 96),
         options.points.first().cloned(),
     ) else {
-        out.push(failed(&id("away"), "moving forces against a beam", "the modes"));
+        out.push(failed(&id("away"), what, "the modes"));
         return;
     };
-    let (Ok(fit), Some(m1), Some(node)) = (
-        damping_fit(&case.bridge, &modes),
-        modes.deck_mode(1),
-        a.bridge.locate(&point),
-    ) else {
-        out.push(failed(
-            &id("away"),
-            "moving forces against a beam",
-            "the first deck mode",
-        ));
+    let (Ok(fit), Some(m1)) = (damping_fit(&case.bridge, &modes), modes.deck_mode(1)) else {
+        out.push(failed(&id("away"), what, "the first deck mode"));
         return;
     };
-    let Some(dof) = a.system.dofs.index((node, 2)).ok().flatten() else {
+    let Some((phi, omega, zeta, dof)) = mode_at(&a, &modes, &fit, m1, &point) else {
+        out.push(failed(&id("away"), what, "the output point"));
         return;
     };
     let Ok(p) = Prepared::new(&a, &modes, &fit, &tr, &options, Solver::Full) else {
-        out.push(failed(
-            &id("away"),
-            "moving forces against a beam",
-            "the passage's set-up",
-        ));
+        out.push(failed(&id("away"), what, "the passage's set-up"));
         return;
     };
     let n = a.system.dofs.len();
-    let phi: Vec<f64> = (0..n).map(|i| modes.shapes[(i, m1)]).collect();
-    let c = crate::fem::sparse::rayleigh_sparse(&fit.rayleigh(), &a.system.m, &a.system.k, &a.system.c);
-    let mut cphi = vec![0.0; n];
-    crate::fem::sparse::sparse_mul(&c, &phi, &mut cphi);
-    let omega = modes.omega[m1];
-    let zeta = phi.iter().zip(&cphi).map(|(x, y)| x * y).sum::<f64>() / (2.0 * omega);
+    // The output's static influence line: u = K⁻¹ e_out, read along the rails.
+    let Ok(factor) = crate::fem::sparse::SparseFactor::new(&a.system.k) else {
+        out.push(failed(&id("away"), what, "the static factor of K"));
+        return;
+    };
+    let mut influence = faer::Col::<f64>::zeros(n);
+    influence[dof] = 1.0;
+    factor.solve_col_in_place(&mut influence);
+    let influence: Vec<f64> = (0..n).map(|i| influence[i]).collect();
+    // Frýba's one-mode beam, for comparison only.
     let span = a.bridge.span;
     let mass = 2.0 / (span * phi[dof] * phi[dof]);
     let k = PI * PI / (span * span);
@@ -359,34 +361,20 @@ fn beam_equivalent(out: &mut Vec<Check>, settings: Settings) {
     let loads: Vec<(f64, f64)> = p.vehicle.axles.iter().map(|x| (x.offset, x.static_load)).collect();
     let x_bearing = a.bridge.model_x(0.0);
     let v12 = modes.frequencies[m1] * tr.characteristic_distance() / 2.0;
-    // The deck's mode at its end over the bearings, against midspan: the bearings' compliance,
-    // which the beam's sine leaves out.
-    let end = crate::case::Point {
-        name: "deck end".into(),
-        x: 0.0,
-        ..point.clone()
-    };
-    let at_end = a
-        .bridge
-        .locate(&end)
-        .and_then(|nd| a.system.dofs.index((nd, 2)).ok().flatten())
-        .map_or(f64::NAN, |d| phi[d] / phi[dof]);
-    // Not at V_1,2: there the beam on rigid supports is no reference for this deck. With
-    // θ = ω1 L / v = 8.06 the sine's harmonic of one crossing nearly cancels (cos θ/2 = −0.63),
-    // so the mode's 8 % at the bearings (their compliance) changes the resonant input by tens of
-    // per cent (about −30 % for a uniform 8 % offset over the span): the 3D deck's resonant
-    // peak is 12 % under the beam's. Off resonance the quasi-static influence line dominates.
-    for (name, v) in [("away", 0.8 * v12), ("slow", 0.6 * v12)] {
+    for (name, v) in [("resonance", v12), ("away", 0.8 * v12), ("slow", 0.6 * v12)] {
         let Ok(r) = p.run(v, None) else {
-            out.push(failed(&id(name), "moving forces against a beam", "the passage failed"));
+            out.push(failed(&id(name), what, "the passage failed"));
             continue;
         };
         let u = &r.history.outputs[0][0];
         let u0 = u[0];
         let computed = u.iter().fold(0.0f64, |m, x| m.max((x - u0).abs()));
+        let reference = mode_acceleration(&p, v, r.history.time.len(), &influence, &phi, phi[dof], omega, zeta);
+        let r0 = reference.first().copied().unwrap_or(0.0);
+        let expected = reference.iter().fold(0.0f64, |m, x| m.max((x - r0).abs()));
         // The first axle enters the span at t₀ = (x_bearing − start)/v.
         let t0 = (x_bearing - p.start) / v;
-        let expected = r
+        let fryba = r
             .history
             .time
             .iter()
@@ -398,27 +386,170 @@ fn beam_equivalent(out: &mut Vec<Check>, settings: Settings) {
                 }
             })
             .fold(0.0f64, f64::max);
-        out.push(check(
-            &id(name),
-            &format!(
-                "max |u| at {} (change from the start), the train's {} axle loads as moving forces at {v:.2} m/s ({}) on the 3D track-bridge (full path, fixed base) against a simply supported beam with the 3D model's first deck mode ({:.3} Hz, modal mass {:.0} kg, ζ {:.3} %; the 3D mode at the deck's end is {:.1} % of midspan)",
-                point.name,
-                loads.len(),
-                if name == "away" { "0.8 V_1,2" } else { "0.6 V_1,2" },
-                modes.frequencies[m1],
-                mass * span / 2.0,
-                100.0 * zeta,
-                100.0 * at_end
-            ),
-            "Frýba's series for a row of moving forces on a simply supported beam, its first mode (module reference)",
-            computed,
-            expected,
-            "m",
-            Measure::Relative,
-            0.05,
-            "the beam's one mode leaves out the higher deck modes (the third gives 1.2 % of a beam's static midspan deflection), the bearings' compliance (the mode's 8 % at the deck's ends) and the track, whose rails spread each load over about a metre and carry it a little beyond the bearings; at V_1,2 these change the resonant input by tens of per cent, so the check is off resonance",
+        let label = match name {
+            "resonance" => "V_1,2",
+            "away" => "0.8 V_1,2",
+            _ => "0.6 V_1,2",
+        };
+        let mut plot = Plot::new(
+            format!("Moving forces at {v:.2} m/s ({label}): the deck's midspan"),
+            "time (s)",
+            "change of the vertical displacement (mm)",
+        );
+        plot.series.push(Series::line(
+            "hst, full path (3D track-bridge)",
+            r.history.time.clone(),
+            u.iter().map(|x| 1e3 * (x - u0)).collect(),
         ));
+        plot.series.push(Series {
+            label: "mode acceleration: first mode exact, the others quasi-static".into(),
+            x: r.history.time.clone(),
+            y: reference.iter().map(|x| 1e3 * (x - r0)).collect(),
+            style: Style::Dashed,
+        });
+        out.push(
+            check(
+                &id(name),
+                &format!(
+                    "max |u| at {} (change from the start), the train's {} axle loads as moving forces at {v:.2} m/s ({label}) on the 3D \
+                     track-bridge (full path, fixed base); Frýba's one-mode beam with the same mode ({:.3} Hz, modal mass {:.0} kg, \
+                     ζ {:.3} %) gives {:.3} mm ({:+.1} %)",
+                    point.name,
+                    loads.len(),
+                    modes.frequencies[m1],
+                    mass * span / 2.0,
+                    100.0 * zeta,
+                    1e3 * fryba,
+                    100.0 * (fryba / computed - 1.0),
+                ),
+                "mode acceleration (Williams 1945): the model's static influence line of the output along the rails (one \
+                 static solve, by reciprocity) plus the first deck mode's dynamic increment, a single degree of freedom \
+                 under Σ P φ1(x_a(t)) integrated exactly (Nigam & Jennings 1969) at a tenth of the passage's step",
+                computed,
+                expected,
+                "m",
+                Measure::Relative,
+                0.02,
+                "what the reference leaves out: the dynamic increment of the modes above the first, whose quasi-static \
+                 share of the midspan deflection is under 10 % and whose dynamic amplification is (f/f_j)² ≈ 0.2 at the \
+                 loads' dominant frequency near f1 and f_j ≥ 2 f1 for the bending modes (the torsional mode is not seen on \
+                 the centreline); the Newmark step's period error at 1 ms (under 0.1 % for the first mode)",
+            )
+            .with_plot(plot),
+        );
     }
+}
+
+/// The generalised force Σ_wheels F_w vᵀN(x_w) of each vector v (over the model's DOFs) at
+/// `samples` times kΔ from t = 0, every wheel force F_w = −P/2 (downwards, z up) placed on the
+/// rails as the passage places it: the rails' shape functions, and beyond the model's ends the
+/// preload on the end node within `PRELOAD`.
+fn wheel_forces(p: &Prepared, speed: f64, step: f64, samples: usize, vectors: &[&[f64]]) -> Vec<Vec<f64>> {
+    let rails = &p.rails;
+    let (x0, x1) = rails.joins;
+    let mut weights = Vec::new();
+    let mut out = vec![Vec::with_capacity(samples); vectors.len()];
+    let mut sums = vec![0.0; vectors.len()];
+    for k in 0..samples {
+        let front = p.start + speed * k as f64 * step;
+        sums.fill(0.0);
+        for axle in &p.vehicle.axles {
+            let x = front - axle.offset;
+            let force = -0.5 * axle.static_load;
+            for rail in 0..2 {
+                let mut scale = 1.0;
+                rails.weights(rail, x, &mut weights);
+                if weights.is_empty() {
+                    let (join, d) = if x < x0 { (x0, x0 - x) } else { (x1, x - x1) };
+                    if d >= passage::PRELOAD {
+                        continue;
+                    }
+                    scale = 0.5 * (1.0 + (PI * d / passage::PRELOAD).cos());
+                    rails.weights(rail, join, &mut weights);
+                }
+                for &(l, w) in weights.iter() {
+                    let d = rails.dofs()[l];
+                    for (sum, v) in sums.iter_mut().zip(vectors) {
+                        *sum += force * scale * w * v[d];
+                    }
+                }
+            }
+        }
+        for (o, &sum) in out.iter_mut().zip(&sums) {
+            o.push(sum);
+        }
+    }
+    out
+}
+
+/// Sub-steps of the exact single degrees of freedom per step of a passage: their force is linear
+/// between these samples.
+const SUB: usize = 10;
+
+/// The mode-acceleration history of the output at the `samples` times of a passage (step p.dt):
+/// Σ_wheels F_w IL(x_w) − φ_out F1/ω² + φ_out q, with F1 = Σ_wheels F_w φ1(x_w) and
+/// q̈ + 2ζωq̇ + ω²q = F1 from the static state, marched exactly at a tenth of the passage's step.
+#[allow(clippy::too_many_arguments)]
+fn mode_acceleration(
+    p: &Prepared,
+    speed: f64,
+    samples: usize,
+    influence: &[f64],
+    phi: &[f64],
+    phi_out: f64,
+    omega: f64,
+    zeta: f64,
+) -> Vec<f64> {
+    let fine = p.dt / SUB as f64;
+    let fine_samples = (samples.max(1) - 1) * SUB + 1;
+    let forces = wheel_forces(p, speed, fine, fine_samples, &[influence, phi]);
+    let (statics, force) = (&forces[0], &forces[1]);
+    let q0 = force[0] / (omega * omega);
+    let (q, _) = super::reference::sdof_piecewise_linear(omega, zeta, fine, force, q0, 0.0);
+    (0..samples)
+        .map(|k| statics[k * SUB] - phi_out * force[k * SUB] / (omega * omega) + phi_out * q[k * SUB])
+        .collect()
+}
+
+/// The output's acceleration at the `samples` times of a passage by modal superposition of the
+/// given modes (shape, ω, ζ, the shape at the output), each an exact single degree of freedom
+/// under its own generalised force, from the static state.
+fn modal_acceleration(p: &Prepared, speed: f64, samples: usize, modes: &[(Vec<f64>, f64, f64, f64)]) -> Vec<f64> {
+    let fine = p.dt / SUB as f64;
+    let fine_samples = (samples.max(1) - 1) * SUB + 1;
+    let vectors: Vec<&[f64]> = modes.iter().map(|m| m.0.as_slice()).collect();
+    let forces = wheel_forces(p, speed, fine, fine_samples, &vectors);
+    let mut a = vec![0.0; samples];
+    for ((_, omega, zeta, at_out), force) in modes.iter().zip(&forces) {
+        let q0 = force[0] / (omega * omega);
+        let (_, acc) = super::reference::sdof_piecewise_linear(*omega, *zeta, fine, force, q0, 0.0);
+        for (k, ak) in a.iter_mut().enumerate() {
+            *ak += at_out * acc[k * SUB];
+        }
+    }
+    a
+}
+
+/// Mode `m1` at the output point: its M-normalised shape, ω, ζ = φᵀCφ/2ω with the case's
+/// Rayleigh damping and the model's dashpots (their coupling of the modes left out), and the
+/// output's DOF.
+fn mode_at(
+    a: &Assembled,
+    modes: &ModalSolution,
+    fit: &DampingFit,
+    m1: usize,
+    point: &crate::case::Point,
+) -> Option<(Vec<f64>, f64, f64, usize)> {
+    let node = a.bridge.locate(point)?;
+    let dof = a.system.dofs.index((node, 2)).ok().flatten()?;
+    let n = a.system.dofs.len();
+    let phi: Vec<f64> = (0..n).map(|i| modes.shapes[(i, m1)]).collect();
+    let c = crate::fem::sparse::rayleigh_sparse(&fit.rayleigh(), &a.system.m, &a.system.k, &a.system.c);
+    let mut cphi = vec![0.0; n];
+    crate::fem::sparse::sparse_mul(&c, &phi, &mut cphi);
+    let omega = modes.omega[m1];
+    let zeta = phi.iter().zip(&cphi).map(|(x, y)| x * y).sum::<f64>() / (2.0 * omega);
+    Some((phi, omega, zeta, dof))
 }
 
 /// One force P crossing the pair of rails at α = 0.6, undamped: the full and the modal path
@@ -947,7 +1078,36 @@ fn bridge(out: &mut Vec<Check>, settings: Settings) {
             .filter_map(|&v| modal.run_vehicle(&fv, &fs, &[], v, None).ok())
             .collect()
     };
-    if results.len() == speeds.len() {
+    // The reference: modal superposition of the modes up to the acceleration band's upper
+    // frequency, each an exact single degree of freedom under its own generalised force, over
+    // the same speeds. Eq. 19's V_1,2 is the first-order estimate of the peak: the spectrum of
+    // one crossing slopes across the resonance, and the higher modes add to the acceleration.
+    let cutoff = acceleration_cutoff(&modes);
+    let mode_peak = options.points.first().map(|point| {
+        let band: Vec<(Vec<f64>, f64, f64, f64)> = (0..modes.omega.len())
+            .filter(|&j| modes.frequencies[j] <= cutoff)
+            .filter_map(|j| mode_at(&a, &modes, &fit, j, point).map(|(phi, w, z, dof)| (phi.clone(), w, z, phi[dof])))
+            .collect();
+        let curve: Vec<(f64, f64)> = {
+            use rayon::prelude::*;
+            speeds
+                .par_iter()
+                .map(|&v| {
+                    let samples = modal.steps_for(v, modal.train_length) + 1;
+                    let acc = modal_acceleration(&modal, v, samples, &band);
+                    (v, acc.iter().fold(0.0f64, |m, x| m.max(x.abs())))
+                })
+                .collect()
+        };
+        (curve, band.len())
+    });
+    if results.len() == speeds.len()
+        && let Some((mode_peak, band_modes)) = mode_peak
+    {
+        let reference_best = mode_peak
+            .iter()
+            .max_by(|x, y| x.1.total_cmp(&y.1))
+            .map_or(f64::NAN, |x| x.0);
         let best = results
             .iter()
             .max_by(|x, y| {
@@ -969,22 +1129,36 @@ fn bridge(out: &mut Vec<Check>, settings: Settings) {
             results.iter().map(|r| r.speed).collect(),
             results.iter().map(|r| r.peaks[0].acceleration_filtered).collect(),
         ));
+        plot.series.push(Series {
+            label: format!("modal superposition of the {band_modes} modes up to {cutoff:.0} Hz, each exact"),
+            x: mode_peak.iter().map(|x| x.0).collect(),
+            y: mode_peak.iter().map(|x| x.1).collect(),
+            style: Style::Dashed,
+        });
         plot.vlines.push((v12, format!("V_1,2 = f1·d/2 = {v12:.2} m/s")));
         out.push(check(
-            "passage.sweep_peak_at_v12",
+            "passage.sweep_peak_speed",
             &format!(
-                "speed of the largest max |a| at {} of a sweep every {step} m/s from {:.1} to {:.1} m/s (moving forces of the paper's train, reduced path)",
+                "speed of the largest max |a| at {} of a sweep every {step} m/s from {:.1} to {:.1} m/s (moving forces of the paper's train, reduced path); \
+                 V_1,2 = f1 d / 2 (paper Eq. 19, f1 = {f1:.3} Hz, d = 18.7 m) is {v12:.2} m/s, {:+.2} % from the peak",
                 options.points[0].name,
                 speeds[0],
-                speeds[speeds.len() - 1]
+                speeds[speeds.len() - 1],
+                100.0 * (v12 / best - 1.0)
             ),
-            &format!("V_1,2 = f1 d / 2 (paper Eq. 19) with the model's f1 = {f1:.3} Hz and d = 18.7 m (the paper's distance between bogies)"),
+            &format!(
+                "the speed of the largest max |a| over the same speeds by modal superposition of the {band_modes} modes up \
+                 to {cutoff:.0} Hz, each a single degree of freedom under Σ P φ_j(x_a(t)) integrated exactly (Nigam & \
+                 Jennings 1969), unfiltered. Eq. 19's V_1,2 is the first-order estimate of the peak: the spectrum of one \
+                 crossing slopes across the resonance, and the higher modes add to the acceleration"
+            ),
             best,
-            v12,
+            reference_best,
             "m/s",
             Measure::Absolute,
             step,
-            "one speed step: the peak of a damped response to a row of loads lies at the resonance speed within a fraction of a percent",
+            "one speed step: both are read on the same grid, and near the peak neighbouring speeds differ by less than \
+             the higher modes add to the band-limited acceleration",
         ).with_plot(plot));
     }
 }
