@@ -671,7 +671,7 @@ fn rayleigh(out: &mut Vec<Check>) {
         "damping ratio ζ (%)",
     );
     let tau = std::f64::consts::TAU;
-    let top = zetas.iter().take(6).last().map_or(1.0, |x| x.0);
+    let top = zetas.iter().take(6).next_back().map_or(1.0, |x| x.0);
     let curve: Vec<f64> = (1..=200).map(|i| top * 1.1 * i as f64 / 200.0).collect();
     plot.series.push(Series {
         label: "hst, complex eigenvalues of the damped beam".into(),
