@@ -10,6 +10,7 @@ pub mod bridge;
 pub mod case;
 pub mod cli;
 pub mod dsl;
+pub mod eurocode;
 pub mod excitation;
 pub mod fem;
 pub mod interaction;

@@ -43,7 +43,17 @@ fn every_family_is_tested() {
     let names: Vec<&str> = verify::FAMILIES.iter().map(|f| f.name).collect();
     assert_eq!(
         names,
-        ["train", "fem", "bridge", "bem", "lamb", "soil", "unevenness", "passage"],
+        [
+            "train",
+            "fem",
+            "bridge",
+            "bem",
+            "lamb",
+            "soil",
+            "unevenness",
+            "passage",
+            "eurocode"
+        ],
         "add a test below for each new family"
     );
 }
@@ -86,4 +96,9 @@ fn unevenness() {
 #[test]
 fn passage() {
     run_family("passage");
+}
+
+#[test]
+fn eurocode() {
+    run_family("eurocode");
 }

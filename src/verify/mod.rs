@@ -12,6 +12,7 @@
 
 pub mod bem;
 pub mod bridge;
+pub mod eurocode;
 pub mod fem;
 pub mod lamb;
 pub mod passage;
@@ -152,6 +153,10 @@ pub const TOPICS: &[Topic] = &[
         name: "reduced",
         doc: "the reduced paths against their reference paths",
     },
+    Topic {
+        name: "eurocode",
+        doc: "the EN 1991-2 dynamic check: Table 6.6, Δζ, the simplified methods DER and LIR",
+    },
 ];
 
 /// Id prefixes and their topic; the first that matches wins.
@@ -185,6 +190,7 @@ const TOPIC_PREFIXES: &[(&str, &str)] = &[
     ("passage.soil_starts_at_rest", "coupling"),
     ("passage.modal_vs_full", "reduced"),
     ("passage.soil_reduced_vs_full", "reduced"),
+    ("eurocode.", "eurocode"),
 ];
 
 /// The topic of a check id, "" if none matches.
@@ -310,6 +316,11 @@ pub const FAMILIES: &[Family] = &[
         doc: "train passages (paper §§3-4.3): the coupled step against Frýba, the train on a rigid track, the energy balance, the reduced path against the full path, moving forces against the multibody train (Fig. 9), the resonance peak (Eq. 19)",
         run: passage::checks,
     },
+    Family {
+        name: "eurocode",
+        doc: "the EN 1991-2 dynamic check's rules and simplified methods: Table 6.6 and Δζ against the formulas, DER and LIR against the exact residual vibration of one load",
+        run: eurocode::checks,
+    },
 ];
 
 /// The outcome of a run: the checks, and each family's run time.
@@ -378,9 +389,11 @@ fn setting_name(settings: Settings) -> &'static str {
     if settings.quick { "quick" } else { "full" }
 }
 
-/// A duration for people: ms below 10 ms, s below 100 s, else minutes.
+/// A duration for people: µs below 1 ms, ms below 10 ms, s below 100 s, else minutes.
 pub fn seconds_text(s: f64) -> String {
-    if s < 0.01 {
+    if s < 1e-3 {
+        format!("{:.0} µs", s * 1e6)
+    } else if s < 0.01 {
         format!("{:.1} ms", s * 1e3)
     } else if s < 100.0 {
         format!("{s:.2} s")

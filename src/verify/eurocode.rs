@@ -1,0 +1,168 @@
+//! The EN 1991-2 dynamic check's rules and simplified methods (`crate::eurocode`): Table 6.6
+//! and Δζ against the standard's formulas evaluated by hand, and DER and LIR against the exact
+//! residual vibration of one load (Frýba's closed form, `verify::reference`).
+
+use super::reference::SimplySupportedBeam;
+use super::{Check, Measure, Settings, check, timed};
+use crate::eurocode::simplified::{der, lir};
+use crate::eurocode::{DeckType, additional_damping, table_6_6};
+use crate::output::svg::{Plot, Series, Style};
+
+/// Runs the family.
+pub fn checks(_settings: Settings) -> Vec<Check> {
+    let mut out = Vec::new();
+    timed(&mut out, damping);
+    timed(&mut out, simplified_single_load);
+    out
+}
+
+fn damping(out: &mut Vec<Check>) {
+    // ζ in % at L = 5, 10, 15, 20, 40 m, by hand from ζ₀ + c(20 − L) below 20 m.
+    let spans = [5.0, 10.0, 15.0, 20.0, 40.0];
+    let table: [(&str, DeckType, [f64; 5]); 3] = [
+        (
+            "steel_composite",
+            DeckType::SteelComposite,
+            [2.375, 1.75, 1.125, 0.5, 0.5],
+        ),
+        (
+            "prestressed_concrete",
+            DeckType::PrestressedConcrete,
+            [2.05, 1.7, 1.35, 1.0, 1.0],
+        ),
+        (
+            "reinforced_concrete",
+            DeckType::ReinforcedConcrete,
+            [2.55, 2.2, 1.85, 1.5, 1.5],
+        ),
+    ];
+    for (name, deck, by_hand) in table {
+        let worst = spans
+            .iter()
+            .zip(by_hand)
+            .map(|(&l, z)| (100.0 * table_6_6(deck, l) - z).abs())
+            .fold(0.0f64, f64::max);
+        out.push(check(
+            &format!("eurocode.table_6_6_{name}"),
+            &format!(
+                "largest difference of the damping lower bound ζ (%) of a {} deck at L = 5, 10, 15, 20, 40 m",
+                name.replace('_', " ")
+            ),
+            &format!("EN 1991-2 Table 6.6 (references.md §2), by hand: {by_hand:?} %"),
+            worst,
+            0.0,
+            "%",
+            Measure::Absolute,
+            1e-12,
+            "the same linear formula: round-off only",
+        ));
+    }
+    // Δζ (%) of (6.13) by hand at L = 5, 10, 15, 20, 29 m; zero from 30 m.
+    let by_hand = [
+        (5.0, 0.0775 / 0.701375),
+        (10.0, 0.123 / 0.374),
+        (15.0, 0.1365 / 0.209125),
+        (20.0, 0.118 / 0.398),
+        (29.0, 0.00406 / 2.239895),
+        (30.0, 0.0),
+        (45.0, 0.0),
+    ];
+    let worst = by_hand
+        .iter()
+        .map(|&(l, dz)| (100.0 * additional_damping(l) - dz).abs())
+        .fold(0.0f64, f64::max);
+    out.push(check(
+        "eurocode.additional_damping",
+        "largest difference of the additional damping Δζ (%) for moving-force models at L = 5, 10, 15, 20, 29, 30, 45 m",
+        "EN 1991-2 (6.13), Figure 6.15, by hand: Δζ = (0.0187L − 0.00064L²)/(1 − 0.0441L − 0.0044L² + 0.000255L³) %, \
+         numerator and denominator evaluated separately (0.1105, 0.3289, 0.6527, 0.2965, 0.0018, 0, 0 %)",
+        worst,
+        0.0,
+        "%",
+        Measure::Absolute,
+        1e-12,
+        "the same rational formula: round-off only",
+    ));
+}
+
+/// One undamped load crossing a simply supported span: the first mode's free-vibration
+/// acceleration amplitude after it has left, read from Frýba's closed form over two periods
+/// (4000 samples a period), against DER and LIR for a train of one axle, at speeds from well
+/// below to well above the cancellation and resonance of one load.
+fn simplified_single_load(out: &mut Vec<Check>) {
+    let (span, mass, f1, p) = (15.0, 15e3, 6.0, 1e5);
+    let beam = SimplySupportedBeam {
+        span,
+        ei: mass * (2.0 * std::f64::consts::PI * f1 / (std::f64::consts::PI / span).powi(2)).powi(2),
+        mass_per_length: mass,
+        zeta: vec![0.0],
+        modes: 1,
+    };
+    let speeds: Vec<f64> = (1..=36).map(|i| 5.0 * i as f64).collect();
+    let exact: Vec<f64> = speeds
+        .iter()
+        .map(|&v| {
+            let t_exit = span / v;
+            let samples = 8000;
+            (0..=samples)
+                .map(|k| {
+                    let t = t_exit + 2.0 / f1 * k as f64 / samples as f64;
+                    beam.moving_force(p, v, span / 2.0, t).2.abs()
+                })
+                .fold(0.0f64, f64::max)
+        })
+        .collect();
+    let one = [(0.0, p)];
+    for (name, method) in [
+        ("der", der as fn(&[(f64, f64)], f64, f64, f64, f64, f64) -> f64),
+        ("lir", lir),
+    ] {
+        let values: Vec<f64> = speeds.iter().map(|&v| method(&one, span, mass, f1, 0.0, v)).collect();
+        let scale = exact.iter().fold(0.0f64, |m, x| m.max(*x));
+        let worst = values
+            .iter()
+            .zip(&exact)
+            .map(|(a, b)| (a - b).abs() / scale)
+            .fold(0.0f64, f64::max);
+        let mut plot = Plot::new(
+            format!(
+                "{}: one undamped load crossing a 15 m span (f1 = 6 Hz)",
+                name.to_uppercase()
+            ),
+            "speed (m/s)",
+            "residual acceleration amplitude (m/s²)",
+        );
+        plot.series.push(Series {
+            label: format!("hst, {}", name.to_uppercase()),
+            x: speeds.clone(),
+            y: values,
+            style: Style::Points,
+        });
+        plot.series.push(Series::line(
+            "Frýba's closed form, after the load has left",
+            speeds.clone(),
+            exact.clone(),
+        ));
+        out.push(
+            check(
+                &format!("eurocode.{name}_single_load"),
+                &format!(
+                    "{}'s peak acceleration for a train of one undamped 100 kN axle on a 15 m span (15 t/m, f1 = 6 Hz) at \
+                     5-180 m/s: largest difference from the exact residual amplitude, relative to its largest value",
+                    name.to_uppercase()
+                ),
+                "the first mode's free vibration after the load has left the span, max |a| over two periods of Frýba's \
+                 one-mode closed form (references.md §3), which for one load is the residual amplitude \
+                 (4P/(mL))·K/(1 − K²)·|cos(π/2K)|",
+                worst,
+                0.0,
+                "",
+                Measure::Absolute,
+                1e-5,
+                "the maximum of a sampled sinusoid at 4000 samples a period is low by at most (π/4000)²/2 = 3e-7; the \
+                 rest is round-off",
+            )
+            .with_plot(plot),
+        );
+    }
+}
