@@ -1,11 +1,13 @@
 //! The EN 1991-2 dynamic check's rules (shared/references.md §2): the damping lower bounds of
 //! Table 6.6 and the additional damping Δζ of moving-force models on short spans (Figure 6.15),
 //! the deck acceleration limits of EN 1990 A2.4.4.2.1, the frequency up to which modes count,
-//! and the simplified methods for simply supported spans (DER and LIR, ERRI D214) in
-//! [`simplified`].
+//! the speeds of a check, the simplified methods for simply supported spans (DER and LIR, ERRI
+//! D214) in [`simplified`], and a simply supported span described by its span, mass, stiffness
+//! and damping with its modal moving-force solution in [`beam`].
 //!
 //! Damping ratios are fractions here (0.015 for 1.5 %), like everywhere else inside hst.
 
+pub mod beam;
 pub mod simplified;
 
 /// The deck's construction, for Table 6.6.

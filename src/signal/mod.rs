@@ -3,4 +3,5 @@
 pub mod filter;
 pub mod identify;
 pub mod octave;
+pub mod sdof;
 pub mod spectrum;

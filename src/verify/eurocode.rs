@@ -4,16 +4,109 @@
 
 use super::reference::SimplySupportedBeam;
 use super::{Check, Measure, Settings, check, timed};
+use crate::eurocode::beam::BeamBridge;
 use crate::eurocode::simplified::{der, lir};
-use crate::eurocode::{DeckType, additional_damping, table_6_6};
+use crate::eurocode::{DeckType, additional_damping, counted_frequency, table_6_6};
+use crate::fem::damping::Rayleigh;
 use crate::output::svg::{Plot, Series, Style};
+use crate::signal::filter::lowpass_zero_phase;
+use crate::train::library::{HSLM_A, hslm_a_positions};
 
 /// Runs the family.
-pub fn checks(_settings: Settings) -> Vec<Check> {
+pub fn checks(settings: Settings) -> Vec<Check> {
     let mut out = Vec::new();
     timed(&mut out, damping);
     timed(&mut out, simplified_single_load);
+    let trains: &[usize] = if settings.quick {
+        &[1, 5, 10]
+    } else {
+        &[1, 2, 3, 4, 5, 6, 7, 8, 9, 10]
+    };
+    for &n in trains {
+        timed(&mut out, |out| hslm_modal_against_fe(out, settings, n));
+    }
     out
+}
+
+/// HSLM-A`number` at its first resonance speed v = f1·D on a 15 m prestressed span (15 t/m,
+/// f1 = 5 Hz, ζ = Table 6.6 + Δζ = 2.0 %): the modal moving-force solution (`eurocode::beam`,
+/// the three modes up to the counted frequency, each marched exactly) against the FE path (20
+/// Euler-Bernoulli elements, 40 at the full setting, Rayleigh damping ζ at modes 1 and 3,
+/// Newmark at T3/400), both low-passed alike at the counted frequency.
+fn hslm_modal_against_fe(out: &mut Vec<Check>, settings: Settings, number: usize) {
+    let (span, mass, f1) = (15.0, 15e3, 5.0);
+    let zeta = table_6_6(DeckType::PrestressedConcrete, span) + additional_damping(span);
+    let beam = BeamBridge::from_frequency(span, mass, f1, zeta);
+    let cutoff = counted_frequency(f1, beam.frequency(3));
+    let modes = beam.modes_up_to(cutoff);
+    let (_, coach, _, load) = HSLM_A[number - 1];
+    let axles: Vec<(f64, f64)> = hslm_a_positions(number).into_iter().map(|x| (x, load)).collect();
+    let speed = f1 * coach;
+    let dt = 1.0 / beam.frequency(3) / 400.0;
+    let free = 1.0;
+    let modal = beam.passage(&axles, speed, span / 2.0, modes, dt, free);
+    let n = if settings.quick { 20 } else { 40 };
+    let rayleigh = Rayleigh::from_two_modes(
+        zeta,
+        2.0 * std::f64::consts::PI * f1,
+        zeta,
+        2.0 * std::f64::consts::PI * beam.frequency(3),
+    );
+    let t_end = modal.time.last().copied().unwrap_or(0.0);
+    let fe = super::fem::beam_passage((n, span, beam.ei, mass), &axles, speed, Some(rayleigh), t_end, dt);
+    let id = format!("eurocode.hslm_a{number}_modal_vs_fe");
+    if fe.len() != modal.time.len() {
+        out.push(super::failed(
+            &id,
+            "the modal solution against the FE path",
+            "the FE passage did not run",
+        ));
+        return;
+    }
+    let a_modal = lowpass_zero_phase(&modal.acceleration, dt, cutoff, 4);
+    let a_fe = lowpass_zero_phase(&fe.iter().map(|h| h.2).collect::<Vec<f64>>(), dt, cutoff, 4);
+    let peak = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let mut plot = Plot::new(
+        format!("HSLM-A{number} at {speed:.0} m/s (f1·D) on a 15 m span: midspan acceleration"),
+        "time (s)",
+        format!("acceleration, low-passed at {cutoff:.0} Hz (m/s²)"),
+    );
+    plot.series.push(Series::line(
+        format!("hst, modal moving forces ({modes} modes)"),
+        modal.time.clone(),
+        a_modal.clone(),
+    ));
+    plot.series.push(Series {
+        label: format!("FE path ({n} beam elements, Newmark)"),
+        x: modal.time.clone(),
+        y: a_fe.clone(),
+        style: Style::Dashed,
+    });
+    out.push(
+        check(
+            &id,
+            &format!(
+                "max |a| at midspan, HSLM-A{number} ({} axles of {:.0} kN, D = {coach} m) at its resonance speed f1·D = \
+                 {speed:.0} m/s on a simply supported 15 m span (15 t/m, f1 = {f1} Hz, ζ = {:.2} % from Table 6.6 + Δζ), \
+                 the modal moving-force solution with the {modes} modes up to {cutoff:.0} Hz",
+                axles.len(),
+                load / 1e3,
+                100.0 * zeta
+            ),
+            &format!(
+                "the FE path on the same beam: {n} Euler-Bernoulli elements, Rayleigh damping ζ at modes 1 and 3, Newmark \
+                 at T3/400, low-passed alike (zero-phase Butterworth, order 4)"
+            ),
+            peak(&a_modal),
+            peak(&a_fe),
+            "m/s²",
+            Measure::Relative,
+            0.01,
+            "the issue's 1 %: the FE mesh error in f3 is (3πh/L)⁴/720 ≈ 3e-4 at 20 elements, Newmark's phase drift of mode 3 \
+             (ω3Δt)²/12 per radian reaches 0.03 rad by the end, and mode 3 carries a few per cent of the peak",
+        )
+        .with_plot(plot),
+    );
 }
 
 fn damping(out: &mut Vec<Check>) {

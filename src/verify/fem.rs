@@ -92,7 +92,20 @@ fn passage(
     t_end: f64,
     dt: f64,
 ) -> Vec<(f64, f64, f64)> {
-    let (model, nodes) = simply_supported(n, SPAN, EI, MASS);
+    beam_passage((n, SPAN, EI, MASS), loads, c, rayleigh, t_end, dt)
+}
+
+/// [`passage`] on a beam of `n` Euler-Bernoulli elements, span, EI and mass per length given;
+/// the first force enters the span at t = 0.
+pub(crate) fn beam_passage(
+    (n, span, ei, mass): (usize, f64, f64, f64),
+    loads: &[(f64, f64)],
+    c: f64,
+    rayleigh: Option<Rayleigh>,
+    t_end: f64,
+    dt: f64,
+) -> Vec<(f64, f64, f64)> {
+    let (model, nodes) = simply_supported(n, span, ei, mass);
     let Ok(sys) = assemble(&model) else { return Vec::new() };
     let Ok(line) = BeamLine::new(&model, &sys.dofs, &nodes) else {
         return Vec::new();
@@ -125,15 +138,15 @@ fn passage(
     };
     let steps = (t_end / dt).round() as usize;
     let mut out = Vec::with_capacity(steps + 1);
-    out.push((0.0, 0.0, -line.displacement(SPAN / 2.0, &nm.acc)));
+    out.push((0.0, 0.0, -line.displacement(span / 2.0, &nm.acc)));
     for s in 1..=steps {
         let t = s as f64 * dt;
         force_at(t, &mut f);
         nm.step(&f);
         out.push((
             t,
-            -line.displacement(SPAN / 2.0, &nm.u),
-            -line.displacement(SPAN / 2.0, &nm.acc),
+            -line.displacement(span / 2.0, &nm.u),
+            -line.displacement(span / 2.0, &nm.acc),
         ));
     }
     out

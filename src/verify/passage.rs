@@ -294,7 +294,7 @@ fn reduced_soil(
 /// line along the rails, one static solve by reciprocity (K u = e_out gives the output's
 /// deflection under a unit load anywhere); the first mode's dynamic increment is a single degree
 /// of freedom under the mode's own generalised force Σ P φ1(x_a(t)), integrated exactly for a
-/// force linear between samples (`reference::sdof_piecewise_linear`), not by the Newmark
+/// force linear between samples (`signal::sdof::sdof_piecewise_linear`), not by the Newmark
 /// scheme under test. The loads are placed on the rails exactly as the passage places them
 /// (the rails' shape functions, half the axle load per wheel, the preload beyond the model's
 /// ends).
@@ -505,7 +505,7 @@ fn mode_acceleration(
     let forces = wheel_forces(p, speed, fine, fine_samples, &[influence, phi]);
     let (statics, force) = (&forces[0], &forces[1]);
     let q0 = force[0] / (omega * omega);
-    let (q, _) = super::reference::sdof_piecewise_linear(omega, zeta, fine, force, q0, 0.0);
+    let (q, _) = crate::signal::sdof::sdof_piecewise_linear(omega, zeta, fine, force, q0, 0.0);
     (0..samples)
         .map(|k| statics[k * SUB] - phi_out * force[k * SUB] / (omega * omega) + phi_out * q[k * SUB])
         .collect()
@@ -522,7 +522,7 @@ fn modal_acceleration(p: &Prepared, speed: f64, samples: usize, modes: &[(Vec<f6
     let mut a = vec![0.0; samples];
     for ((_, omega, zeta, at_out), force) in modes.iter().zip(&forces) {
         let q0 = force[0] / (omega * omega);
-        let (_, acc) = super::reference::sdof_piecewise_linear(*omega, *zeta, fine, force, q0, 0.0);
+        let (_, acc) = crate::signal::sdof::sdof_piecewise_linear(*omega, *zeta, fine, force, q0, 0.0);
         for (k, ak) in a.iter_mut().enumerate() {
             *ak += at_out * acc[k * SUB];
         }
