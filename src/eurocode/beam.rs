@@ -167,6 +167,101 @@ impl BeamBridge {
     }
 }
 
+/// One train's peaks over the speeds of a sweep.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TrainSweep {
+    pub train: String,
+    pub peaks: Vec<Peaks>,
+}
+
+/// The envelope of several trains' sweeps over the same speeds: at each speed the largest peak
+/// and the train that gives it (index into the sweeps).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Envelope {
+    pub speeds: Vec<f64>,
+    /// (m/s², governing train) per speed.
+    pub acceleration: Vec<(f64, usize)>,
+    /// (m, governing train) per speed.
+    pub deflection: Vec<(f64, usize)>,
+}
+
+impl Envelope {
+    /// The largest acceleration over all speeds: (speed, value, train).
+    pub fn governing(&self) -> Option<(f64, f64, usize)> {
+        self.speeds
+            .iter()
+            .zip(&self.acceleration)
+            .max_by(|a, b| a.1.0.total_cmp(&b.1.0))
+            .map(|(&v, &(a, t))| (v, a, t))
+    }
+}
+
+/// Settings of a sweep on a beam.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SweepSettings {
+    /// The output point, m from the first bearing.
+    pub x: f64,
+    /// Modes counted.
+    pub modes: usize,
+    /// Step, s.
+    pub dt: f64,
+    /// Free vibration after the last axle has left, s.
+    pub free: f64,
+}
+
+impl BeamBridge {
+    /// The default settings of a sweep at midspan: the modes up to max(30 Hz, 1.5 f1, f3), 100
+    /// steps a period of the highest, 1 s of free vibration.
+    pub fn sweep_settings(&self) -> SweepSettings {
+        let cutoff = super::counted_frequency(self.frequency(1), self.frequency(3));
+        let modes = self.modes_up_to(cutoff);
+        SweepSettings {
+            x: self.span / 2.0,
+            modes,
+            dt: 1.0 / (100.0 * self.frequency(modes)),
+            free: 1.0,
+        }
+    }
+
+    /// Every train at every speed (in parallel), each passage's peaks.
+    pub fn sweep(&self, trains: &[(String, Vec<(f64, f64)>)], speeds: &[f64], s: SweepSettings) -> Vec<TrainSweep> {
+        use rayon::prelude::*;
+        trains
+            .iter()
+            .map(|(name, axles)| TrainSweep {
+                train: name.clone(),
+                peaks: speeds
+                    .par_iter()
+                    .map(|&v| self.peaks(axles, v, s.x, s.modes, s.dt, s.free))
+                    .collect(),
+            })
+            .collect()
+    }
+}
+
+/// The envelope of sweeps over the same speeds (empty if there are none).
+pub fn envelope(sweeps: &[TrainSweep]) -> Envelope {
+    let speeds: Vec<f64> = sweeps
+        .first()
+        .map_or(Vec::new(), |s| s.peaks.iter().map(|p| p.speed).collect());
+    let pick = |value: &dyn Fn(&Peaks) -> f64| -> Vec<(f64, usize)> {
+        (0..speeds.len())
+            .map(|k| {
+                sweeps
+                    .iter()
+                    .enumerate()
+                    .map(|(t, s)| (value(&s.peaks[k]), t))
+                    .fold((f64::NEG_INFINITY, 0), |best, x| if x.0 > best.0 { x } else { best })
+            })
+            .collect()
+    };
+    Envelope {
+        acceleration: pick(&|p| p.acceleration),
+        deflection: pick(&|p| p.deflection),
+        speeds,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -25,7 +25,145 @@ pub fn checks(settings: Settings) -> Vec<Check> {
     for &n in trains {
         timed(&mut out, |out| hslm_modal_against_fe(out, settings, n));
     }
+    timed(&mut out, |out| envelope_at_resonance(out, settings));
+    timed(&mut out, amplification);
     out
+}
+
+/// The dynamic amplification of one undamped load on the beam (`eurocode::beam::Peaks`: the
+/// largest dynamic over the largest static midspan deflection) against Frýba's closed form with
+/// 60 modes (`reference::dynamic_amplification`), at α = v/(2 f1 L) = 0.1 … 1.
+fn amplification(out: &mut Vec<Check>) {
+    let (span, mass, f1) = (15.0, 15e3, 5.0);
+    let beam = BeamBridge::from_frequency(span, mass, f1, 0.0);
+    let s = beam.sweep_settings();
+    let alphas = [0.1, 0.2, 0.3, 0.5, 0.7, 1.0];
+    let (mut worst, mut values) = (0.0f64, Vec::new());
+    for &alpha in &alphas {
+        let v = alpha * 2.0 * f1 * span;
+        let p = beam.peaks(&[(0.0, 1e5)], v, span / 2.0, s.modes, s.dt / 4.0, 1.0);
+        let exact = super::reference::dynamic_amplification(alpha, 0.0, 60);
+        worst = worst.max((p.amplification() - exact).abs() / exact);
+        values.push(format!("α {alpha}: {:.4} ({exact:.4})", p.amplification()));
+    }
+    out.push(check(
+        "eurocode.dynamic_amplification",
+        &format!(
+            "largest relative difference of the dynamic amplification max w_dyn / max w_stat at midspan for one undamped \
+             load on the 15 m beam, {} modes dynamic and the exact static influence line, at α = v/(2 f1 L) = 0.1 … 1 ({})",
+            s.modes,
+            values.join("; ")
+        ),
+        "Frýba (1972): the closed form with 60 modes, its maximum refined by golden section (references.md §3, \
+         verify::reference::dynamic_amplification)",
+        worst,
+        0.0,
+        "",
+        Measure::Absolute,
+        2e-3,
+        "the modes above the third respond quasi-statically here (their static share is kept exactly); their dynamic \
+         increment at α ≤ 1 is (α/j²)²-small, and the static maximum is read every centimetre",
+    ));
+}
+
+/// The HSLM-A envelope on the 15 m span of [`hslm_modal_against_fe`]: its largest acceleration
+/// lies at v = f1·D/i of the train that governs it. Speeds 40 m/s to 1.2 × 125 m/s every 2 m/s
+/// (quick: 4), refined to 0.25 m/s (quick: 1) over ±2 m/s (±4) round every f1·D/i.
+fn envelope_at_resonance(out: &mut Vec<Check>, settings: Settings) {
+    use crate::eurocode::beam::envelope;
+    use crate::eurocode::check_speeds;
+    let (span, mass, f1) = (15.0, 15e3, 5.0);
+    let zeta = table_6_6(DeckType::PrestressedConcrete, span) + additional_damping(span);
+    let beam = BeamBridge::from_frequency(span, mass, f1, zeta);
+    let numbers: Vec<usize> = if settings.quick {
+        vec![1, 4, 7, 9, 10]
+    } else {
+        (1..=10).collect()
+    };
+    let (step, refine) = if settings.quick { (4.0, 4) } else { (2.0, 8) };
+    let lengths: Vec<f64> = numbers.iter().map(|&n| HSLM_A[n - 1].1).collect();
+    let speeds = check_speeds(40.0, 125.0, step, refine, &[f1], &lengths);
+    let trains: Vec<(String, Vec<(f64, f64)>)> = numbers
+        .iter()
+        .map(|&n| {
+            (
+                format!("HSLM-A{n}"),
+                hslm_a_positions(n).into_iter().map(|x| (x, HSLM_A[n - 1].3)).collect(),
+            )
+        })
+        .collect();
+    let sweeps = beam.sweep(&trains, &speeds, beam.sweep_settings());
+    let env = envelope(&sweeps);
+    let id = "eurocode.envelope_peak_at_resonance";
+    let Some((v, a, t)) = env.governing() else {
+        out.push(super::failed(id, "the HSLM-A envelope", "no speeds"));
+        return;
+    };
+    let coach = HSLM_A[numbers[t] - 1].1;
+    let (i, resonance) = (1..=4)
+        .map(|i| (i, f1 * coach / i as f64))
+        .min_by(|x, y| (x.1 - v).abs().total_cmp(&(y.1 - v).abs()))
+        .unwrap_or((1, f64::NAN));
+    let fine = step / refine as f64;
+    let der_curve: Vec<f64> = speeds
+        .iter()
+        .map(|&s| der(&trains[t].1, span, mass, f1, zeta, s))
+        .collect();
+    let der_peak = speeds
+        .iter()
+        .zip(&der_curve)
+        .max_by(|x, y| x.1.total_cmp(y.1))
+        .map_or(f64::NAN, |x| *x.0);
+    let mut plot = Plot::new(
+        "HSLM-A envelope on a 15 m span (15 t/m, f1 = 5 Hz, ζ = 2 %): peak midspan acceleration",
+        "speed (m/s)",
+        "max |a| (m/s²)",
+    );
+    plot.series.push(Series::line(
+        format!("envelope of {} HSLM-A trains (modal moving forces)", numbers.len()),
+        env.speeds.clone(),
+        env.acceleration.iter().map(|x| x.0).collect(),
+    ));
+    plot.series.push(Series {
+        label: format!("{}, DER (ERRI D214)", trains[t].0),
+        x: speeds.clone(),
+        y: der_curve.clone(),
+        style: Style::Dashed,
+    });
+    for k in 1..=3 {
+        let r = f1 * coach / k as f64;
+        if r >= speeds[0] {
+            plot.vlines.push((r, format!("f1·D/{k} of {}", trains[t].0)));
+        }
+    }
+    plot.hlines
+        .push((3.5, "EN 1990 limit, ballasted track: 3.5 m/s²".into()));
+    out.push(
+        check(
+            id,
+            &format!(
+                "speed of the envelope's largest peak acceleration over {} HSLM-A trains and {} speeds from 40 to 150 m/s \
+                 (every {step} m/s, every {fine} m/s round each f1·D/i): {a:.2} m/s² under {} at {v:.2} m/s; DER's \
+                 peak for that train is at {der_peak:.2} m/s",
+                numbers.len(),
+                speeds.len(),
+                trains[t].0
+            ),
+            &format!(
+                "the resonance speed v = f1·D/i of the governing train (EN 1991-2 §6.4.6.2, paper Eq. 19): D = {coach} m, \
+                 i = {i}"
+            ),
+            v,
+            resonance,
+            "m/s",
+            Measure::Absolute,
+            fine,
+            "the envelope is sampled every refined step round each resonance speed: its maximum must fall on the \
+             resonance speed's sample or its neighbour (the slope of one crossing's spectrum moves the peak by less \
+             than that here)",
+        )
+        .with_plot(plot),
+    );
 }
 
 /// HSLM-A`number` at its first resonance speed v = f1·D on a 15 m prestressed span (15 t/m,
