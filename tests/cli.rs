@@ -282,6 +282,16 @@ fn verify_writes_the_report_and_passes() {
     let svg = std::fs::read_to_string(dir.join(figure)).unwrap();
     assert!(svg.starts_with("<?xml") || svg.starts_with("<svg"), "{svg}");
     assert!(svg.contains("Lamb"), "{svg}");
-    assert_eq!(hst(&["verify", "--only", "nope", "--out", dir.to_str().unwrap()]).0, 2);
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// An unknown family is a usage error that lists the families, and writes nothing.
+#[test]
+fn verify_unknown_family() {
+    let dir = std::env::temp_dir().join(format!("hst-verify-nope-{}", std::process::id()));
+    let (code, stdout, stderr) = hst(&["verify", "--only", "nope", "--out", dir.to_str().unwrap()]);
+    assert_eq!(code, 2, "{stdout}{stderr}");
+    assert!(stdout.is_empty(), "{stdout}");
+    assert!(!dir.exists());
+    insta::assert_snapshot!("verify_unknown_family", stderr);
 }

@@ -581,7 +581,7 @@ fn soil_receptance(
             ..Parts::default()
         },
     )?;
-    log("receptance: assembling the boundary elements of the soil");
+    log("receptance: the boundary elements of the soil (assembled once per case, shared by its analyses)");
     let mut coupling = soil::couple_cached(cache, &a.bridge, &a.system.dofs, soil, dt)?;
     log(&format!(
         "receptance: soil of {} nodes, {} lags, {:.0} MB; {} steps of {} s",

@@ -109,7 +109,7 @@ pub(super) fn passage_analysis(
     let mut reduced_on_soil = None;
     let on_soil = match (&soil_model, &case.soil) {
         (Some(a_soil), Some(block)) => {
-            log("passage: assembling the boundary elements of the soil");
+            log("passage: the boundary elements of the soil (assembled once per case, shared by its analyses)");
             let mut coupling =
                 super::soil::couple_cached(cache, &a_soil.bridge, &a_soil.system.dofs, block, options.dt)?;
             let _ = writeln!(
@@ -636,7 +636,7 @@ fn soil_for_sweep(
             ..Default::default()
         },
     )?;
-    log("sweep: assembling the boundary elements of the soil");
+    log("sweep: the boundary elements of the soil (assembled once per case, shared by its analyses)");
     let mut coupling = super::soil::couple_cached(cache, &model.bridge, &model.system.dofs, block, options.dt)?;
     let assemble_seconds = started.elapsed().as_secs_f64();
     let lag_bytes = coupling.lag_bytes();
