@@ -195,6 +195,44 @@ fn run_writes_modes_receptance_passage_and_sweep_results() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// `analysis eurocode` on the small test bridge: the ten HSLM-A trains from 40 m/s to 1.2 ×
+/// 160 km/h, its summary, figure, table and JSON, and a verdict consistent with the limit.
+#[test]
+fn run_writes_the_eurocode_check() {
+    let text = std::fs::read_to_string("tests/cases/small-bridge.hst").unwrap();
+    let text = format!(
+        "{}analysis eurocode {{\n  line_speed = 160 km/h\n  speed_step = 10 m/s\n  free_vibration = 0.3 s\n  track = direct_fastening\n}}\n",
+        &text[..text.find("analysis modes").unwrap()]
+    );
+    let p = scratch("run-eurocode.hst", &text);
+    let dir = std::env::temp_dir().join(format!("hst-run-eurocode-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let (code, stdout, stderr) = hst(&["run", p.to_str().unwrap(), "--out", dir.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    for f in ["eurocode.md", "eurocode.svg", "eurocode.csv", "summary.json"] {
+        assert!(dir.join(f).exists(), "{f} missing: {stdout}");
+    }
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let e = &json["eurocode"];
+    assert_eq!(e["kind"], "eurocode");
+    let point = &e["points"][0];
+    assert_eq!(point["limit"], 5.0, "{e}");
+    let trains = point["trains"].as_array().unwrap();
+    assert_eq!(trains.len(), 10);
+    let a_max = point["max_acceleration"].as_f64().unwrap();
+    let worst = trains
+        .iter()
+        .map(|t| t["max_acceleration"].as_f64().unwrap())
+        .fold(0.0f64, f64::max);
+    assert_eq!(a_max, worst);
+    assert_eq!(point["passes"].as_bool().unwrap(), a_max <= 5.0);
+    assert!(e["speeds"].as_u64().unwrap() > 5);
+    let md = std::fs::read_to_string(dir.join("eurocode.md")).unwrap();
+    assert!(md.contains("hslm_a10") && md.contains("Table 6.6"), "{md}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn run_with_an_impossible_geometry_fails_and_writes_nothing() {
     let text = std::fs::read_to_string("tests/cases/small-bridge.hst")

@@ -2,6 +2,7 @@
 //! (CSV, JSON, SVG, VTU) and a printed summary. [`run_case`] computes everything before a single
 //! file is written, so a failing analysis leaves no partial output.
 
+pub mod eurocode;
 pub mod footings;
 pub mod modal;
 pub mod passage;
@@ -182,6 +183,16 @@ pub fn run_case(case: &Case, log: &mut dyn FnMut(&str)) -> Result<RunOutput, Ana
                     log,
                     &mut out,
                 )?;
+            }
+            Analysis::Eurocode(check) => {
+                let a = get_model(case, &mut assembled, log)?;
+                if modal_cache.is_none() {
+                    log("eurocode: solving for the modes that set the damping");
+                    modal_cache = Some(modal::solve_until_deck_mode(a, 12, case.bridge.damping.modes[1], 96)?);
+                }
+                let s = modal_cache.as_ref().ok_or_else(|| AnalysisError("no modes".into()))?;
+                let fit = modal::damping_fit(&case.bridge, s)?;
+                eurocode::eurocode_analysis(case, check, a, s, &fit, log, &mut out)?;
             }
         }
     }

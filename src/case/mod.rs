@@ -435,6 +435,45 @@ pub enum Analysis {
         /// Deck acceleration limit, m/s².
         limit: f64,
     },
+    Eurocode(EurocodeCheck),
+}
+
+/// The trains of an EN 1991-2 dynamic check.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EurocodeTrains {
+    HslmA,
+    Case,
+    Both,
+}
+
+/// The damping of an EN 1991-2 dynamic check: the bridge's own, or Table 6.6 (+ Δζ) for a deck
+/// type.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EurocodeDamping {
+    Case,
+    Table(crate::eurocode::DeckType),
+}
+
+/// `analysis eurocode`: the EN 1991-2 dynamic check.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EurocodeCheck {
+    pub label: String,
+    /// m/s
+    pub line_speed: f64,
+    /// m/s
+    pub from: f64,
+    /// m/s
+    pub step: f64,
+    pub trains: EurocodeTrains,
+    pub track: crate::eurocode::TrackType,
+    pub damping: EurocodeDamping,
+    /// s
+    pub dt: f64,
+    /// s
+    pub free_vibration: f64,
+    /// Hz
+    pub modal_cutoff: f64,
+    pub points: Vec<Point>,
 }
 
 impl Analysis {
@@ -444,6 +483,7 @@ impl Analysis {
             | Analysis::Receptance { label, .. }
             | Analysis::Passage { label, .. }
             | Analysis::Sweep { label, .. } => label,
+            Analysis::Eurocode(c) => &c.label,
         }
     }
 }

@@ -2453,6 +2453,52 @@ fn resolve_analyses(
                 speeds: r.quantity_list(ctx, "speeds").unwrap_or_default(),
                 options: passage_options(ctx),
             },
+            "eurocode" => {
+                use crate::case::{EurocodeCheck, EurocodeDamping, EurocodeTrains};
+                use crate::eurocode::{DeckType, TrackType};
+                let trains = match r.choice(ctx, "trains") {
+                    "case" => EurocodeTrains::Case,
+                    "both" => EurocodeTrains::Both,
+                    _ => EurocodeTrains::HslmA,
+                };
+                if trains != EurocodeTrains::HslmA && !have_train {
+                    ctx.error(
+                        Diagnostic::new(
+                            Kind::MissingBlock,
+                            "`analysis eurocode` checks the case's train, but the case has none",
+                            r.value("trains").map_or(kind.span.clone(), |v| v.span.clone()),
+                            "no train in the case",
+                        )
+                        .with_help("add `train = library.paper_hst` (or another train), or set `trains = hslm_a`"),
+                    );
+                }
+                let deck = match r.choice(ctx, "deck") {
+                    "steel_composite" => DeckType::SteelComposite,
+                    "prestressed_concrete" => DeckType::PrestressedConcrete,
+                    _ => DeckType::ReinforcedConcrete,
+                };
+                Analysis::Eurocode(EurocodeCheck {
+                    label,
+                    line_speed: r.quantity(ctx, "line_speed"),
+                    from: r.quantity(ctx, "from"),
+                    step: r.quantity(ctx, "speed_step"),
+                    trains,
+                    track: if r.choice(ctx, "track") == "direct_fastening" {
+                        TrackType::DirectFastening
+                    } else {
+                        TrackType::Ballasted
+                    },
+                    damping: if r.choice(ctx, "damping") == "case" {
+                        EurocodeDamping::Case
+                    } else {
+                        EurocodeDamping::Table(deck)
+                    },
+                    dt: r.quantity(ctx, "dt"),
+                    free_vibration: r.quantity(ctx, "free_vibration"),
+                    modal_cutoff: r.quantity(ctx, "modal_cutoff"),
+                    points: point_list(ctx),
+                })
+            }
             _ => {
                 let s = r.range(ctx, "speeds").unwrap_or_else(|| vec![f64::NAN; 3]);
                 Analysis::Sweep {

@@ -219,6 +219,7 @@ pub static FILE: BlockSchema = block(
         &RECEPTANCE,
         &PASSAGE,
         &SWEEP,
+        &EUROCODE,
     ],
 );
 
@@ -1201,6 +1202,67 @@ pub static SWEEP: BlockSchema = analysis(
             Positive,
             "Deck acceleration limit drawn and checked (3.5 m/s² ballasted track, EN 1990 A2.4.4.2.1).",
         ),
+    ],
+);
+
+pub static EUROCODE: BlockSchema = analysis(
+    "eurocode",
+    "The EN 1991-2 dynamic check: every HSLM-A train (and the case's train) as moving forces over the speeds the standard asks for, the envelope of the peak deck acceleration and displacement with the governing train and speed, the limit, and the simplified methods DER and LIR beside.",
+    &[
+        LABEL,
+        f(
+            "line_speed",
+            Quantity(Dim::VELOCITY),
+            Required,
+            Positive,
+            "The line's maximum speed; the check runs up to 1.2 × it (EN 1991-2 §6.4.6.2).",
+        ),
+        f(
+            "from",
+            Quantity(Dim::VELOCITY),
+            Si(40.0),
+            Positive,
+            "The lowest speed checked (EN 1991-2 §6.4.6.2: 40 m/s).",
+        ),
+        f(
+            "speed_step",
+            Quantity(Dim::VELOCITY),
+            Si(2.5),
+            Positive,
+            "Step between speeds; refined four times round each resonance speed f1·D/i.",
+        ),
+        f(
+            "trains",
+            Choice(&["hslm_a", "case", "both"]),
+            Word("hslm_a"),
+            Any,
+            "The trains: the ten HSLM-A (EN 1991-2 Annex E), the `case`'s train, or `both`.",
+        ),
+        f(
+            "track",
+            Choice(&["ballasted", "direct_fastening"]),
+            Word("ballasted"),
+            Any,
+            "Sets the acceleration limit: 3.5 m/s² on ballasted track, 5 m/s² on direct fastening (EN 1990 A2.4.4.2.1).",
+        ),
+        f(
+            "damping",
+            Choice(&["case", "table"]),
+            Word("table"),
+            Any,
+            "`table`: EN 1991-2 Table 6.6 for the `deck` and span, plus Δζ of (6.13) for spans under 30 m, fitted as Rayleigh damping at f1 and the counted frequency max(30 Hz, 1.5 f1, f3); `case`: the bridge's own `damping`.",
+        ),
+        f(
+            "deck",
+            Choice(&["steel_composite", "prestressed_concrete", "reinforced_concrete"]),
+            Word("reinforced_concrete"),
+            Any,
+            "The deck's construction, for Table 6.6.",
+        ),
+        DT,
+        FREE_VIBRATION,
+        MODAL_CUTOFF,
+        POINTS,
     ],
 );
 

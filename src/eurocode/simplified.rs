@@ -13,6 +13,10 @@
 
 use std::f64::consts::PI;
 
+/// The signature shared by [`der`] and [`lir`]: (axles, span, mass per length, f1, ζ, speed) →
+/// peak acceleration.
+pub type Method = fn(&[(f64, f64)], f64, f64, f64, f64, f64) -> f64;
+
 /// (1 − e^{−y})/y, 1 at y = 0.
 fn one_minus_exp_over(y: f64) -> f64 {
     if y.abs() < 1e-12 { 1.0 } else { -(-y).exp_m1() / y }

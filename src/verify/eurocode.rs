@@ -5,7 +5,7 @@
 use super::reference::SimplySupportedBeam;
 use super::{Check, Measure, Settings, check, timed};
 use crate::eurocode::beam::BeamBridge;
-use crate::eurocode::simplified::{der, lir};
+use crate::eurocode::simplified::{Method, der, lir};
 use crate::eurocode::{DeckType, additional_damping, counted_frequency, table_6_6};
 use crate::fem::damping::Rayleigh;
 use crate::output::svg::{Plot, Series, Style};
@@ -344,10 +344,7 @@ fn simplified_single_load(out: &mut Vec<Check>) {
         })
         .collect();
     let one = [(0.0, p)];
-    for (name, method) in [
-        ("der", der as fn(&[(f64, f64)], f64, f64, f64, f64, f64) -> f64),
-        ("lir", lir),
-    ] {
+    for (name, method) in [("der", der as Method), ("lir", lir)] {
         let values: Vec<f64> = speeds.iter().map(|&v| method(&one, span, mass, f1, 0.0, v)).collect();
         let scale = exact.iter().fold(0.0f64, |m, x| m.max(*x));
         let worst = values

@@ -1,0 +1,406 @@
+//! `analysis eurocode`: the EN 1991-2 dynamic check on the case's track-bridge. Every train (the
+//! ten HSLM-A, the case's, or both) crosses as moving forces on the reduced path, over the
+//! speeds from `from` to 1.2 × the line speed, refined round each resonance speed f1·D/i; per
+//! output point the envelope of the peak deck acceleration (in the band up to max(30 Hz, 1.5 f1,
+//! f3)) and displacement, with the governing train and speed, against the limit for the track.
+//! DER and LIR (ERRI D214) on the beam with the deck's first mode (its frequency, its modal mass
+//! at midspan and its damping) are shown beside as the simplified first look.
+
+use std::fmt::Write;
+
+use super::modal::{Assembled, DampingFit, ModalSolution};
+use super::passage::{Prepared, Solver};
+use super::{AnalysisError, RunOutput};
+use crate::case::TrainSpec;
+use crate::case::{
+    Case, Contact, EurocodeCheck, EurocodeDamping, EurocodeTrains, PassageOptions, SoilSetting, SolverChoice,
+    VehicleModel,
+};
+use crate::eurocode::simplified::{Method, der, lir};
+use crate::eurocode::{acceleration_limit, additional_damping, check_speeds, counted_frequency, table_6_6};
+use crate::fem::damping::Rayleigh;
+use crate::output::csv;
+use crate::output::svg::{self, Plot, Series, Style};
+use crate::train::Train;
+
+/// One train's peaks at every speed and output point: (acceleration in the band, displacement).
+struct TrainPeaks {
+    name: String,
+    /// The distance f1·D/i is built on, m.
+    coach: f64,
+    /// [speed][point]
+    peaks: Vec<Vec<(f64, f64)>>,
+}
+
+/// The mass per length of the simply supported beam whose first mode has the deck's first mode's
+/// modal mass at `point`: m L / 2 = 1/φ² for the M-normalised shape.
+fn first_mode_mass_per_length(
+    a: &Assembled,
+    modes: &ModalSolution,
+    point: &crate::case::Point,
+    span: f64,
+) -> Option<f64> {
+    let m1 = modes.deck_mode(1)?;
+    let node = a.bridge.locate(point)?;
+    let dof = a.system.dofs.index((node, 2)).ok().flatten()?;
+    let phi = modes.shapes[(dof, m1)];
+    Some(2.0 / (span * phi * phi))
+}
+
+fn deck_name(deck: crate::eurocode::DeckType) -> &'static str {
+    match deck {
+        crate::eurocode::DeckType::SteelComposite => "steel or composite",
+        crate::eurocode::DeckType::PrestressedConcrete => "prestressed concrete",
+        crate::eurocode::DeckType::ReinforcedConcrete => "reinforced concrete or filler beams",
+    }
+}
+
+/// The trains of the check.
+fn trains(case: &Case, which: EurocodeTrains) -> Result<Vec<Train>, AnalysisError> {
+    let mut out = Vec::new();
+    let build = |spec: &TrainSpec| {
+        crate::train::build(spec).map_err(|e| AnalysisError(format!("the train cannot be built: {e:?}")))
+    };
+    if which != EurocodeTrains::Case {
+        for n in 1..=10 {
+            out.push(build(&TrainSpec::Library(format!("hslm_a{n}")))?);
+        }
+    }
+    if which != EurocodeTrains::HslmA {
+        let spec = case
+            .train
+            .as_ref()
+            .ok_or_else(|| AnalysisError("`trains = case` needs a train in the case".into()))?;
+        out.push(build(spec)?);
+    }
+    Ok(out)
+}
+
+/// Runs the check and writes `LABEL.md` (the one-page summary), `LABEL.svg`, `LABEL.csv` and its
+/// entry in `summary.json`.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn eurocode_analysis(
+    case: &Case,
+    check: &EurocodeCheck,
+    a: &Assembled,
+    modes: &ModalSolution,
+    fit: &DampingFit,
+    log: &mut dyn FnMut(&str),
+    out: &mut RunOutput,
+) -> Result<(), AnalysisError> {
+    let label = &check.label;
+    let f = |n: usize| modes.deck_mode(n).map(|i| modes.frequencies[i]);
+    let f1 = f(1).ok_or_else(|| AnalysisError("the eurocode check needs the first deck mode".into()))?;
+    let counted = counted_frequency(f1, f(3).unwrap_or(0.0));
+    let span = case.bridge.span;
+    // Damping: the bridge's own, or Table 6.6 + Δζ as Rayleigh damping at f1 and the counted
+    // frequency (at or above ζ outside them, below it between: the usual compromise).
+    let (fit, damping_text) = match check.damping {
+        EurocodeDamping::Case => (
+            fit.clone(),
+            format!(
+                "the bridge's own: ζ = {:.2} % at deck modes {} and {} (Rayleigh)",
+                100.0 * fit.zeta,
+                fit.modes[0],
+                fit.modes[1]
+            ),
+        ),
+        EurocodeDamping::Table(deck) => {
+            let base = table_6_6(deck, span);
+            let extra = additional_damping(span);
+            let zeta = base + extra;
+            let tau = std::f64::consts::TAU;
+            let r = Rayleigh::from_two_modes(zeta, tau * f1, zeta, tau * counted);
+            (
+                DampingFit {
+                    zeta,
+                    modes: fit.modes,
+                    frequencies: [f1, counted],
+                    alpha0: r.alpha0,
+                    alpha1: r.alpha1,
+                },
+                format!(
+                    "EN 1991-2 Table 6.6 ({}, L = {span} m): {:.2} %, plus Δζ = {:.2} % for moving forces (6.13): ζ = {:.2} % \
+                     at f1 = {f1:.2} Hz and at {counted:.1} Hz (Rayleigh)",
+                    deck_name(deck),
+                    100.0 * base,
+                    100.0 * extra,
+                    100.0 * zeta
+                ),
+            )
+        }
+    };
+    let trains = trains(case, check.trains)?;
+    let coaches: Vec<f64> = trains
+        .iter()
+        .enumerate()
+        .map(|(k, t)| {
+            if check.trains != EurocodeTrains::Case && k < 10 {
+                crate::train::library::HSLM_A[k].1
+            } else {
+                t.characteristic_distance()
+            }
+        })
+        .collect();
+    let speeds = check_speeds(check.from, check.line_speed, check.step, 4, &[f1], &coaches);
+    if speeds.is_empty() {
+        return Err(AnalysisError(format!(
+            "`analysis eurocode`: no speeds from {} m/s to 1.2 × {} m/s",
+            check.from, check.line_speed
+        )));
+    }
+    let options = PassageOptions {
+        model: VehicleModel::Force,
+        soil: SoilSetting::Off,
+        unevenness: false,
+        contact: Contact::Linear,
+        contact_stiffness: crate::interaction::contact::PAPER_HERTZ_STIFFNESS,
+        dt: check.dt,
+        free_vibration: check.free_vibration,
+        solver: SolverChoice::Modal,
+        modal_cutoff: check.modal_cutoff,
+        points: check.points.clone(),
+    };
+    log(&format!(
+        "eurocode: preparing the reduced path (modes up to {} Hz)",
+        check.modal_cutoff
+    ));
+    let prepared = Prepared::new(
+        a,
+        modes,
+        &fit,
+        &trains[0],
+        &options,
+        Solver::Modal {
+            cutoff: check.modal_cutoff,
+        },
+    )?;
+    let started = std::time::Instant::now();
+    let mut results = Vec::new();
+    for (train, &coach) in trains.iter().zip(&coaches) {
+        log(&format!("eurocode: {} at {} speeds", train.name, speeds.len()));
+        let (vehicle, stepper) = prepared
+            .other_level(train, VehicleModel::Force)
+            .ok_or_else(|| AnalysisError(format!("{}: no moving-force model", train.name)))?;
+        let length = train.axles.iter().fold(0.0f64, |m, x| m.max(x.position));
+        let peaks: Result<Vec<Vec<(f64, f64)>>, AnalysisError> = {
+            use rayon::prelude::*;
+            speeds
+                .par_iter()
+                .map(|&v| {
+                    let steps = prepared.steps_for(v, length);
+                    let r = prepared.run_with(&vehicle, &stepper, &[], v, steps, None)?;
+                    Ok(r.peaks
+                        .iter()
+                        .map(|p| (p.acceleration_filtered, p.displacement))
+                        .collect())
+                })
+                .collect()
+        };
+        results.push(TrainPeaks {
+            name: train.name.clone(),
+            coach,
+            peaks: peaks?,
+        });
+    }
+    let seconds = started.elapsed().as_secs_f64();
+    let limit = acceleration_limit(check.track);
+    // The beam with the first deck mode, for DER and LIR: modal mass at midspan m L / 2 = 1/φ².
+    let beam_mass = first_mode_mass_per_length(a, modes, &check.points[0], span)
+        .ok_or_else(|| AnalysisError(format!("the output point {} is not on the model", check.points[0].name)))?;
+    let zeta1 = fit.rayleigh().zeta(std::f64::consts::TAU * f1);
+    let points = &check.points;
+    let mut text = String::new();
+    let _ = writeln!(text, "# EN 1991-2 dynamic check: {label}\n");
+    let _ = writeln!(
+        text,
+        "{} trains as moving forces, {} speeds from {:.1} to {:.1} m/s (1.2 × the line speed {:.1} m/s = {:.0} km/h), \
+         refined round each f1·D/i; the reduced path ({}), f1 = {f1:.3} Hz, accelerations in the band up to {counted:.1} Hz \
+         (max(30 Hz, 1.5 f1, f3)).\n",
+        trains.len(),
+        speeds.len(),
+        speeds[0],
+        speeds[speeds.len() - 1],
+        check.line_speed,
+        check.line_speed * 3.6,
+        prepared.solver_name(),
+    );
+    let _ = writeln!(text, "Damping: {damping_text}.\n");
+    let _ = writeln!(
+        text,
+        "Limit: {limit} m/s² ({} track, EN 1990 A2.4.4.2.1).\n",
+        if limit == 3.5 { "ballasted" } else { "direct fastening" }
+    );
+    let mut summary_points = Vec::new();
+    let mut files_svg = Vec::new();
+    for (pi, point) in points.iter().enumerate() {
+        let env: Vec<(f64, usize)> = (0..speeds.len())
+            .map(|k| {
+                results
+                    .iter()
+                    .enumerate()
+                    .map(|(t, r)| (r.peaks[k][pi].0, t))
+                    .fold((f64::NEG_INFINITY, 0), |b, x| if x.0 > b.0 { x } else { b })
+            })
+            .collect();
+        let env_u: Vec<(f64, usize)> = (0..speeds.len())
+            .map(|k| {
+                results
+                    .iter()
+                    .enumerate()
+                    .map(|(t, r)| (r.peaks[k][pi].1, t))
+                    .fold((f64::NEG_INFINITY, 0), |b, x| if x.0 > b.0 { x } else { b })
+            })
+            .collect();
+        let (kg, &(a_max, tg)) = env
+            .iter()
+            .enumerate()
+            .max_by(|x, y| x.1.0.total_cmp(&y.1.0))
+            .ok_or_else(|| AnalysisError("no speeds".into()))?;
+        let (ku, &(u_max, tu)) = env_u
+            .iter()
+            .enumerate()
+            .max_by(|x, y| x.1.0.total_cmp(&y.1.0))
+            .ok_or_else(|| AnalysisError("no speeds".into()))?;
+        let passes = a_max <= limit;
+        let at_top = if kg + 1 == speeds.len() {
+            " (the top of the range: the peak may lie beyond it)"
+        } else {
+            ""
+        };
+        let _ = writeln!(text, "## {}\n", point.name);
+        let _ = writeln!(
+            text,
+            "**{}**: max |a| = {a_max:.3} m/s² ({} {limit} m/s²) under {} at {:.2} m/s ({:.0} km/h){at_top}; max |u| = {:.3} mm under {} at {:.2} m/s.\n",
+            if passes { "passes" } else { "FAILS" },
+            if passes { "≤" } else { ">" },
+            results[tg].name,
+            speeds[kg],
+            speeds[kg] * 3.6,
+            1e3 * u_max,
+            results[tu].name,
+            speeds[ku]
+        );
+        let _ = writeln!(
+            text,
+            "| train | D (m) | max \\|a\\| (m/s²) | at (m/s) | nearest f1·D/i (m/s) | max \\|u\\| (mm) | DER (m/s²) | LIR (m/s²) | result |\n|---|---|---|---|---|---|---|---|---|"
+        );
+        let mut train_rows = Vec::new();
+        for (t, r) in results.iter().enumerate() {
+            let (k, (am, _)) = r
+                .peaks
+                .iter()
+                .map(|p| p[pi])
+                .enumerate()
+                .max_by(|x, y| x.1.0.total_cmp(&y.1.0))
+                .unwrap_or((0, (f64::NAN, f64::NAN)));
+            let um = r.peaks.iter().map(|p| p[pi].1).fold(0.0f64, f64::max);
+            let axles: Vec<(f64, f64)> = trains[t].axles.iter().map(|x| (x.position, x.static_load)).collect();
+            let simplified = |m: Method| {
+                speeds
+                    .iter()
+                    .map(|&v| m(&axles, span, beam_mass, f1, zeta1, v))
+                    .fold(0.0f64, f64::max)
+            };
+            let (d, l) = (simplified(der), simplified(lir));
+            let nearest = (1..=4)
+                .map(|i| f1 * r.coach / i as f64)
+                .min_by(|x, y| (x - speeds[k]).abs().total_cmp(&(y - speeds[k]).abs()))
+                .unwrap_or(f64::NAN);
+            let _ = writeln!(
+                text,
+                "| {} | {:.2} | {am:.3} | {:.2} | {nearest:.2} | {:.3} | {d:.3} | {l:.3} | {} |",
+                r.name,
+                r.coach,
+                speeds[k],
+                1e3 * um,
+                if am <= limit { "pass" } else { "**fail**" }
+            );
+            train_rows.push(serde_json::json!({
+                "train": r.name, "coach_length": r.coach, "max_acceleration": am, "speed": speeds[k],
+                "max_displacement": um, "der": d, "lir": l, "passes": am <= limit,
+            }));
+        }
+        let _ = writeln!(text);
+        // The figure: each train thin, the envelope bold, the limit, the governing train's f1·D/i.
+        let mut plot = Plot::new(
+            format!("EN 1991-2 dynamic check at {}: peak deck acceleration", point.name),
+            "speed (m/s)",
+            format!("max |a| up to {counted:.0} Hz (m/s²)"),
+        );
+        plot.series.push(Series::line(
+            format!("envelope of the {} trains", results.len()),
+            speeds.clone(),
+            env.iter().map(|x| x.0).collect(),
+        ));
+        plot.series.push(Series {
+            label: format!("{}, the governing train", results[tg].name),
+            x: speeds.clone(),
+            y: results[tg].peaks.iter().map(|p| p[pi].0).collect(),
+            style: Style::Dashed,
+        });
+        plot.hlines.push((limit, format!("limit {limit} m/s²")));
+        for i in 1..=3 {
+            let v = f1 * results[tg].coach / i as f64;
+            if v >= speeds[0] && v <= speeds[speeds.len() - 1] {
+                plot.vlines.push((v, format!("f1·D/{i}, {}", results[tg].name)));
+            }
+        }
+        let name = if points.len() == 1 {
+            format!("{label}.svg")
+        } else {
+            format!("{label}-{}.svg", point.name.replace('.', "_"))
+        };
+        files_svg.push((name.clone(), svg::render(&plot)));
+        let _ = writeln!(text, "![envelope]({name})\n");
+        summary_points.push(serde_json::json!({
+            "point": point.name, "max_acceleration": a_max, "governing_train": results[tg].name,
+            "governing_speed": speeds[kg], "max_displacement": u_max, "limit": limit, "passes": passes,
+            "trains": train_rows,
+        }));
+    }
+    let _ = writeln!(
+        text,
+        "Assumptions: moving forces (no vehicle-bridge interaction, hence Δζ with `damping = table`); fixed base; smooth \
+         track; the reduced path's modes up to {} Hz with the rails' residual flexibility; DER and LIR on a simply \
+         supported beam with the first deck mode (modal mass at midspan, {beam_mass:.0} kg/m; ζ1 = {:.2} %), over the same \
+         speeds.",
+        check.modal_cutoff,
+        100.0 * zeta1
+    );
+    // CSV: speed, then per train and point the acceleration, then the envelope.
+    let mut headers = vec!["speed_m_s".to_string()];
+    let mut cols = vec![speeds.clone()];
+    for (pi, point) in points.iter().enumerate() {
+        for r in &results {
+            headers.push(format!("{}_{}_a_m_s2", point.name, r.name));
+            cols.push(r.peaks.iter().map(|p| p[pi].0).collect());
+            headers.push(format!("{}_{}_u_m", point.name, r.name));
+            cols.push(r.peaks.iter().map(|p| p[pi].1).collect());
+        }
+    }
+    let header_refs: Vec<&str> = headers.iter().map(String::as_str).collect();
+    let col_refs: Vec<&[f64]> = cols.iter().map(Vec::as_slice).collect();
+    out.file(format!("{label}.csv"), csv::table(&header_refs, &col_refs));
+    for (name, svg) in files_svg {
+        out.file(name, svg);
+    }
+    out.file(format!("{label}.md"), text.clone());
+    let _ = writeln!(
+        out.text,
+        "{label}: EN 1991-2 check, {} trains × {} speeds in {seconds:.1} s; see {label}.md",
+        trains.len(),
+        speeds.len()
+    );
+    for line in text.lines().filter(|l| l.starts_with("**")) {
+        let _ = writeln!(out.text, "  {line}");
+    }
+    out.summary.insert(
+        label.clone(),
+        serde_json::json!({
+            "kind": "eurocode", "f1": f1, "counted_frequency": counted, "zeta": fit.zeta,
+            "speeds": speeds.len(), "seconds": seconds, "points": summary_points,
+        }),
+    );
+    Ok(())
+}
