@@ -190,6 +190,7 @@ const TOPIC_PREFIXES: &[(&str, &str)] = &[
     ("passage.soil_starts_at_rest", "coupling"),
     ("passage.modal_vs_full", "reduced"),
     ("passage.soil_reduced_vs_full", "reduced"),
+    ("passage.hslm_modal_vs_full", "reduced"),
     ("eurocode.", "eurocode"),
 ];
 

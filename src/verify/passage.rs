@@ -966,6 +966,43 @@ fn bridge(out: &mut Vec<Check>, settings: Settings) {
             "the issue's requirement for the reduced path (2 %); measured 0.0-0.1 % on the paper case at 60, 80 and 87.9 m/s",
         ));
     }
+    // The EN 1991-2 check's passages: an HSLM-A train (400 m, 50 axles) as moving forces at
+    // f1·D/2 on both paths, as `analysis eurocode` runs them (another vehicle on the prepared
+    // model, its own number of steps).
+    if let Ok(hslm) = train::build(&TrainSpec::Library("hslm_a7".into()))
+        && let (Some((fv, fs)), Some((mv, ms))) = (
+            full.other_level(&hslm, VehicleModel::Force),
+            modal.other_level(&hslm, VehicleModel::Force),
+        )
+    {
+        let v = f1 * crate::train::library::HSLM_A[6].1 / 2.0;
+        let length = hslm.axles.iter().fold(0.0f64, |m, x| m.max(x.position));
+        let steps = full.steps_for(v, length);
+        if let (Ok(rf), Ok(rm)) = (
+            full.run_with(&fv, &fs, &[], v, steps, None),
+            modal.run_with(&mv, &ms, &[], v, steps, None),
+        ) {
+            out.push(check(
+                "passage.hslm_modal_vs_full",
+                &format!(
+                    "max |a| at {} in the band up to {cutoff:.0} Hz, HSLM-A7 ({} axles, {length:.1} m) as moving forces at \
+                     f1·D/2 = {v:.2} m/s, {steps} steps: reduced path ({}) against the full path ({} DOFs)",
+                    options.points[0].name,
+                    hslm.axles.len(),
+                    modal.solver_name(),
+                    a.counts.dofs
+                ),
+                "the full (physical-coordinate) path on the same model and train",
+                rm.peaks[0].acceleration_filtered,
+                rf.peaks[0].acceleration_filtered,
+                "m/s²",
+                Measure::Relative,
+                0.02,
+                "the issue's requirement for the reduced path (2 %), here on a train twice the paper's and at resonance, \
+                 where the build-up over 13 coaches amplifies any error in the modal damping or frequency",
+            ));
+        }
+    }
     // Fig. 9: the load passing one sleeper bay at midspan, moving forces against the multibody
     // train, at 80 m/s with unevenness.
     let profile = case.unevenness.as_ref().map(Profile::new);
