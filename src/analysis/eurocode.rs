@@ -234,24 +234,20 @@ pub(super) fn eurocode_analysis(
     let mut summary_points = Vec::new();
     let mut files_svg = Vec::new();
     for (pi, point) in points.iter().enumerate() {
-        let env: Vec<(f64, usize)> = (0..speeds.len())
-            .map(|k| {
-                results
-                    .iter()
-                    .enumerate()
-                    .map(|(t, r)| (r.peaks[k][pi].0, t))
-                    .fold((f64::NEG_INFINITY, 0), |b, x| if x.0 > b.0 { x } else { b })
-            })
-            .collect();
-        let env_u: Vec<(f64, usize)> = (0..speeds.len())
-            .map(|k| {
-                results
-                    .iter()
-                    .enumerate()
-                    .map(|(t, r)| (r.peaks[k][pi].1, t))
-                    .fold((f64::NEG_INFINITY, 0), |b, x| if x.0 > b.0 { x } else { b })
-            })
-            .collect();
+        // The largest value over the trains at each speed, and its train.
+        let envelope_of = |value: fn(&(f64, f64)) -> f64| -> Vec<(f64, usize)> {
+            (0..speeds.len())
+                .map(|k| {
+                    results
+                        .iter()
+                        .enumerate()
+                        .map(|(t, r)| (value(&r.peaks[k][pi]), t))
+                        .fold((f64::NEG_INFINITY, 0), |b, x| if x.0 > b.0 { x } else { b })
+                })
+                .collect()
+        };
+        let env = envelope_of(|p| p.0);
+        let env_u = envelope_of(|p| p.1);
         let (kg, &(a_max, tg)) = env
             .iter()
             .enumerate()

@@ -915,6 +915,27 @@ fn bridge_case(settings: Settings) -> (Case, PassageOptions) {
     (case, options)
 }
 
+/// The reduced path's band-limited peak acceleration at the first output point against the full
+/// path's, within the reduced path's 2 %.
+fn reduced_against_full(
+    id: &str,
+    what: &str,
+    (reduced, full): (&crate::analysis::passage::Passage, &crate::analysis::passage::Passage),
+    why: &str,
+) -> Check {
+    check(
+        id,
+        what,
+        "the full (physical-coordinate) path on the same model and train",
+        reduced.peaks[0].acceleration_filtered,
+        full.peaks[0].acceleration_filtered,
+        "m/s²",
+        Measure::Relative,
+        0.02,
+        why,
+    )
+}
+
 /// On the paper's track-bridge: the modal path against the full one at and away from resonance,
 /// the moving-force and multibody loads at the passing frequencies, the sweep's peak.
 fn bridge(out: &mut Vec<Check>, settings: Settings) {
@@ -948,7 +969,7 @@ fn bridge(out: &mut Vec<Check>, settings: Settings) {
         let (Ok(rf), Ok(rm)) = (full.run(v, None), modal.run(v, None)) else {
             continue;
         };
-        out.push(check(
+        out.push(reduced_against_full(
             &format!("passage.modal_vs_full_{name}"),
             &format!(
                 "max |a| at {} in the band up to {cutoff:.0} Hz, multibody train at {v:.2} m/s ({}), smooth track: reduced path ({}) against the full path ({} DOFs)",
@@ -957,12 +978,7 @@ fn bridge(out: &mut Vec<Check>, settings: Settings) {
                 modal.solver_name(),
                 a.counts.dofs
             ),
-            "the full (physical-coordinate) path on the same model and train",
-            rm.peaks[0].acceleration_filtered,
-            rf.peaks[0].acceleration_filtered,
-            "m/s²",
-            Measure::Relative,
-            0.02,
+            (&rm, &rf),
             "the issue's requirement for the reduced path (2 %); measured 0.0-0.1 % on the paper case at 60, 80 and 87.9 m/s",
         ));
     }
@@ -982,7 +998,7 @@ fn bridge(out: &mut Vec<Check>, settings: Settings) {
             full.run_with(&fv, &fs, &[], v, steps, None),
             modal.run_with(&mv, &ms, &[], v, steps, None),
         ) {
-            out.push(check(
+            out.push(reduced_against_full(
                 "passage.hslm_modal_vs_full",
                 &format!(
                     "max |a| at {} in the band up to {cutoff:.0} Hz, HSLM-A7 ({} axles, {length:.1} m) as moving forces at \
@@ -992,12 +1008,7 @@ fn bridge(out: &mut Vec<Check>, settings: Settings) {
                     modal.solver_name(),
                     a.counts.dofs
                 ),
-                "the full (physical-coordinate) path on the same model and train",
-                rm.peaks[0].acceleration_filtered,
-                rf.peaks[0].acceleration_filtered,
-                "m/s²",
-                Measure::Relative,
-                0.02,
+                (&rm, &rf),
                 "the issue's requirement for the reduced path (2 %), here on a train twice the paper's and at resonance, \
                  where the build-up over 13 coaches amplifies any error in the modal damping or frequency",
             ));
