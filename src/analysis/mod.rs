@@ -138,12 +138,7 @@ pub fn run_case(case: &Case, log: &mut dyn FnMut(&str)) -> Result<RunOutput, Ana
             }
             Analysis::Passage { label, speeds, options } => {
                 let a = get_model(case, &mut assembled, log)?;
-                if modal_cache.is_none() {
-                    log("passage: solving for the modes that set the damping");
-                    modal_cache = Some(modal::solve_until_deck_mode(a, 12, case.bridge.damping.modes[1], 96)?);
-                }
-                let s = modal_cache.as_ref().ok_or_else(|| AnalysisError("no modes".into()))?;
-                let fit = modal::damping_fit(&case.bridge, s)?;
+                let (s, fit) = damping_modes(case, a, &mut modal_cache, "passage", log)?;
                 passage_output::passage_analysis(
                     case,
                     label,
@@ -164,12 +159,7 @@ pub fn run_case(case: &Case, log: &mut dyn FnMut(&str)) -> Result<RunOutput, Ana
                 limit,
             } => {
                 let a = get_model(case, &mut assembled, log)?;
-                if modal_cache.is_none() {
-                    log("sweep: solving for the modes that set the damping");
-                    modal_cache = Some(modal::solve_until_deck_mode(a, 12, case.bridge.damping.modes[1], 96)?);
-                }
-                let s = modal_cache.as_ref().ok_or_else(|| AnalysisError("no modes".into()))?;
-                let fit = modal::damping_fit(&case.bridge, s)?;
+                let (s, fit) = damping_modes(case, a, &mut modal_cache, "sweep", log)?;
                 passage_output::sweep_analysis(
                     case,
                     label,
@@ -186,12 +176,7 @@ pub fn run_case(case: &Case, log: &mut dyn FnMut(&str)) -> Result<RunOutput, Ana
             }
             Analysis::Eurocode(check) => {
                 let a = get_model(case, &mut assembled, log)?;
-                if modal_cache.is_none() {
-                    log("eurocode: solving for the modes that set the damping");
-                    modal_cache = Some(modal::solve_until_deck_mode(a, 12, case.bridge.damping.modes[1], 96)?);
-                }
-                let s = modal_cache.as_ref().ok_or_else(|| AnalysisError("no modes".into()))?;
-                let fit = modal::damping_fit(&case.bridge, s)?;
+                let (s, fit) = damping_modes(case, a, &mut modal_cache, "eurocode", log)?;
                 eurocode::eurocode_analysis(case, check, a, s, &fit, log, &mut out)?;
             }
         }
@@ -201,6 +186,23 @@ pub fn run_case(case: &Case, log: &mut dyn FnMut(&str)) -> Result<RunOutput, Ana
         serde_json::to_string_pretty(&serde_json::Value::Object(out.summary.clone())).unwrap_or_default() + "\n",
     );
     Ok(out)
+}
+
+/// The modes that set the damping (solved once per case) and the damping fit on them.
+fn damping_modes<'a>(
+    case: &Case,
+    a: &modal::Assembled,
+    cache: &'a mut Option<modal::ModalSolution>,
+    what: &str,
+    log: &mut dyn FnMut(&str),
+) -> Result<(&'a modal::ModalSolution, modal::DampingFit), AnalysisError> {
+    if cache.is_none() {
+        log(&format!("{what}: solving for the modes that set the damping"));
+        *cache = Some(modal::solve_until_deck_mode(a, 12, case.bridge.damping.modes[1], 96)?);
+    }
+    let s = cache.as_ref().ok_or_else(|| AnalysisError("no modes".into()))?;
+    let fit = modal::damping_fit(&case.bridge, s)?;
+    Ok((s, fit))
 }
 
 fn get_model<'a>(
