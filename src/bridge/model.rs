@@ -169,7 +169,21 @@ pub fn build(case: &Case, parts: Parts) -> Result<BridgeModel, BuildError> {
     let length = bridge.span + 2.0 * bridge.overhang;
     let half_slab = bridge.slab.width / 2.0;
     let spacing = track.rail_spacing();
-    let rail_y = [spacing / 2.0, -spacing / 2.0];
+    // Lines across closer than this to a slab or beam edge are snapped onto it: a sliver of
+    // hexahedra a few micrometres wide (a ballast edge 11 µm from a beam's, found by the
+    // property test) makes K indefinite in floating point.
+    let tight = 0.01 * bridge.mesh.across;
+    let mut deck_edges = vec![-bridge.slab.width / 2.0, bridge.slab.width / 2.0];
+    for c in beam_centres(bridge) {
+        deck_edges.extend([c - bridge.beams.width / 2.0, c + bridge.beams.width / 2.0]);
+    }
+    let snapped = |v: f64| deck_edges.iter().copied().find(|e| (e - v).abs() <= tight).unwrap_or(v);
+    let rail_y = [snapped(spacing / 2.0), snapped(-spacing / 2.0)];
+    // The ballast's half-width on the mesh, and the density that keeps its mass the case's.
+    let hb_mesh = snapped(track.ballast.width / 2.0)
+        .abs()
+        .max(snapped(-track.ballast.width / 2.0).abs());
+    let ballast_density = track.ballast.material.rho * (track.ballast.width / 2.0) / hb_mesh;
     if parts.track {
         if track.ballast.width > bridge.slab.width + 1e-9 {
             return Err(BuildError(format!(
@@ -233,7 +247,7 @@ pub fn build(case: &Case, parts: Parts) -> Result<BridgeModel, BuildError> {
     // ends only where no other line is near.
     let mut extra_y = vec![0.0];
     if parts.track {
-        let hb = track.ballast.width / 2.0;
+        let hb = hb_mesh;
         extra_y.extend([-hb, hb, rail_y[0], rail_y[1]]);
         let mut hard = vec![-half_slab, half_slab];
         for c in beam_centres(bridge) {
@@ -261,7 +275,7 @@ pub fn build(case: &Case, parts: Parts) -> Result<BridgeModel, BuildError> {
     let mut rails = [Vec::new(), Vec::new()];
     if parts.track {
         // Ballast.
-        let hb = track.ballast.width / 2.0;
+        let hb = hb_mesh;
         let by: Vec<usize> = (0..deck_y.len())
             .filter(|&j| deck_y[j] >= -hb - 1e-9 && deck_y[j] <= hb + 1e-9)
             .collect();
@@ -297,7 +311,7 @@ pub fn build(case: &Case, parts: Parts) -> Result<BridgeModel, BuildError> {
                         nodes: corners,
                         young: m.e,
                         poisson: m.nu,
-                        density: m.rho,
+                        density: ballast_density,
                     });
                 }
             }
