@@ -487,18 +487,7 @@ mod tests {
         }
     }
 
-    fn max_abs(m: &Mat) -> f64 {
-        m.iter().flatten().fold(0.0, |acc: f64, v| acc.max(v.abs()))
-    }
-    fn max_diff(a: &Mat, b: &Mat) -> f64 {
-        let mut d: f64 = 0.0;
-        for i in 0..3 {
-            for k in 0..3 {
-                d = d.max((a[i][k] - b[i][k]).abs());
-            }
-        }
-        d
-    }
+    use crate::verify::bem::{max_abs, max_diff};
     fn add(a: &mut Mat, b: &Mat) {
         for i in 0..3 {
             for k in 0..3 {

@@ -15,11 +15,13 @@ const SOIL: Medium = PAPER_SOIL;
 
 type Mat3 = [[f64; 3]; 3];
 
-fn max_abs(m: &Mat3) -> f64 {
+/// Largest |entry| of a 3 × 3 kernel.
+pub(crate) fn max_abs(m: &Mat3) -> f64 {
     m.iter().flatten().fold(0.0, |acc: f64, v| acc.max(v.abs()))
 }
 
-fn max_diff(a: &Mat3, b: &Mat3) -> f64 {
+/// Largest |entry difference| of two 3 × 3 kernels.
+pub(crate) fn max_diff(a: &Mat3, b: &Mat3) -> f64 {
     let mut d: f64 = 0.0;
     for i in 0..3 {
         for k in 0..3 {

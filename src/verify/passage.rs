@@ -268,7 +268,7 @@ fn reduced_soil(
                 continue;
             }
         };
-        out.push(check(
+        out.push(reduced_against_full(
             &id(name),
             &format!(
                 "max |a| at {} in the band up to {:.0} Hz, the first ten axles as moving forces at {v:.2} m/s ({}), on the soil: the reduced path ({}; the soil's step response over {length} steps, settled to {settled:.1e}, skew part {skew:.1e} dropped) against the full path on the boundary elements",
@@ -278,11 +278,7 @@ fn reduced_soil(
                 modal.solver_name(),
             ),
             "the full path with the boundary elements marched in every step (the reference on the soil)",
-            rm.peaks[0].acceleration_filtered,
-            rf.peaks[0].acceleration_filtered,
-            "m/s²",
-            Measure::Relative,
-            0.02,
+            (&rm, &rf),
             "the issue's requirement for the reduced path (2 %); it holds three approximations, each measured on the test case with the multibody train at 80 m/s: the footings taken as rigid for the soil (0.2 %), the step response's tail (settled to 1e-3) and the modes up to the cut-off (0.2 %)",
         ));
     }
@@ -915,18 +911,22 @@ fn bridge_case(settings: Settings) -> (Case, PassageOptions) {
     (case, options)
 }
 
+/// The reference of the reduced path on the fixed base.
+const FULL_PATH: &str = "the full (physical-coordinate) path on the same model and train";
+
 /// The reduced path's band-limited peak acceleration at the first output point against the full
-/// path's, within the reduced path's 2 %.
+/// path's (`reference` names it), within the reduced path's 2 %.
 fn reduced_against_full(
     id: &str,
     what: &str,
+    reference: &str,
     (reduced, full): (&crate::analysis::passage::Passage, &crate::analysis::passage::Passage),
     why: &str,
 ) -> Check {
     check(
         id,
         what,
-        "the full (physical-coordinate) path on the same model and train",
+        reference,
         reduced.peaks[0].acceleration_filtered,
         full.peaks[0].acceleration_filtered,
         "m/s²",
@@ -978,6 +978,7 @@ fn bridge(out: &mut Vec<Check>, settings: Settings) {
                 modal.solver_name(),
                 a.counts.dofs
             ),
+            FULL_PATH,
             (&rm, &rf),
             "the issue's requirement for the reduced path (2 %); measured 0.0-0.1 % on the paper case at 60, 80 and 87.9 m/s",
         ));
@@ -1008,7 +1009,8 @@ fn bridge(out: &mut Vec<Check>, settings: Settings) {
                     modal.solver_name(),
                     a.counts.dofs
                 ),
-                (&rm, &rf),
+                FULL_PATH,
+            (&rm, &rf),
                 "the issue's requirement for the reduced path (2 %), here on a train twice the paper's and at resonance, \
                  where the build-up over 13 coaches amplifies any error in the modal damping or frequency",
             ));
