@@ -55,22 +55,31 @@ fn deck_name(deck: crate::eurocode::DeckType) -> &'static str {
     }
 }
 
-/// The trains of the check.
-fn trains(case: &Case, which: EurocodeTrains) -> Result<Vec<Train>, AnalysisError> {
-    let mut out = Vec::new();
+/// The trains of the check, each with the regular distance D its resonance speeds f1·D/i are
+/// built on: the library's for a library train, else [`Train::characteristic_distance`].
+pub(crate) fn trains(case_train: Option<&TrainSpec>, which: EurocodeTrains) -> Result<Vec<(Train, f64)>, AnalysisError> {
     let build = |spec: &TrainSpec| {
-        crate::train::build(spec).map_err(|e| AnalysisError(format!("the train cannot be built: {e:?}")))
+        let t = crate::train::build(spec).map_err(|e| AnalysisError(format!("the train cannot be built: {e:?}")))?;
+        let d = match spec {
+            TrainSpec::Library(name) => crate::train::library::regular_distance(name),
+            _ => None,
+        };
+        let d = d.unwrap_or_else(|| t.characteristic_distance());
+        Ok((t, d))
     };
-    if which != EurocodeTrains::Case {
-        for n in 1..=10 {
-            out.push(build(&TrainSpec::Library(format!("hslm_a{n}")))?);
-        }
+    let mut names: Vec<String> = Vec::new();
+    if which.hslm() {
+        names.extend((1..=10).map(|n| format!("hslm_a{n}")));
     }
-    if which != EurocodeTrains::HslmA {
-        let spec = case
-            .train
-            .as_ref()
-            .ok_or_else(|| AnalysisError("`trains = case` needs a train in the case".into()))?;
+    if which.real() {
+        names.extend(crate::train::library::REAL_TRAINS.iter().map(|s| s.to_string()));
+    }
+    let mut out = names
+        .into_iter()
+        .map(|n| build(&TrainSpec::Library(n)))
+        .collect::<Result<Vec<_>, AnalysisError>>()?;
+    if which.case() {
+        let spec = case_train.ok_or_else(|| AnalysisError("`trains = case` needs a train in the case".into()))?;
         out.push(build(spec)?);
     }
     Ok(out)
@@ -130,18 +139,7 @@ pub(super) fn eurocode_analysis(
             )
         }
     };
-    let trains = trains(case, check.trains)?;
-    let coaches: Vec<f64> = trains
-        .iter()
-        .enumerate()
-        .map(|(k, t)| {
-            if check.trains != EurocodeTrains::Case && k < 10 {
-                crate::train::library::HSLM_A[k].1
-            } else {
-                t.characteristic_distance()
-            }
-        })
-        .collect();
+    let (trains, coaches): (Vec<Train>, Vec<f64>) = trains(case.train.as_ref(), check.trains)?.into_iter().unzip();
     let speeds = check_speeds(check.from, check.line_speed, check.step, 4, &[f1], &coaches);
     if speeds.is_empty() {
         return Err(AnalysisError(format!(

@@ -49,6 +49,14 @@ pub const TRAINS: &[(&str, &str)] = &[
         "hslm_a10",
         "EN 1991-2 HSLM-A10: 11 coaches of 27 m, bogie axles 2.0 m apart, P = 210 kN",
     ),
+    (
+        "ice2",
+        "ICE2 as axle loads: 2 power cars (195 kN axles) and 12 coaches of 26.40 m (112 kN), 56 axles over 350.52 m (IAPF-2007 Annex C)",
+    ),
+    (
+        "talgo_av",
+        "Talgo AV (Talgo 350) as axle loads: a double unit, 4 power cars and articulated coaches on single axles 13.14 m apart, 40 axles of 170 kN over 356.05 m (IAPF-2007 Annex C)",
+    ),
 ];
 
 /// A rail profile.

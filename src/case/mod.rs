@@ -441,9 +441,28 @@ pub enum Analysis {
 /// The trains of an EN 1991-2 dynamic check.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum EurocodeTrains {
+    /// HSLM-A1 … A10.
     HslmA,
+    /// The library's real trains (`train::library::REAL_TRAINS`).
+    Real,
+    /// HSLM-A and the real trains.
+    All,
+    /// The case's train.
     Case,
+    /// HSLM-A and the case's train.
     Both,
+}
+
+impl EurocodeTrains {
+    pub fn hslm(self) -> bool {
+        matches!(self, Self::HslmA | Self::All | Self::Both)
+    }
+    pub fn real(self) -> bool {
+        matches!(self, Self::Real | Self::All)
+    }
+    pub fn case(self) -> bool {
+        matches!(self, Self::Case | Self::Both)
+    }
 }
 
 /// The damping of an EN 1991-2 dynamic check: the bridge's own, or Table 6.6 (+ Δζ) for a deck

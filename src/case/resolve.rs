@@ -2459,9 +2459,11 @@ fn resolve_analyses(
                 let trains = match r.choice(ctx, "trains") {
                     "case" => EurocodeTrains::Case,
                     "both" => EurocodeTrains::Both,
+                    "real" => EurocodeTrains::Real,
+                    "all" => EurocodeTrains::All,
                     _ => EurocodeTrains::HslmA,
                 };
-                if trains != EurocodeTrains::HslmA && !have_train {
+                if trains.case() && !have_train {
                     ctx.error(
                         Diagnostic::new(
                             Kind::MissingBlock,

@@ -1233,10 +1233,10 @@ pub static EUROCODE: BlockSchema = analysis(
         ),
         f(
             "trains",
-            Choice(&["hslm_a", "case", "both"]),
+            Choice(&["hslm_a", "real", "all", "case", "both"]),
             Word("hslm_a"),
             Any,
-            "The trains: the ten HSLM-A (EN 1991-2 Annex E), the `case`'s train, or `both`.",
+            "The trains: the ten HSLM-A (EN 1991-2 Annex E); `real`, the library's real trains (ICE2 and Talgo AV of IAPF-2007 Annex C, and the paper's Thalys-type HST as axle loads); `all`, both of those; the `case`'s train; or `both`, HSLM-A and the case's train.",
         ),
         f(
             "track",

@@ -1,4 +1,5 @@
-//! The train library: the paper's Thalys-type HST and the EN 1991-2 HSLM-A trains.
+//! The train library: the paper's Thalys-type HST, the EN 1991-2 HSLM-A trains, and real trains
+//! as axle loads (ICE2 and Talgo AV, from the Spanish IAPF-2007 Annex C).
 
 use crate::case::{BogieType, Car, CarEnd};
 
@@ -154,8 +155,75 @@ pub fn hslm_a_positions(number: usize) -> Vec<f64> {
     front
 }
 
+/// ICE2 (IAPF-2007 Annex C, C.2): two power cars of four 195 kN axles, 0 / 3.00 / 11.46 / 14.46 m,
+/// and twelve coaches of 26.40 m on bogies 19.00 m apart with 2.50 m wheelbase, 112 kN axles, the
+/// first coach axle 4.85 m behind the power car's last; the rear power car the mirror image of
+/// the front; 56 axles over 350.52 m.
+pub fn ice2_axles() -> Vec<(f64, f64)> {
+    let power = [0.0, 3.0, 11.46, 14.46];
+    let mut axles: Vec<(f64, f64)> = power.iter().map(|&x| (x, 195e3)).collect();
+    let first_coach = 14.46 + 4.85;
+    for k in 0..12 {
+        let s = first_coach + 26.40 * k as f64;
+        axles.extend([s, s + 2.5, s + 19.0, s + 21.5].map(|x| (x, 112e3)));
+    }
+    let total = axles[axles.len() - 1].0 + 4.85 + 14.46;
+    axles.extend(power.iter().rev().map(|&x| (total - x, 195e3)));
+    axles
+}
+
+/// Talgo AV (the Talgo 350 of IAPF-2007 Annex C, C.2), a double unit, every axle 170 kN. Each unit:
+/// a power car 0 / 2.65 / 11.00 / 13.65 m; the articulated Talgo coaches on single axles at 19.13
+/// and 28.10 m, then every 13.14 m to 146.36 m, and at 155.33 m; the rear power car from 160.80 m,
+/// its axles 2.65, 11.00 and 13.65 m behind; the second unit 181.60 m behind the first. 40
+/// axles over 356.05 m. (The table's positions are rounded to the centimetre, so a unit is
+/// symmetric only to 1 cm; they are kept as tabulated.)
+pub fn talgo_av_axles() -> Vec<(f64, f64)> {
+    let power = [0.0, 2.65, 11.0, 13.65];
+    let mut unit: Vec<f64> = power.to_vec();
+    unit.push(19.13);
+    unit.extend((0..10).map(|k| 28.10 + 13.14 * k as f64));
+    unit.push(155.33);
+    unit.extend(power.iter().map(|x| 160.80 + x));
+    unit.iter()
+        .chain(unit.iter().map(|x| x + 181.60).collect::<Vec<_>>().iter())
+        .map(|&x| (x, 170e3))
+        .collect()
+}
+
+/// The regular distance D of a library train for the resonance speeds f·D/i: the coach length of
+/// an HSLM-A train and of ICE2, the axle spacing of the Talgo coaches, the articulated bogies'
+/// spacing of the paper's HST.
+pub fn regular_distance(name: &str) -> Option<f64> {
+    match name {
+        "paper_hst" => Some(18.70),
+        "ice2" => Some(26.40),
+        "talgo_av" => Some(13.14),
+        _ => {
+            let number: usize = name.strip_prefix("hslm_a")?.parse().ok()?;
+            HSLM_A.get(number.checked_sub(1)?).map(|t| t.1)
+        }
+    }
+}
+
+/// The real trains of the library, run by `analysis eurocode` with `trains = real` or `all`.
+pub const REAL_TRAINS: &[&str] = &["ice2", "talgo_av", "paper_hst"];
+
 /// The library train of this name (the names of `case::library::TRAINS`).
 pub fn library_train(name: &str) -> Option<LibraryTrain> {
+    let real = match name {
+        "ice2" => Some(ice2_axles()),
+        "talgo_av" => Some(talgo_av_axles()),
+        _ => None,
+    };
+    if let Some(axles) = real {
+        return Some(LibraryTrain::PointForces {
+            name: name.into(),
+            positions: axles.iter().map(|a| a.0).collect(),
+            loads: axles.iter().map(|a| a.1).collect(),
+            source: "IAPF-2007 (Spanish railway bridge actions) Annex C, C.2: axle loads of the real high-speed trains",
+        });
+    }
     if name == "paper_hst" {
         return Some(LibraryTrain::Vehicles {
             name: "paper_hst".into(),

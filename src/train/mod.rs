@@ -282,4 +282,74 @@ mod tests {
         let s = t.signature_distance();
         assert!(s > 18.7 && s < 20.0, "{s}");
     }
+
+    /// The real trains against their table (IAPF-2007 Annex C, C.2; positions in m from the first
+    /// axle, as tabulated to the centimetre): count, length, loads and positions spread along the
+    /// train, among them each unit's joints.
+    #[test]
+    fn real_trains_match_their_table() {
+        let check = |name: &str, count: usize, spots: &[(usize, f64)], loads: &[(usize, f64)]| {
+            let t = build(&TrainSpec::Library(name.into())).unwrap();
+            assert_eq!(t.axles.len(), count, "{name}");
+            for &(i, x) in spots {
+                assert!(
+                    (t.axles[i].position - x).abs() < 5e-6,
+                    "{name} axle {i}: {} ≠ {x}",
+                    t.axles[i].position
+                );
+            }
+            for &(i, p) in loads {
+                assert_eq!(t.axles[i].static_load, p, "{name} axle {i}");
+            }
+            assert!(t.axles.windows(2).all(|w| w[1].position > w[0].position), "{name}");
+        };
+        check(
+            "ice2",
+            56,
+            &[
+                (0, 0.0),
+                (3, 14.46),
+                (4, 19.31),
+                (5, 21.81),
+                (6, 38.31),
+                (8, 45.71),
+                (21, 127.41),
+                (27, 172.81),
+                (51, 331.21),
+                (52, 336.06),
+                (55, 350.52),
+            ],
+            &[
+                (0, 195e3),
+                (3, 195e3),
+                (4, 112e3),
+                (51, 112e3),
+                (52, 195e3),
+                (55, 195e3),
+            ],
+        );
+        check(
+            "talgo_av",
+            40,
+            &[
+                (1, 2.65),
+                (4, 19.13),
+                (5, 28.10),
+                (6, 41.24),
+                (14, 146.36),
+                (15, 155.33),
+                (16, 160.80),
+                (19, 174.45),
+                (20, 181.60),
+                (24, 200.73),
+                (35, 336.93),
+                (36, 342.40),
+                (39, 356.05),
+            ],
+            &[(0, 170e3), (20, 170e3), (39, 170e3)],
+        );
+        assert_eq!(library::regular_distance("hslm_a4"), Some(21.0));
+        assert_eq!(library::regular_distance("ice2"), Some(26.40));
+        assert_eq!(library::regular_distance("hslm_a11"), None);
+    }
 }
