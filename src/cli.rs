@@ -8,7 +8,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
-use crate::case::{self, Resolved};
+use crate::case::{self, Loaded};
 use crate::dsl::diagnostic::{Style, render_all};
 use crate::dsl::{format::format_file, parse::parse};
 
@@ -145,7 +145,7 @@ fn run_command(command: &Command, io: &mut Io) -> Exit {
             for f in files {
                 let e = match load_file(f, io) {
                     Ok(r) => {
-                        let _ = writeln!(io.stdout, "{}: ok ({} analyses)", f.display(), r.case.analyses.len());
+                        let _ = writeln!(io.stdout, "{}: ok ({} analyses)", f.display(), r.analysis_count());
                         Exit::Ok
                     }
                     Err(e) => e,
@@ -162,7 +162,11 @@ fn run_command(command: &Command, io: &mut Io) -> Exit {
             exit
         }
         Command::Show { file } => match load_file(file, io) {
-            Ok(r) => {
+            Ok(Loaded::Beam(r)) => {
+                let _ = write!(io.stdout, "{}", case::show::show_beam(&r));
+                Exit::Ok
+            }
+            Ok(Loaded::Deck(r)) => {
                 let _ = write!(io.stdout, "{}", case::show::show(&r));
                 match crate::bridge::build(&r.case, crate::bridge::model::Parts::default()) {
                     Ok(model) => {
@@ -192,13 +196,21 @@ fn run_command(command: &Command, io: &mut Io) -> Exit {
 }
 
 /// `hst run`: every analysis is computed first; the files are written only when all succeeded.
-fn run(file: &Path, r: &Resolved, out: &Path, io: &mut Io) -> Exit {
-    let _ = writeln!(io.stdout, "{}: {}", file.display(), r.case.title);
+fn run(file: &Path, r: &Loaded, out: &Path, io: &mut Io) -> Exit {
+    let title = match r {
+        Loaded::Deck(r) => &r.case.title,
+        Loaded::Beam(r) => &r.case.title,
+    };
+    let _ = writeln!(io.stdout, "{}: {title}", file.display());
     let stderr = &mut io.stderr;
     let mut log = |line: &str| {
         let _ = writeln!(stderr, "  … {line}");
     };
-    let result = match crate::analysis::run_case(&r.case, &mut log) {
+    let result = match r {
+        Loaded::Deck(r) => crate::analysis::run_case(&r.case, &mut log),
+        Loaded::Beam(r) => crate::analysis::beam::run_beam_case(&r.case, &mut log),
+    };
+    let result = match result {
         Ok(result) => result,
         Err(e) => {
             let _ = writeln!(io.stderr, "error: {}: {e}", file.display());
@@ -274,9 +286,9 @@ fn read_source(path: &Path, io: &mut Io) -> Result<String, Exit> {
 }
 
 /// Reads, parses and resolves a file, printing its diagnostics.
-fn load_file(path: &Path, io: &mut Io) -> Result<Resolved, Exit> {
+fn load_file(path: &Path, io: &mut Io) -> Result<Loaded, Exit> {
     let source = read_source(path, io)?;
-    case::load(&source).map_err(|diags| {
+    case::load_any(&source).map_err(|diags| {
         let name = path.display().to_string();
         let _ = write!(
             io.stderr,

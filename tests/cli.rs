@@ -201,7 +201,7 @@ fn run_writes_modes_receptance_passage_and_sweep_results() {
 fn run_writes_the_eurocode_check() {
     let text = std::fs::read_to_string("tests/cases/small-bridge.hst").unwrap();
     let text = format!(
-        "{}analysis eurocode {{\n  line_speed = 160 km/h\n  speed_step = 10 m/s\n  free_vibration = 0.3 s\n  track = direct_fastening\n}}\n",
+        "{}analysis eurocode {{\n  line_speed = 160 km/h\n  speed_step = 10 m/s\n  free_vibration = 0.3 s\n  track = direct_fastening\n  trains = real\n}}\n",
         &text[..text.find("analysis modes").unwrap()]
     );
     let p = scratch("run-eurocode.hst", &text);
@@ -219,7 +219,19 @@ fn run_writes_the_eurocode_check() {
     let point = &e["points"][0];
     assert_eq!(point["limit"], 5.0, "{e}");
     let trains = point["trains"].as_array().unwrap();
-    assert_eq!(trains.len(), 10);
+    let names: Vec<&str> = trains.iter().map(|t| t["train"].as_str().unwrap()).collect();
+    assert_eq!(names, ["ice2", "talgo_av", "paper_hst"]);
+    // The dynamic amplification: the largest dynamic over the largest static displacement. From
+    // 40 m/s up on a 12 m span (α = v/(2 f1 L) ≥ 0.18) it lies above 1, and far below the
+    // resonant values these slow speeds cannot reach.
+    for t in trains {
+        let daf = t["dynamic_amplification"].as_f64().unwrap();
+        let (u, s) = (
+            t["max_displacement"].as_f64().unwrap(),
+            t["static_displacement"].as_f64().unwrap(),
+        );
+        assert!(daf > 1.0 && daf < 1.5 && (daf - u / s).abs() < 1e-12, "{t}");
+    }
     let a_max = point["max_acceleration"].as_f64().unwrap();
     let worst = trains
         .iter()
@@ -229,7 +241,10 @@ fn run_writes_the_eurocode_check() {
     assert_eq!(point["passes"].as_bool().unwrap(), a_max <= 5.0);
     assert!(e["speeds"].as_u64().unwrap() > 5);
     let md = std::fs::read_to_string(dir.join("eurocode.md")).unwrap();
-    assert!(md.contains("hslm_a10") && md.contains("Table 6.6"), "{md}");
+    assert!(
+        md.contains("talgo_av") && md.contains("Table 6.6") && md.contains("DAF"),
+        "{md}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -26,7 +26,7 @@ fn load_errors(name: &str) -> (String, String, Vec<Diagnostic>) {
     let path = errors_dir().join(format!("{name}.hst"));
     let source = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
     let shown = format!("tests/errors/{name}.hst");
-    let mut diags = match hst::case::load(&source) {
+    let mut diags = match hst::case::load_any(&source) {
         Ok(_) => panic!("{shown} loaded without error, but it should fail"),
         Err(d) => d,
     };
@@ -153,6 +153,15 @@ cases! {
     unresolved_point => [UnresolvedReference];
     unknown_output_point => [UnknownLibraryItem];
     analysis_soil_without_soil_block => [MissingBlock];
+    // A bridge described as a beam.
+    beam_beside_bridge => [Conflict];
+    beam_span_and_spans => [Conflict];
+    beam_without_stiffness => [MissingKey];
+    beam_ei_and_f1 => [Conflict];
+    beam_point_off_the_beam => [OutOfRange];
+    beam_point_on_a_rail => [Conflict, Conflict];
+    beam_with_vehicles => [Conflict, Conflict, Conflict];
+    beam_too_many_elements => [OutOfRange];
     analysis_unevenness_without_block => [MissingBlock];
     passage_without_train => [MissingBlock];
 

@@ -41,7 +41,7 @@ fn exercise(text: &str) {
             // A formatted file parses again, to the same canonical text.
             let again = parse(&once).unwrap_or_else(|e| panic!("formatted text does not parse: {e:?}\n{once}"));
             assert_eq!(format_file(&again), once, "fmt is not idempotent on\n{text}");
-            if let Err(diags) = case::resolve(&file) {
+            if let Err(diags) = case::resolve_any(&file) {
                 let _ = render_all(&diags, "x.hst", text, Style::Plain, 100);
             }
         }
@@ -367,11 +367,16 @@ proptest! {
     #[test]
     fn layout_does_not_change_the_case(choices in prop::collection::vec(any::<u8>(), 1..40)) {
         for (path, text) in bundled_cases() {
-            let reference = case::load(&text).map_err(|_| TestCaseError::fail(format!("{} is invalid", path.display())))?.case;
+            // The whole resolved case, deck or beam, provenance aside.
+            let load = |t: &str| case::load_any(t).map(|l| match l {
+                case::Loaded::Deck(r) => format!("{:?}", r.case),
+                case::Loaded::Beam(r) => format!("{:?}", r.case),
+            });
+            let reference = load(&text).map_err(|_| TestCaseError::fail(format!("{} is invalid", path.display())))?;
             let relaid = perturb(&fmt(&text), &choices);
-            let from_relaid = case::load(&relaid).map_err(|d| TestCaseError::fail(format!("{d:?}\n{relaid}")))?.case;
+            let from_relaid = load(&relaid).map_err(|d| TestCaseError::fail(format!("{d:?}\n{relaid}")))?;
             prop_assert_eq!(&from_relaid, &reference, "{}", path.display());
-            let from_fmt = case::load(&fmt(&relaid)).map_err(|d| TestCaseError::fail(format!("{d:?}")))?.case;
+            let from_fmt = load(&fmt(&relaid)).map_err(|d| TestCaseError::fail(format!("{d:?}")))?;
             prop_assert_eq!(&from_fmt, &reference);
             prop_assert_eq!(fmt(&fmt(&relaid)), fmt(&relaid));
         }
@@ -424,7 +429,7 @@ proptest! {
 #[test]
 fn bundled_cases_are_canonical_and_valid() {
     for (path, text) in bundled_cases() {
-        assert!(case::load(&text).is_ok(), "{} does not resolve", path.display());
+        assert!(case::load_any(&text).is_ok(), "{} does not resolve", path.display());
         assert_eq!(
             fmt(&text),
             text,

@@ -23,13 +23,34 @@ use crate::output::csv;
 use crate::output::svg::{self, Plot, Series, Style};
 use crate::train::Train;
 
-/// One train's peaks at every speed and output point: (acceleration in the band, displacement).
-struct TrainPeaks {
-    name: String,
+/// One train's peaks at every speed and output point: (acceleration in the band, displacement),
+/// and the largest static displacement at each point as it crosses.
+pub(crate) struct TrainPeaks {
+    pub name: String,
     /// The distance f1·D/i is built on, m.
-    coach: f64,
+    pub coach: f64,
     /// [speed][point]
-    peaks: Vec<Vec<(f64, f64)>>,
+    pub peaks: Vec<Vec<(f64, f64)>>,
+    /// [point], m; None where not computed.
+    pub static_max: Vec<Option<f64>>,
+    /// The axles as (distance behind the first, load N), for DER and LIR.
+    pub axles: Vec<(f64, f64)>,
+}
+
+/// What a check's report says about how it was computed, beside the peaks.
+pub(crate) struct Report<'a> {
+    pub check: &'a EurocodeCheck,
+    pub f1: f64,
+    /// max(30 Hz, 1.5 f1, f3), Hz.
+    pub counted: f64,
+    pub damping_text: String,
+    /// How the structure was solved: "the reduced path (…)".
+    pub path_text: String,
+    /// DER and LIR on a simply supported beam (span, mass per length, ζ1), when they apply.
+    pub simplified: Option<(f64, f64, f64)>,
+    /// The closing paragraph.
+    pub assumptions: String,
+    pub seconds: f64,
 }
 
 /// The mass per length of the simply supported beam whose first mode has the deck's first mode's
@@ -47,7 +68,7 @@ fn first_mode_mass_per_length(
     Some(2.0 / (span * phi * phi))
 }
 
-fn deck_name(deck: crate::eurocode::DeckType) -> &'static str {
+pub(crate) fn deck_name(deck: crate::eurocode::DeckType) -> &'static str {
     match deck {
         crate::eurocode::DeckType::SteelComposite => "steel or composite",
         crate::eurocode::DeckType::PrestressedConcrete => "prestressed concrete",
@@ -57,7 +78,10 @@ fn deck_name(deck: crate::eurocode::DeckType) -> &'static str {
 
 /// The trains of the check, each with the regular distance D its resonance speeds f1·D/i are
 /// built on: the library's for a library train, else [`Train::characteristic_distance`].
-pub(crate) fn trains(case_train: Option<&TrainSpec>, which: EurocodeTrains) -> Result<Vec<(Train, f64)>, AnalysisError> {
+pub(crate) fn trains(
+    case_train: Option<&TrainSpec>,
+    which: EurocodeTrains,
+) -> Result<Vec<(Train, f64)>, AnalysisError> {
     let build = |spec: &TrainSpec| {
         let t = crate::train::build(spec).map_err(|e| AnalysisError(format!("the train cannot be built: {e:?}")))?;
         let d = match spec {
@@ -97,7 +121,6 @@ pub(super) fn eurocode_analysis(
     log: &mut dyn FnMut(&str),
     out: &mut RunOutput,
 ) -> Result<(), AnalysisError> {
-    let label = &check.label;
     let f = |n: usize| modes.deck_mode(n).map(|i| modes.frequencies[i]);
     let f1 = f(1).ok_or_else(|| AnalysisError("the eurocode check needs the first deck mode".into()))?;
     let counted = counted_frequency(f1, f(3).unwrap_or(0.0));
@@ -155,24 +178,45 @@ pub(super) fn eurocode_analysis(
         contact_stiffness: crate::interaction::contact::PAPER_HERTZ_STIFFNESS,
         dt: check.dt,
         free_vibration: check.free_vibration,
-        solver: SolverChoice::Modal,
+        solver: check.solver,
         modal_cutoff: check.modal_cutoff,
         points: check.points.clone(),
     };
-    log(&format!(
-        "eurocode: preparing the reduced path (modes up to {} Hz)",
-        check.modal_cutoff
-    ));
+    log("eurocode: preparing the structure path");
     let prepared = Prepared::new(
         a,
         modes,
         &fit,
         &trains[0],
         &options,
-        Solver::Modal {
-            cutoff: check.modal_cutoff,
+        match check.solver {
+            SolverChoice::Modal => Solver::Modal {
+                cutoff: check.modal_cutoff,
+            },
+            SolverChoice::Full => Solver::Full,
         },
     )?;
+    // Each output's static influence vector K⁻¹e_out, for the static displacement under each
+    // train (the dynamic amplification).
+    log("eurocode: the outputs' static influence lines");
+    let factor = crate::fem::sparse::SparseFactor::new(&a.system.k)
+        .map_err(|e| AnalysisError(format!("the static stiffness cannot be factored: {e:?}")))?;
+    let n = a.system.dofs.len();
+    let influences = check
+        .points
+        .iter()
+        .map(|point| {
+            let dof = a
+                .bridge
+                .locate(point)
+                .and_then(|node| a.system.dofs.index((node, 2)).ok().flatten())
+                .ok_or_else(|| AnalysisError(format!("the output point {} is not on the model", point.name)))?;
+            let mut e = faer::Col::<f64>::zeros(n);
+            e[dof] = 1.0;
+            factor.solve_col_in_place(&mut e);
+            Ok((0..n).map(|i| e[i]).collect::<Vec<f64>>())
+        })
+        .collect::<Result<Vec<_>, AnalysisError>>()?;
     let started = std::time::Instant::now();
     let mut results = Vec::new();
     for (train, &coach) in trains.iter().zip(&coaches) {
@@ -199,31 +243,70 @@ pub(super) fn eurocode_analysis(
             name: train.name.clone(),
             coach,
             peaks: peaks?,
+            static_max: influences
+                .iter()
+                .map(|line| Some(prepared.static_maximum(&vehicle, line)))
+                .collect(),
+            axles: train.axles.iter().map(|x| (x.position, x.static_load)).collect(),
         });
     }
     let seconds = started.elapsed().as_secs_f64();
-    let limit = acceleration_limit(check.track);
     // The beam with the first deck mode, for DER and LIR: modal mass at midspan m L / 2 = 1/φ².
     let beam_mass = first_mode_mass_per_length(a, modes, &check.points[0], span)
         .ok_or_else(|| AnalysisError(format!("the output point {} is not on the model", check.points[0].name)))?;
     let zeta1 = fit.rayleigh().zeta(std::f64::consts::TAU * f1);
+    let report = Report {
+        check,
+        f1,
+        counted,
+        damping_text,
+        path_text: match check.solver {
+            SolverChoice::Modal => format!("the reduced path ({})", prepared.solver_name()),
+            SolverChoice::Full => format!("the full path ({})", prepared.solver_name()),
+        },
+        simplified: Some((span, beam_mass, zeta1)),
+        assumptions: format!(
+            "Assumptions: moving forces (no vehicle-bridge interaction, hence Δζ with `damping = table`); fixed base; \
+             smooth track; on the reduced path the modes up to {} Hz with the rails' residual flexibility; DER and LIR on a \
+             simply supported beam with the first deck mode (modal mass at midspan, {beam_mass:.0} kg/m; ζ1 = {:.2} %), \
+             over the same speeds; the static displacement under each train by the output's static influence line \
+             along the rails.",
+            check.modal_cutoff,
+            100.0 * zeta1
+        ),
+        seconds,
+    };
+    write_report(&report, &speeds, &results, out)
+}
+
+/// Writes a check's `LABEL.md` (the one-page summary), `LABEL.svg` (one per point), `LABEL.csv`,
+/// its lines of the printed text and its entry in `summary.json`.
+pub(crate) fn write_report(
+    report: &Report,
+    speeds: &[f64],
+    results: &[TrainPeaks],
+    out: &mut RunOutput,
+) -> Result<(), AnalysisError> {
+    let Report { check, f1, counted, .. } = *report;
+    let label = &check.label;
+    let limit = acceleration_limit(check.track);
     let points = &check.points;
     let mut text = String::new();
     let _ = writeln!(text, "# EN 1991-2 dynamic check: {label}\n");
     let _ = writeln!(
         text,
         "{} trains as moving forces, {} speeds from {:.1} to {:.1} m/s (1.2 × the line speed {:.1} m/s = {:.0} km/h), \
-         refined round each f1·D/i; the reduced path ({}), f1 = {f1:.3} Hz, accelerations in the band up to {counted:.1} Hz \
+         refined round each f1·D/i; {}, f1 = {f1:.3} Hz, accelerations in the band up to {counted:.1} Hz \
          (max(30 Hz, 1.5 f1, f3)).\n",
-        trains.len(),
+        results.len(),
         speeds.len(),
         speeds[0],
         speeds[speeds.len() - 1],
         check.line_speed,
         check.line_speed * 3.6,
-        prepared.solver_name(),
+        report.path_text,
     );
-    let _ = writeln!(text, "Damping: {damping_text}.\n");
+    let _ = writeln!(text, "Damping: {}.\n", report.damping_text);
     let _ = writeln!(
         text,
         "Limit: {limit} m/s² ({} track, EN 1990 A2.4.4.2.1).\n",
@@ -232,20 +315,8 @@ pub(super) fn eurocode_analysis(
     let mut summary_points = Vec::new();
     let mut files_svg = Vec::new();
     for (pi, point) in points.iter().enumerate() {
-        // The largest value over the trains at each speed, and its train.
-        let envelope_of = |value: fn(&(f64, f64)) -> f64| -> Vec<(f64, usize)> {
-            (0..speeds.len())
-                .map(|k| {
-                    results
-                        .iter()
-                        .enumerate()
-                        .map(|(t, r)| (value(&r.peaks[k][pi]), t))
-                        .fold((f64::NEG_INFINITY, 0), |b, x| if x.0 > b.0 { x } else { b })
-                })
-                .collect()
-        };
-        let env = envelope_of(|p| p.0);
-        let env_u = envelope_of(|p| p.1);
+        let env = envelope_of(results, speeds.len(), |r, k| r.peaks[k][pi].0);
+        let env_u = envelope_of(results, speeds.len(), |r, k| r.peaks[k][pi].1);
         let (kg, &(a_max, tg)) = env
             .iter()
             .enumerate()
@@ -277,10 +348,10 @@ pub(super) fn eurocode_analysis(
         );
         let _ = writeln!(
             text,
-            "| train | D (m) | max \\|a\\| (m/s²) | at (m/s) | nearest f1·D/i (m/s) | max \\|u\\| (mm) | DER (m/s²) | LIR (m/s²) | result |\n|---|---|---|---|---|---|---|---|---|"
+            "| train | D (m) | max \\|a\\| (m/s²) | at (m/s) | nearest f1·D/i (m/s) | max \\|u\\| (mm) | static (mm) | DAF | DER (m/s²) | LIR (m/s²) | result |\n|---|---|---|---|---|---|---|---|---|---|---|"
         );
         let mut train_rows = Vec::new();
-        for (t, r) in results.iter().enumerate() {
+        for r in results {
             let (k, (am, _)) = r
                 .peaks
                 .iter()
@@ -289,34 +360,46 @@ pub(super) fn eurocode_analysis(
                 .max_by(|x, y| x.1.0.total_cmp(&y.1.0))
                 .unwrap_or((0, (f64::NAN, f64::NAN)));
             let um = r.peaks.iter().map(|p| p[pi].1).fold(0.0f64, f64::max);
-            let axles: Vec<(f64, f64)> = trains[t].axles.iter().map(|x| (x.position, x.static_load)).collect();
-            let simplified = |m: Method| {
-                speeds
-                    .iter()
-                    .map(|&v| m(&axles, span, beam_mass, f1, zeta1, v))
-                    .fold(0.0f64, f64::max)
+            let stat = r.static_max[pi];
+            let daf = stat.map(|s| um / s);
+            let (d, l) = match report.simplified {
+                Some((span, mass, zeta1)) => {
+                    let simplified = |m: Method| {
+                        speeds
+                            .iter()
+                            .map(|&v| m(&r.axles, span, mass, f1, zeta1, v))
+                            .fold(0.0f64, f64::max)
+                    };
+                    (Some(simplified(der)), Some(simplified(lir)))
+                }
+                None => (None, None),
             };
-            let (d, l) = (simplified(der), simplified(lir));
             let nearest = (1..=4)
                 .map(|i| f1 * r.coach / i as f64)
                 .min_by(|x, y| (x - speeds[k]).abs().total_cmp(&(y - speeds[k]).abs()))
                 .unwrap_or(f64::NAN);
+            let or_dash = |x: Option<f64>, scale: f64| x.map_or("-".to_string(), |x| format!("{:.3}", scale * x));
             let _ = writeln!(
                 text,
-                "| {} | {:.2} | {am:.3} | {:.2} | {nearest:.2} | {:.3} | {d:.3} | {l:.3} | {} |",
+                "| {} | {:.2} | {am:.3} | {:.2} | {nearest:.2} | {:.3} | {} | {} | {} | {} | {} |",
                 r.name,
                 r.coach,
                 speeds[k],
                 1e3 * um,
+                or_dash(stat, 1e3),
+                or_dash(daf, 1.0),
+                or_dash(d, 1.0),
+                or_dash(l, 1.0),
                 if am <= limit { "pass" } else { "**fail**" }
             );
             train_rows.push(serde_json::json!({
                 "train": r.name, "coach_length": r.coach, "max_acceleration": am, "speed": speeds[k],
-                "max_displacement": um, "der": d, "lir": l, "passes": am <= limit,
+                "max_displacement": um, "static_displacement": stat, "dynamic_amplification": daf,
+                "der": d, "lir": l, "passes": am <= limit,
             }));
         }
         let _ = writeln!(text);
-        // The figure: each train thin, the envelope bold, the limit, the governing train's f1·D/i.
+        // The figure: the envelope bold, the governing train dashed, the limit, its f1·D/i.
         let mut plot = Plot::new(
             format!("EN 1991-2 dynamic check at {}: peak deck acceleration", point.name),
             "speed (m/s)",
@@ -324,12 +407,12 @@ pub(super) fn eurocode_analysis(
         );
         plot.series.push(Series::line(
             format!("envelope of the {} trains", results.len()),
-            speeds.clone(),
+            speeds.to_vec(),
             env.iter().map(|x| x.0).collect(),
         ));
         plot.series.push(Series {
             label: format!("{}, the governing train", results[tg].name),
-            x: speeds.clone(),
+            x: speeds.to_vec(),
             y: results[tg].peaks.iter().map(|p| p[pi].0).collect(),
             style: Style::Dashed,
         });
@@ -353,20 +436,12 @@ pub(super) fn eurocode_analysis(
             "trains": train_rows,
         }));
     }
-    let _ = writeln!(
-        text,
-        "Assumptions: moving forces (no vehicle-bridge interaction, hence Δζ with `damping = table`); fixed base; smooth \
-         track; the reduced path's modes up to {} Hz with the rails' residual flexibility; DER and LIR on a simply \
-         supported beam with the first deck mode (modal mass at midspan, {beam_mass:.0} kg/m; ζ1 = {:.2} %), over the same \
-         speeds.",
-        check.modal_cutoff,
-        100.0 * zeta1
-    );
-    // CSV: speed, then per train and point the acceleration, then the envelope.
+    let _ = writeln!(text, "{}", report.assumptions);
+    // CSV: speed, then per train and point the acceleration and the displacement.
     let mut headers = vec!["speed_m_s".to_string()];
-    let mut cols = vec![speeds.clone()];
+    let mut cols = vec![speeds.to_vec()];
     for (pi, point) in points.iter().enumerate() {
-        for r in &results {
+        for r in results {
             headers.push(format!("{}_{}_a_m_s2", point.name, r.name));
             cols.push(r.peaks.iter().map(|p| p[pi].0).collect());
             headers.push(format!("{}_{}_u_m", point.name, r.name));
@@ -382,9 +457,10 @@ pub(super) fn eurocode_analysis(
     out.file(format!("{label}.md"), text.clone());
     let _ = writeln!(
         out.text,
-        "{label}: EN 1991-2 check, {} trains × {} speeds in {seconds:.1} s; see {label}.md",
-        trains.len(),
-        speeds.len()
+        "{label}: EN 1991-2 check, {} trains × {} speeds in {:.1} s; see {label}.md",
+        results.len(),
+        speeds.len(),
+        report.seconds
     );
     for line in text.lines().filter(|l| l.starts_with("**")) {
         let _ = writeln!(out.text, "  {line}");
@@ -392,9 +468,26 @@ pub(super) fn eurocode_analysis(
     out.summary.insert(
         label.clone(),
         serde_json::json!({
-            "kind": "eurocode", "f1": f1, "counted_frequency": counted, "zeta": fit.zeta,
-            "speeds": speeds.len(), "seconds": seconds, "points": summary_points,
+            "kind": "eurocode", "f1": f1, "counted_frequency": counted, "damping": report.damping_text,
+            "speeds": speeds.len(), "seconds": report.seconds, "points": summary_points,
         }),
     );
     Ok(())
+}
+
+/// The largest value over the trains at each of `n` speeds, and its train.
+pub(crate) fn envelope_of(
+    results: &[TrainPeaks],
+    n: usize,
+    value: impl Fn(&TrainPeaks, usize) -> f64,
+) -> Vec<(f64, usize)> {
+    (0..n)
+        .map(|k| {
+            results
+                .iter()
+                .enumerate()
+                .map(|(t, r)| (value(r, k), t))
+                .fold((f64::NEG_INFINITY, 0), |b, x| if x.0 > b.0 { x } else { b })
+        })
+        .collect()
 }

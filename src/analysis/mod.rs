@@ -2,6 +2,7 @@
 //! (CSV, JSON, SVG, VTU) and a printed summary. [`run_case`] computes everything before a single
 //! file is written, so a failing analysis leaves no partial output.
 
+pub mod beam;
 pub mod eurocode;
 pub mod footings;
 pub mod modal;

@@ -339,6 +339,66 @@ impl<'a> Prepared<'a> {
         self.run_with(&self.vehicle, &self.stepper, &record, speed, steps, unevenness)
     }
 
+    /// Σ over the wheels of `vehicle`, its first axle at `front` (m, along the model), of each
+    /// wheel's static force times each of `vectors` at the rail DOFs under it, into `sums`: the
+    /// loads placed as a passage places them (half the axle load per wheel, upwards positive, on
+    /// the rails' shape functions, the preload ramp beyond the model's ends). With a static
+    /// influence vector K⁻¹e this is the static displacement at e under the train.
+    pub fn wheel_sums(
+        &self,
+        vehicle: &Vehicle,
+        front: f64,
+        vectors: &[&[f64]],
+        weights: &mut Vec<(usize, f64)>,
+        sums: &mut [f64],
+    ) {
+        let rails = &self.rails;
+        let (x0, x1) = rails.joins;
+        sums.fill(0.0);
+        for axle in &vehicle.axles {
+            let x = front - axle.offset;
+            let force = -0.5 * axle.static_load;
+            for rail in 0..2 {
+                let mut scale = 1.0;
+                rails.weights(rail, x, weights);
+                if weights.is_empty() {
+                    let (join, d) = if x < x0 { (x0, x0 - x) } else { (x1, x - x1) };
+                    if d >= passage::PRELOAD {
+                        continue;
+                    }
+                    scale = 0.5 * (1.0 + (std::f64::consts::PI * d / passage::PRELOAD).cos());
+                    rails.weights(rail, join, weights);
+                }
+                for &(l, w) in weights.iter() {
+                    let d = rails.dofs()[l];
+                    for (sum, v) in sums.iter_mut().zip(vectors) {
+                        *sum += force * scale * w * v[d];
+                    }
+                }
+            }
+        }
+    }
+
+    /// The largest static displacement (magnitude, m) of the output whose static influence
+    /// vector is `influence` (K⁻¹e_out) as `vehicle` crosses from the passage's start until its
+    /// last axle has left the deck, the train moved every centimetre.
+    pub fn static_maximum(&self, vehicle: &Vehicle, influence: &[f64]) -> f64 {
+        let length = vehicle.axles.iter().fold(0.0f64, |m, a| m.max(a.offset));
+        let positions = ((self.deck_end - self.start + length) / 0.01).ceil() as usize;
+        let mut weights = Vec::new();
+        let mut sum = [0.0];
+        (0..=positions).fold(0.0f64, |m, i| {
+            self.wheel_sums(
+                vehicle,
+                self.start + 0.01 * i as f64,
+                &[influence],
+                &mut weights,
+                &mut sum,
+            );
+            m.max(sum[0].abs())
+        })
+    }
+
     /// The steps of a passage at `speed` of a train `train_length` long (axle span, m).
     pub fn steps_for(&self, speed: f64, train_length: f64) -> usize {
         let t = (self.deck_end - self.start + train_length) / speed + self.free_vibration;

@@ -10,7 +10,7 @@ pub mod resolve;
 pub mod schema;
 pub mod show;
 
-pub use resolve::{Provenance, Resolved, Source, load, resolve};
+pub use resolve::{Loaded, Provenance, Resolved, ResolvedBeam, Source, load, load_any, resolve, resolve_any};
 
 /// An isotropic elastic material.
 #[derive(Clone, Debug, PartialEq)]
@@ -37,6 +37,34 @@ pub struct Case {
     /// Output points defined in the file (built-in points are added when used).
     pub points: Vec<Point>,
     pub analyses: Vec<Analysis>,
+}
+
+/// A case whose bridge is a beam (`beam { … }`): the way an EN 1991-2 dynamic check usually
+/// starts. The train crosses it as moving forces; there is no track, soil or unevenness.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BeamCase {
+    pub title: String,
+    pub beam: BeamSpec,
+    pub train: Option<TrainSpec>,
+    /// Output points defined in the file (x only; built-in points are added when used).
+    pub points: Vec<Point>,
+    pub analyses: Vec<Analysis>,
+}
+
+/// A beam of constant section on rigid supports: simply supported over one span, or continuous
+/// over several.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BeamSpec {
+    /// m, in order along the track.
+    pub spans: Vec<f64>,
+    /// kg/m
+    pub mass_per_length: f64,
+    /// N·m² (given, or from the first frequency of a single span).
+    pub ei: f64,
+    /// Damping ratio of every mode (a fraction).
+    pub zeta: f64,
+    /// Euler-Bernoulli elements per span on the FE path.
+    pub elements_per_span: usize,
 }
 
 /// A simply supported slab-on-beams deck (paper §4.1).
@@ -490,6 +518,7 @@ pub struct EurocodeCheck {
     pub dt: f64,
     /// s
     pub free_vibration: f64,
+    pub solver: SolverChoice,
     /// Hz
     pub modal_cutoff: f64,
     pub points: Vec<Point>,

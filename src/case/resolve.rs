@@ -56,10 +56,40 @@ pub struct Resolved {
     pub provenance: Vec<Provenance>,
 }
 
-/// Parses and resolves a case file's text.
+/// A resolved case whose bridge is a beam, and the record of where each value came from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ResolvedBeam {
+    pub case: BeamCase,
+    pub provenance: Vec<Provenance>,
+}
+
+/// A resolved case of either kind: a 3D deck (`bridge` and `track`) or a `beam`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Loaded {
+    Deck(Box<Resolved>),
+    Beam(Box<ResolvedBeam>),
+}
+
+impl Loaded {
+    /// The number of analyses the case declares.
+    pub fn analysis_count(&self) -> usize {
+        match self {
+            Loaded::Deck(r) => r.case.analyses.len(),
+            Loaded::Beam(r) => r.case.analyses.len(),
+        }
+    }
+}
+
+/// Parses and resolves a case file's text whose bridge is the 3D deck.
 pub fn load(source: &str) -> Result<Resolved, Vec<Diagnostic>> {
     let file = crate::dsl::parse::parse(source).map_err(|d| vec![d])?;
     resolve(&file)
+}
+
+/// Parses and resolves a case file's text of either kind.
+pub fn load_any(source: &str) -> Result<Loaded, Vec<Diagnostic>> {
+    let file = crate::dsl::parse::parse(source).map_err(|d| vec![d])?;
+    resolve_any(&file)
 }
 
 struct Ctx {
@@ -1266,7 +1296,22 @@ fn nan_material() -> Material {
 }
 
 /// Resolves a parsed file into a [`Case`], or every diagnostic found.
+/// Resolves a case whose bridge is the 3D deck; a `beam` case is an error here.
 pub fn resolve(file: &File) -> Result<Resolved, Vec<Diagnostic>> {
+    match resolve_any(file)? {
+        Loaded::Deck(r) => Ok(*r),
+        Loaded::Beam(_) => Err(vec![
+            Diagnostic::unlocated(
+                Kind::Conflict,
+                "the case describes its bridge as a `beam`, and this needs the 3D deck",
+            )
+            .with_help("describe the bridge with `bridge { … }` and `track { … }`"),
+        ]),
+    }
+}
+
+/// Resolves a case of either kind: a `beam` block makes it a beam case.
+pub fn resolve_any(file: &File) -> Result<Loaded, Vec<Diagnostic>> {
     let mut ctx = Ctx {
         diags: Vec::new(),
         prov: Vec::new(),
@@ -1309,6 +1354,18 @@ pub fn resolve(file: &File) -> Result<Resolved, Vec<Diagnostic>> {
         }
     };
 
+    if let Some(r) = top.block(&mut ctx, "beam") {
+        let case = resolve_beam_case(&mut ctx, &top, &r, file, title);
+        if !ctx.diags.is_empty() {
+            ctx.diags.sort_by_key(|d| d.offset());
+            return Err(ctx.diags);
+        }
+        return Ok(Loaded::Beam(Box::new(ResolvedBeam {
+            case,
+            provenance: ctx.prov,
+        })));
+    }
+
     let errors_before = ctx.diags.len();
     let bridge = resolve_bridge(&mut ctx, &top, &material_ref);
     let bridge_valid = ctx.diags.len() == errors_before;
@@ -1348,9 +1405,12 @@ pub fn resolve(file: &File) -> Result<Resolved, Vec<Diagnostic>> {
         &top,
         &points,
         geometry,
-        soil.is_some(),
         train.as_ref(),
-        unevenness.is_some(),
+        Has {
+            soil: soil.is_some(),
+            unevenness: unevenness.is_some(),
+            beam: false,
+        },
     );
 
     if !ctx.diags.is_empty() {
@@ -1368,10 +1428,217 @@ pub fn resolve(file: &File) -> Result<Resolved, Vec<Diagnostic>> {
         points: point_list,
         analyses,
     };
-    Ok(Resolved {
+    Ok(Loaded::Deck(Box::new(Resolved {
         case,
         provenance: ctx.prov,
-    })
+    })))
+}
+
+/// A case with a `beam` block: the beam, the train, the points along it and the analyses that
+/// run on a beam; `bridge`, `track`, `soil` and `unevenness` have no place in it.
+fn resolve_beam_case(ctx: &mut Ctx, top: &Reader, r: &Reader, file: &File, title: String) -> BeamCase {
+    for kind in ["bridge", "track", "soil", "unevenness"] {
+        if let Some(b) = top.blocks.iter().find(|b| b.kind.name == kind) {
+            ctx.error(
+                Diagnostic::new(
+                    Kind::Conflict,
+                    format!("a case with a `beam` has no `{kind}`: the train's axle loads act on the beam itself"),
+                    b.kind.span.clone(),
+                    format!("`{kind}` beside `beam`"),
+                )
+                .with_label(r.anchor.clone(), "the bridge is this beam")
+                .with_help(format!(
+                    "remove the `{kind}` block, or describe the bridge with `bridge {{ … }}` and `track {{ … }}` instead of `beam`"
+                )),
+            );
+        }
+    }
+    let beam = resolve_beam(ctx, r);
+    let train = resolve_train(ctx, top, file);
+    let length: f64 = beam.spans.iter().sum();
+    let mut points = Defined::new();
+    let mut point_list = Vec::new();
+    for (name, p) in top.named_blocks(ctx, "point") {
+        if p.given("on") && p.choice(ctx, "on") != "deck" {
+            ctx.error(
+                Diagnostic::new(
+                    Kind::Conflict,
+                    "a beam has no rails: its points lie on the beam's axis",
+                    p.value("on").map_or(p.anchor.clone(), |v| v.span.clone()),
+                    "not on a beam",
+                )
+                .with_help("remove `on` (a point on a beam is given by `x` alone)"),
+            );
+        }
+        let y = p.quantity(ctx, "y");
+        if y != 0.0 && y.is_finite() {
+            ctx.error(
+                Diagnostic::new(
+                    Kind::Conflict,
+                    "a beam has no width: its points lie on its axis, at y = 0",
+                    p.value("y").map_or(p.anchor.clone(), |v| v.span.clone()),
+                    "off the axis",
+                )
+                .with_help("remove `y` (a point on a beam is given by `x` alone)"),
+            );
+        }
+        let x = p.quantity(ctx, "x");
+        if x.is_finite() && length.is_finite() && !(0.0..=length).contains(&x) {
+            ctx.error(
+                Diagnostic::new(
+                    Kind::OutOfRange,
+                    format!("the point lies off the beam: x = {x} m, the beam runs from 0 to {length} m"),
+                    p.value("x").map_or(p.anchor.clone(), |v| v.span.clone()),
+                    "off the beam",
+                )
+                .with_help("x is measured along the beam from its first support"),
+            );
+        }
+        let point = Point {
+            name: name.name.clone(),
+            x,
+            y: 0.0,
+            surface: Surface::Deck,
+        };
+        point_list.push(point.clone());
+        points.insert(name.name.clone(), point, name.span.clone());
+    }
+    let geometry = Geometry {
+        span: beam.spans.first().copied().unwrap_or(f64::NAN),
+        rail_spacing: 0.0,
+    };
+    let has = Has {
+        soil: false,
+        unevenness: false,
+        beam: true,
+    };
+    let analyses = resolve_analyses(ctx, top, &points, geometry, train.as_ref(), has);
+    BeamCase {
+        title,
+        beam,
+        train,
+        points: point_list,
+        analyses,
+    }
+}
+
+fn resolve_beam(ctx: &mut Ctx, r: &Reader) -> BeamSpec {
+    let spans = match (r.given("span"), r.given("spans")) {
+        (true, true) => {
+            ctx.error(
+                Diagnostic::new(
+                    Kind::Conflict,
+                    "give `span` or `spans`, not both",
+                    r.key_span("span"),
+                    "one span",
+                )
+                .with_label(r.key_span("spans"), "several spans")
+                .with_help("`span = L` is a simply supported beam; `spans = [L1, L2, …]` a continuous one"),
+            );
+            vec![f64::NAN]
+        }
+        (true, false) => vec![r.opt_quantity(ctx, "span").unwrap_or(f64::NAN)],
+        (false, true) => r.quantity_list(ctx, "spans").unwrap_or_else(|| vec![f64::NAN]),
+        (false, false) => {
+            ctx.error(
+                Diagnostic::new(
+                    Kind::MissingKey,
+                    "`beam` needs its `span` (or `spans`)",
+                    r.anchor.clone(),
+                    "no span",
+                )
+                .with_help(
+                    "add `span = 15 m` for a simply supported beam, or `spans = [15 m, 15 m]` for a continuous one",
+                ),
+            );
+            vec![f64::NAN]
+        }
+    };
+    let mass = r.quantity(ctx, "mass");
+    let zeta = r.quantity(ctx, "damping");
+    let mut elements = r.integer(ctx, "elements").max(2) as usize;
+    let total = elements.saturating_mul(spans.len());
+    if total > MAX_BEAM_ELEMENTS {
+        ctx.error(
+            Diagnostic::new(
+                Kind::OutOfRange,
+                format!(
+                    "{total} beam elements in all: at most {MAX_BEAM_ELEMENTS} (the beam's modes are solved densely)"
+                ),
+                r.value("elements").map_or(r.anchor.clone(), |v| v.span.clone()),
+                "too many",
+            )
+            .with_help("20 elements a span give the first five frequencies to 1e-4; 100 are plenty"),
+        );
+        elements = 2;
+    }
+    let ei = match (r.given("EI"), r.given("f1")) {
+        (true, true) => {
+            ctx.error(
+                Diagnostic::new(
+                    Kind::Conflict,
+                    "give `EI` or `f1`, not both",
+                    r.key_span("EI"),
+                    "stiffness",
+                )
+                .with_label(r.key_span("f1"), "frequency")
+                .with_help("f1 sets EI: keep the one you know"),
+            );
+            f64::NAN
+        }
+        (true, false) => r.opt_quantity(ctx, "EI").unwrap_or(f64::NAN),
+        (false, true) => {
+            let f1 = r.opt_quantity(ctx, "f1").unwrap_or(f64::NAN);
+            let ei = ei_from_frequency(&spans, mass, f1, elements);
+            if ei.is_finite() {
+                let how = if spans.len() == 1 {
+                    "f1 = π/(2L²)·√(EI/m)"
+                } else {
+                    "f1 of the FE beam scales with √EI"
+                };
+                ctx.derived(r.child_path("EI"), ei, Dim::BENDING_STIFFNESS, how);
+            }
+            ei
+        }
+        (false, false) => {
+            ctx.error(
+                Diagnostic::new(
+                    Kind::MissingKey,
+                    "`beam` needs its bending stiffness `EI` (or its first frequency `f1`)",
+                    r.anchor.clone(),
+                    "no stiffness",
+                )
+                .with_help("add `EI = 7.7e9 N*m2`, or `f1 = 5 Hz`"),
+            );
+            f64::NAN
+        }
+    };
+    BeamSpec {
+        spans,
+        mass_per_length: mass,
+        ei,
+        zeta,
+        elements_per_span: elements,
+    }
+}
+
+/// The most Euler-Bernoulli elements a beam may have over all its spans.
+const MAX_BEAM_ELEMENTS: usize = 1000;
+
+/// EI of the beam whose first frequency is `f1`: closed form for one span; for several, the FE
+/// beam's first frequency at EI = 1 scaled (f ∝ √EI).
+fn ei_from_frequency(spans: &[f64], mass: f64, f1: f64, elements: usize) -> f64 {
+    if !(spans.iter().all(|l| l.is_finite() && *l > 0.0) && mass.is_finite() && f1.is_finite()) {
+        return f64::NAN;
+    }
+    if let [span] = spans {
+        return crate::eurocode::beam::BeamBridge::from_frequency(*span, mass, f1, 0.0).ei;
+    }
+    crate::eurocode::fe_beam::FeBeam::new(spans, mass, 1.0, elements)
+        .and_then(|b| b.modes(1))
+        .ok()
+        .and_then(|m| m.frequencies().first().copied())
+        .map_or(f64::NAN, |f| (f1 / f).powi(2))
 }
 
 type MaterialRef<'m> = dyn Fn(&mut Ctx, &Reader, &str) -> Material + 'm;
@@ -2264,15 +2531,28 @@ fn soil_setting(word: &str) -> SoilSetting {
     }
 }
 
+/// What a case has that its analyses may use.
+#[derive(Clone, Copy)]
+struct Has {
+    soil: bool,
+    unevenness: bool,
+    /// The bridge is a `beam`.
+    beam: bool,
+}
+
 fn resolve_analyses(
     ctx: &mut Ctx,
     top: &Reader,
     points: &Defined<Point>,
     g: Geometry,
-    have_soil: bool,
     train: Option<&TrainSpec>,
-    have_unevenness: bool,
+    has: Has,
 ) -> Vec<Analysis> {
+    let Has {
+        soil: have_soil,
+        unevenness: have_unevenness,
+        beam: on_beam,
+    } = has;
     let have_train = train.is_some();
     let point_force = train.is_some_and(crate::train::is_point_force);
     let mut out = Vec::new();
@@ -2304,7 +2584,17 @@ fn resolve_analyses(
 
         let soil = |ctx: &mut Ctx| {
             let s = soil_setting(r.choice(ctx, "soil"));
-            if s != SoilSetting::Off && !have_soil {
+            if s != SoilSetting::Off && on_beam {
+                ctx.error(
+                    Diagnostic::new(
+                        Kind::Conflict,
+                        "a `beam` stands on rigid supports: it has no soil",
+                        r.value("soil").map_or(r.anchor.clone(), |v| v.span.clone()),
+                        "soil on a beam",
+                    )
+                    .with_help("set `soil = off` (the default), or describe the bridge with `bridge { … }` to put it on the soil"),
+                );
+            } else if s != SoilSetting::Off && !have_soil {
                 ctx.error(
                     Diagnostic::new(
                         Kind::MissingBlock,
@@ -2325,6 +2615,20 @@ fn resolve_analyses(
             let mut out = Vec::new();
             for (name, span) in refs {
                 if let Some(p) = builtin_point(&name, g) {
+                    if on_beam && (p.surface != Surface::Deck || p.y != 0.0) {
+                        ctx.error(
+                            Diagnostic::new(
+                                Kind::Conflict,
+                                format!("`{name}` is not on a beam: a beam has no rails, no width and no bearings"),
+                                span,
+                                "not on a beam",
+                            )
+                            .with_help(
+                                "use deck.midspan, deck.quarter_span or deck.three_quarter_span (on the first span), or `point NAME { x = … }`",
+                            ),
+                        );
+                        continue;
+                    }
                     out.push(p);
                     continue;
                 }
@@ -2374,7 +2678,17 @@ fn resolve_analyses(
                 );
             }
             let unevenness = r.boolean(ctx, "unevenness");
-            if unevenness && !have_unevenness {
+            if unevenness && on_beam {
+                ctx.error(
+                    Diagnostic::new(
+                        Kind::Conflict,
+                        "a `beam` carries moving forces: it has no rails to be uneven",
+                        r.value("unevenness").map_or(r.anchor.clone(), |v| v.span.clone()),
+                        "unevenness on a beam",
+                    )
+                    .with_help("set `unevenness = off`, or describe the bridge with `bridge { … }` and `track { … }`"),
+                );
+            } else if unevenness && !have_unevenness {
                 ctx.error(
                     Diagnostic::new(
                         Kind::MissingBlock,
@@ -2385,11 +2699,27 @@ fn resolve_analyses(
                     .with_help("add `unevenness { … }` (the defaults are the paper's PSD), or set `unevenness = off`"),
                 );
             }
-            let model = match r.choice(ctx, "model") {
+            let mut model = match r.choice(ctx, "model") {
                 "force" => VehicleModel::Force,
                 "mass" => VehicleModel::Mass,
                 _ => VehicleModel::Multibody,
             };
+            if on_beam {
+                if r.given("model") && model != VehicleModel::Force {
+                    ctx.error(
+                        Diagnostic::new(
+                            Kind::Conflict,
+                            "a `beam` carries the train as moving forces",
+                            r.value("model").map_or(kind.span.clone(), |v| v.span.clone()),
+                            "vehicles on a beam",
+                        )
+                        .with_help(
+                            "write `model = force` or leave `model` out; vehicles need the 3D `bridge` and its `track`",
+                        ),
+                    );
+                }
+                model = VehicleModel::Force;
+            }
             if point_force && model != VehicleModel::Force {
                 let word = if model == VehicleModel::Mass {
                     "mass"
@@ -2439,6 +2769,20 @@ fn resolve_analyses(
                 convergence: r.boolean(ctx, "convergence"),
                 soil: soil(ctx),
             },
+            "receptance" if on_beam => {
+                ctx.error(
+                    Diagnostic::new(
+                        Kind::Conflict,
+                        "`analysis receptance` loads the rails: it needs the 3D `bridge` and its `track`",
+                        kind.span.clone(),
+                        "not on a beam",
+                    )
+                    .with_help(
+                        "remove it, or describe the bridge with `bridge { … }` and `track { … }` instead of `beam`",
+                    ),
+                );
+                continue;
+            }
             "receptance" => Analysis::Receptance {
                 label,
                 load: r.quantity(ctx, "load"),
@@ -2497,6 +2841,11 @@ fn resolve_analyses(
                     },
                     dt: r.quantity(ctx, "dt"),
                     free_vibration: r.quantity(ctx, "free_vibration"),
+                    solver: if r.choice(ctx, "solver") == "full" {
+                        SolverChoice::Full
+                    } else {
+                        SolverChoice::Modal
+                    },
                     modal_cutoff: r.quantity(ctx, "modal_cutoff"),
                     points: point_list(ctx),
                 })

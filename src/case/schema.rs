@@ -209,6 +209,7 @@ pub static FILE: BlockSchema = block(
     )],
     &[
         &MATERIAL,
+        &BEAM,
         &BRIDGE,
         &TRACK,
         &SOIL,
@@ -243,12 +244,72 @@ pub static MATERIAL: BlockSchema = block(
     &[],
 );
 
+pub static BEAM: BlockSchema = block(
+    "beam",
+    NameRule::None,
+    false,
+    false,
+    "The bridge as a beam, the way an EN 1991-2 dynamic check starts: simply supported over one `span`, or continuous over `spans`, by its mass per length, its bending stiffness or first frequency, and its damping. Instead of `bridge` and `track`: the train crosses the beam as moving forces. The analyses `modes`, `passage`, `sweep` and `eurocode` run on it, on the modal path (`solver = modal`: the closed-form sine modes of a single span, else the FE modes, each marched exactly) or the FE path (`solver = full`: Newmark on Euler-Bernoulli elements).",
+    &[
+        f(
+            "span",
+            Quantity(Dim::LENGTH),
+            Optional,
+            Positive,
+            "Span of a simply supported beam. Or give `spans`.",
+        ),
+        f(
+            "spans",
+            QuantityList(Dim::LENGTH),
+            Optional,
+            Positive,
+            "Spans of a continuous beam on rigid supports, in order along the track.",
+        ),
+        f(
+            "mass",
+            Quantity(Dim::MASS_PER_LENGTH),
+            Required,
+            Positive,
+            "Mass per length: the structure, the track and the permanent loads on it.",
+        ),
+        f(
+            "EI",
+            Quantity(Dim::BENDING_STIFFNESS),
+            Derived("from f1: f1 = π/(2L²)·√(EI/m) for one span; on the FE mesh for several"),
+            Positive,
+            "Bending stiffness of the section. Or give `f1`.",
+        ),
+        f(
+            "f1",
+            Quantity(Dim::FREQUENCY),
+            Optional,
+            Positive,
+            "First natural frequency; sets EI.",
+        ),
+        f(
+            "damping",
+            Quantity(Dim::NONE),
+            Required,
+            DampingRatio,
+            "Damping ratio of every mode (`1.5 %`). `analysis eurocode` uses EN 1991-2 Table 6.6 instead unless `damping = case`.",
+        ),
+        f(
+            "elements",
+            Integer,
+            Si(20.0),
+            AtLeast(2),
+            "Euler-Bernoulli elements per span on the FE path (and for the modes of a continuous beam).",
+        ),
+    ],
+    &[],
+);
+
 pub static BRIDGE: BlockSchema = block(
     "bridge",
     NameRule::None,
     true,
     false,
-    "A simply supported deck: a slab on beams, on bearings, on two abutments (paper §4.1).",
+    "A simply supported deck: a slab on beams, on bearings, on two abutments (paper §4.1). Required unless the case describes its bridge as a `beam`.",
     &[
         f(
             "span",
@@ -509,7 +570,7 @@ pub static TRACK: BlockSchema = block(
     NameRule::None,
     true,
     false,
-    "A ballasted track on the deck and on the approaches: two rails on pads on sleepers on ballast.",
+    "A ballasted track on the deck and on the approaches: two rails on pads on sleepers on ballast. Required with a `bridge`; a `beam` has none.",
     &[
         f(
             "approach",
@@ -1061,14 +1122,21 @@ const SOLVER_FULL: Field = f(
     Choice(&["full", "modal"]),
     Word("full"),
     Any,
-    "Structure path: `full`, the physical-coordinate reference (one sparse solve a step; on the soil the boundary elements march with it), or `modal`, the reduced path (modes up to `modal_cutoff` with the rails' residual flexibility; on the soil, the soil reduced to the footings' rigid motions, whose response is marched once).",
+    "Structure path: `full`, the physical-coordinate reference (one sparse solve a step; on the soil the boundary elements march with it), or `modal`, the reduced path (modes up to `modal_cutoff` with the rails' residual flexibility; on the soil, the soil reduced to the footings' rigid motions, whose response is marched once). On a `beam`: `modal` marches the modes of the acceleration band (closed-form sine modes for one span, FE modes for several) exactly; `full` is Newmark on its Euler-Bernoulli elements.",
 );
 const SOLVER_MODAL: Field = f(
     "solver",
     Choice(&["full", "modal"]),
     Word("modal"),
     Any,
-    "Structure path: `modal`, the reduced path (modes up to `modal_cutoff` with the rails' residual flexibility; on the soil, the soil reduced to the footings' rigid motions, whose response is marched once), or `full`, the physical-coordinate reference (one sparse solve a step; on the soil, the same reduced soil).",
+    "Structure path: `modal`, the reduced path (modes up to `modal_cutoff` with the rails' residual flexibility; on the soil, the soil reduced to the footings' rigid motions, whose response is marched once), or `full`, the physical-coordinate reference (one sparse solve a step; on the soil, the same reduced soil). On a `beam`: `modal` marches the modes of the acceleration band (closed-form sine modes for one span, FE modes for several) exactly; `full` is Newmark on its Euler-Bernoulli elements.",
+);
+const SOLVER_EUROCODE: Field = f(
+    "solver",
+    Choice(&["full", "modal"]),
+    Word("modal"),
+    Any,
+    "Structure path: `modal`, the reduced path (modes up to `modal_cutoff` with the rails' residual flexibility), or `full`, the physical-coordinate reference (one sparse solve a step: slow on a deck). On a `beam`: `modal` marches the modes of the acceleration band (closed-form sine modes for one span, FE modes for several) exactly; `full` is Newmark on its Euler-Bernoulli elements.",
 );
 const MODAL_CUTOFF: Field = f(
     "modal_cutoff",
@@ -1261,6 +1329,7 @@ pub static EUROCODE: BlockSchema = analysis(
         ),
         DT,
         FREE_VIBRATION,
+        SOLVER_EUROCODE,
         MODAL_CUTOFF,
         POINTS,
     ],

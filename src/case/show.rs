@@ -176,29 +176,30 @@ pub fn derived_quantities(case: &Case) -> Vec<DerivedQuantity> {
     out
 }
 
-/// The text `hst show` prints.
-pub fn show(resolved: &Resolved) -> String {
-    let case = &resolved.case;
-    let mut out = format!("case {:?}\n\nresolved values (SI)\n", case.title);
-    let width = resolved
-        .provenance
+/// The resolved values, one a line: path, SI value, source.
+fn provenance_table(title: &str, provenance: &[super::Provenance]) -> String {
+    let mut out = format!("case {title:?}\n\nresolved values (SI)\n");
+    let width = provenance
         .iter()
         .map(|p| p.path.chars().count())
         .max()
         .unwrap_or(0)
         .max(20);
-    let vwidth = resolved
-        .provenance
+    let vwidth = provenance
         .iter()
         .map(|p| p.value.chars().count())
         .max()
         .unwrap_or(0)
         .clamp(8, 28);
-    for p in &resolved.provenance {
+    for p in provenance {
         out.push_str(&format!("  {:<width$}  {:<vwidth$}  {}\n", p.path, p.value, p.source));
     }
-    out.push_str("\nderived quantities\n");
-    let derived = derived_quantities(case);
+    out
+}
+
+/// The derived quantities, one a line: name, value, how.
+fn derived_table(derived: &[DerivedQuantity]) -> String {
+    let mut out = String::from("\nderived quantities\n");
     let width = derived.iter().map(|d| d.name.chars().count()).max().unwrap_or(0);
     let vwidth = derived
         .iter()
@@ -206,9 +207,73 @@ pub fn show(resolved: &Resolved) -> String {
         .max()
         .unwrap_or(0)
         .clamp(8, 28);
-    for d in &derived {
+    for d in derived {
         out.push_str(&format!("  {:<width$}  {:<vwidth$}  {}\n", d.name, d.value, d.how));
     }
+    out
+}
+
+/// The text `hst show` prints for a beam case: the resolved values, the beam's frequencies (the
+/// closed form for one span, the FE mesh's for several), the band and the train.
+pub fn show_beam(resolved: &super::ResolvedBeam) -> String {
+    let case = &resolved.case;
+    let b = &case.beam;
+    let mut out = provenance_table(&case.title, &resolved.provenance);
+    let length: f64 = b.spans.iter().sum();
+    let mut derived = vec![
+        dq("beam length", length, Dim::LENGTH, "Σ spans"),
+        dq("beam mass", b.mass_per_length * length, Dim::MASS, "m × length"),
+    ];
+    let fe = crate::eurocode::fe_beam::FeBeam::new(&b.spans, b.mass_per_length, b.ei, b.elements_per_span)
+        .and_then(|fe| fe.modes(3));
+    let freqs: Vec<f64> = match (&b.spans[..], &fe) {
+        ([span], _) => (1..=3)
+            .map(|j| {
+                crate::eurocode::beam::BeamBridge {
+                    span: *span,
+                    mass_per_length: b.mass_per_length,
+                    ei: b.ei,
+                    zeta: b.zeta,
+                }
+                .frequency(j)
+            })
+            .collect(),
+        (_, Ok(m)) => m.frequencies(),
+        _ => Vec::new(),
+    };
+    let how = if b.spans.len() == 1 {
+        "j²π/(2L²)·√(EI/m)"
+    } else {
+        "the FE beam"
+    };
+    for (j, f) in freqs.iter().enumerate() {
+        derived.push(dq(&format!("f{}", j + 1), *f, Dim::FREQUENCY, how));
+    }
+    if let [f1, _, f3] = freqs[..] {
+        derived.push(dq(
+            "acceleration band",
+            crate::eurocode::counted_frequency(f1, f3),
+            Dim::FREQUENCY,
+            "max(30 Hz, 1.5 f1, f3), EN 1990 A2.4.4.2.1",
+        ));
+    }
+    out.push_str(&derived_table(&derived));
+    if let Some(spec) = &case.train {
+        out.push_str(&train_section(spec));
+    }
+    out.push_str(&format!("\nanalyses: {}\n", case.analyses.len()));
+    for a in &case.analyses {
+        out.push_str(&format!("  {}\n", a.label()));
+    }
+    out
+}
+
+/// The text `hst show` prints.
+pub fn show(resolved: &Resolved) -> String {
+    let case = &resolved.case;
+    let mut out = provenance_table(&case.title, &resolved.provenance);
+    let derived = derived_quantities(case);
+    out.push_str(&derived_table(&derived));
     if let Some(spec) = &case.train {
         out.push_str(&train_section(spec));
     }

@@ -83,7 +83,7 @@ impl BeamBridge {
     }
 
     /// Static deflection at `x` under a unit load at `a` (both in [0, L]), m/N.
-    fn influence(&self, x: f64, a: f64) -> f64 {
+    pub fn influence(&self, x: f64, a: f64) -> f64 {
         let l = self.span;
         if !(0.0..=l).contains(&a) {
             return 0.0;
@@ -99,65 +99,42 @@ impl BeamBridge {
     /// freedom under Σ P (2/(mL)) sin(jπx_a/L), its force linear between steps; the deflection is
     /// the exact static influence line plus each mode's dynamic increment.
     pub fn passage(&self, axles: &[(f64, f64)], speed: f64, x: f64, modes: usize, dt: f64, free: f64) -> Response {
+        self.passage_at(axles, speed, &[x], modes, dt, free)
+            .pop()
+            .unwrap_or_else(|| Response {
+                time: Vec::new(),
+                deflection: Vec::new(),
+                acceleration: Vec::new(),
+            })
+    }
+
+    /// [`BeamBridge::passage`] with outputs at every `xs`.
+    pub fn passage_at(
+        &self,
+        axles: &[(f64, f64)],
+        speed: f64,
+        xs: &[f64],
+        modes: usize,
+        dt: f64,
+        free: f64,
+    ) -> Vec<Response> {
         let l = self.span;
-        let length = axles.iter().fold(0.0f64, |m, a| m.max(a.0));
-        let steps = (((l + length) / speed + free) / dt).ceil() as usize;
-        let time: Vec<f64> = (0..=steps).map(|k| k as f64 * dt).collect();
-        let mut deflection: Vec<f64> = time
-            .iter()
-            .map(|&t| axles.iter().map(|&(d, p)| p * self.influence(x, speed * t - d)).sum())
-            .collect();
-        let mut acceleration = vec![0.0; time.len()];
         let unit = 2.0 / (self.mass_per_length * l);
-        for j in 1..=modes {
-            let k = j as f64 * PI / l;
-            let omega = 2.0 * PI * self.frequency(j);
-            let force: Vec<f64> = time
-                .iter()
-                .map(|&t| {
-                    axles
-                        .iter()
-                        .map(|&(d, p)| {
-                            let xa = speed * t - d;
-                            if (0.0..=l).contains(&xa) {
-                                p * unit * (k * xa).sin()
-                            } else {
-                                0.0
-                            }
-                        })
-                        .sum()
-                })
-                .collect();
-            let (q, qdd) = sdof_piecewise_linear(omega, self.zeta, dt, &force, 0.0, 0.0);
-            let shape = (k * x).sin();
-            for (i, f) in force.iter().enumerate() {
-                deflection[i] += shape * (q[i] - f / (omega * omega));
-                acceleration[i] += shape * qdd[i];
-            }
-        }
-        Response {
-            time,
-            deflection,
-            acceleration,
-        }
+        let set = ModeSet {
+            omega: (1..=modes).map(|j| 2.0 * PI * self.frequency(j)).collect(),
+            zeta: vec![self.zeta; modes],
+            shape: &|j: usize, x: f64| ((j + 1) as f64 * PI * x / l).sin(),
+            modal_mass: &|_| 1.0 / unit,
+            influence: &|i: usize, a: f64| self.influence(xs[i], a),
+        };
+        march_modes(&set, (0.0, l), axles, speed, xs, dt, free)
     }
 
     /// The peaks of [`BeamBridge::passage`] at `x`, and the largest static deflection there.
     pub fn peaks(&self, axles: &[(f64, f64)], speed: f64, x: f64, modes: usize, dt: f64, free: f64) -> Peaks {
         let r = self.passage(axles, speed, x, modes, dt, free);
         let fmax = |v: &[f64]| v.iter().fold(0.0f64, |m, y| m.max(y.abs()));
-        // The static deflection's maximum over train positions, every centimetre.
-        let length = axles.iter().fold(0.0f64, |m, a| m.max(a.0));
-        let positions = ((self.span + length) / 0.01).ceil() as usize;
-        let static_deflection = (0..=positions)
-            .map(|i| {
-                let front = i as f64 * 0.01;
-                axles
-                    .iter()
-                    .map(|&(d, p)| p * self.influence(x, front - d))
-                    .sum::<f64>()
-            })
-            .fold(0.0f64, f64::max);
+        let static_deflection = static_maximum(axles, self.span, &|a| self.influence(x, a));
         Peaks {
             speed,
             acceleration: fmax(&r.acceleration),
@@ -260,6 +237,94 @@ pub fn envelope(sweeps: &[TrainSweep]) -> Envelope {
         deflection: pick(&|p| p.deflection),
         speeds,
     }
+}
+
+/// The largest static deflection as `axles` cross a beam from 0 to `end` whose influence line at
+/// the output is `influence` (m/N), the train moved every centimetre.
+pub fn static_maximum(axles: &[(f64, f64)], end: f64, influence: &dyn Fn(f64) -> f64) -> f64 {
+    let length = axles.iter().fold(0.0f64, |m, a| m.max(a.0));
+    let positions = ((end + length) / 0.01).ceil() as usize;
+    (0..=positions)
+        .map(|i| {
+            let front = i as f64 * 0.01;
+            axles
+                .iter()
+                .filter(|&&(d, _)| (0.0..=end).contains(&(front - d)))
+                .map(|&(d, p)| p * influence(front - d))
+                .sum::<f64>()
+        })
+        .fold(0.0f64, f64::max)
+}
+
+/// The modes of a beam for [`march_modes`]: circular frequencies, damping ratios, shapes (mode
+/// j from 0 at x), modal masses, and the static influence lines (the deflection at output i
+/// under a unit load at a).
+pub(crate) struct ModeSet<'a> {
+    pub omega: Vec<f64>,
+    pub zeta: Vec<f64>,
+    pub shape: &'a (dyn Fn(usize, f64) -> f64 + Sync),
+    pub modal_mass: &'a (dyn Fn(usize) -> f64 + Sync),
+    pub influence: &'a (dyn Fn(usize, f64) -> f64 + Sync),
+}
+
+/// Moving forces on a beam spanning `extent` by modal superposition: each mode a single degree of
+/// freedom under Σ P φ_j(x_a)/M_j, its force linear between steps, marched exactly; the
+/// deflection at each of `xs` is the static influence line plus each mode's dynamic increment
+/// (mode acceleration), the acceleration the modes' sum. The first axle is at `extent.0` at
+/// t = 0; steps of `dt` until `free` s after the last axle has left.
+pub(crate) fn march_modes(
+    set: &ModeSet,
+    extent: (f64, f64),
+    axles: &[(f64, f64)],
+    speed: f64,
+    xs: &[f64],
+    dt: f64,
+    free: f64,
+) -> Vec<Response> {
+    let (start, end) = extent;
+    let length = axles.iter().fold(0.0f64, |m, a| m.max(a.0));
+    let steps = (((end - start + length) / speed + free) / dt).ceil() as usize;
+    let time: Vec<f64> = (0..=steps).map(|k| k as f64 * dt).collect();
+    let on = |t: f64, d: f64| {
+        let xa = start + speed * t - d;
+        (start..=end).contains(&xa).then_some(xa)
+    };
+    let mut out: Vec<Response> = (0..xs.len())
+        .map(|i| Response {
+            time: time.clone(),
+            deflection: time
+                .iter()
+                .map(|&t| {
+                    axles
+                        .iter()
+                        .filter_map(|&(d, p)| on(t, d).map(|xa| p * (set.influence)(i, xa)))
+                        .sum()
+                })
+                .collect(),
+            acceleration: vec![0.0; time.len()],
+        })
+        .collect();
+    for (j, (&omega, &zeta)) in set.omega.iter().zip(&set.zeta).enumerate() {
+        let unit = 1.0 / (set.modal_mass)(j);
+        let force: Vec<f64> = time
+            .iter()
+            .map(|&t| {
+                axles
+                    .iter()
+                    .filter_map(|&(d, p)| on(t, d).map(|xa| p * unit * (set.shape)(j, xa)))
+                    .sum()
+            })
+            .collect();
+        let (q, qdd) = sdof_piecewise_linear(omega, zeta, dt, &force, 0.0, 0.0);
+        for (r, &x) in out.iter_mut().zip(xs) {
+            let shape = (set.shape)(j, x);
+            for (i, f) in force.iter().enumerate() {
+                r.deflection[i] += shape * (q[i] - f / (omega * omega));
+                r.acceleration[i] += shape * qdd[i];
+            }
+        }
+    }
+    out
 }
 
 #[cfg(test)]

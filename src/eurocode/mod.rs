@@ -8,6 +8,7 @@
 //! Damping ratios are fractions here (0.015 for 1.5 %), like everywhere else inside hst.
 
 pub mod beam;
+pub mod fe_beam;
 pub mod simplified;
 
 /// The deck's construction, for Table 6.6.

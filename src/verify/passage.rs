@@ -441,36 +441,12 @@ fn beam_equivalent(out: &mut Vec<Check>, settings: Settings) {
 /// rails as the passage places it: the rails' shape functions, and beyond the model's ends the
 /// preload on the end node within `PRELOAD`.
 fn wheel_forces(p: &Prepared, speed: f64, step: f64, samples: usize, vectors: &[&[f64]]) -> Vec<Vec<f64>> {
-    let rails = &p.rails;
-    let (x0, x1) = rails.joins;
     let mut weights = Vec::new();
     let mut out = vec![Vec::with_capacity(samples); vectors.len()];
     let mut sums = vec![0.0; vectors.len()];
     for k in 0..samples {
         let front = p.start + speed * k as f64 * step;
-        sums.fill(0.0);
-        for axle in &p.vehicle.axles {
-            let x = front - axle.offset;
-            let force = -0.5 * axle.static_load;
-            for rail in 0..2 {
-                let mut scale = 1.0;
-                rails.weights(rail, x, &mut weights);
-                if weights.is_empty() {
-                    let (join, d) = if x < x0 { (x0, x0 - x) } else { (x1, x - x1) };
-                    if d >= passage::PRELOAD {
-                        continue;
-                    }
-                    scale = 0.5 * (1.0 + (PI * d / passage::PRELOAD).cos());
-                    rails.weights(rail, join, &mut weights);
-                }
-                for &(l, w) in weights.iter() {
-                    let d = rails.dofs()[l];
-                    for (sum, v) in sums.iter_mut().zip(vectors) {
-                        *sum += force * scale * w * v[d];
-                    }
-                }
-            }
-        }
+        p.wheel_sums(&p.vehicle, front, vectors, &mut weights, &mut sums);
         for (o, &sum) in out.iter_mut().zip(&sums) {
             o.push(sum);
         }

@@ -1,0 +1,708 @@
+//! The analyses of a beam case (`beam { … }`): the beam's modes, passages and sweeps of the
+//! case's train, and the EN 1991-2 dynamic check, on the modal path (`solver = modal`: the
+//! closed-form sine modes of a single span, else the FE modes, each marched exactly) or the FE
+//! path (`solver = full`: Newmark on the Euler-Bernoulli elements).
+//!
+//! The acceleration band (EN 1990 A2.4.4.2.1, modes up to max(30 Hz, 1.5 f1, f3)) is kept
+//! exactly on the modal path: it carries the modes of the band and no other, and the deflection
+//! has the rest by mode acceleration. The FE path carries every mode of its mesh; its
+//! acceleration is low-passed (zero-phase Butterworth, order 8) at the geometric mean of the last
+//! counted mode's frequency and the next, where it keeps the band to 1 % and takes out the rest
+//! to 1 % (the two modes lie a factor (4/3)² or more apart on a single span).
+
+use std::fmt::Write as _;
+
+use rayon::prelude::*;
+use serde_json::json;
+
+use super::eurocode::{Report, TrainPeaks, trains, write_report};
+use super::{AnalysisError, RunOutput};
+use crate::case::{Analysis, BeamCase, BeamSpec, EurocodeCheck, EurocodeDamping, Point, SolverChoice, sweep_speeds};
+use crate::eurocode::beam::{BeamBridge, Response, static_maximum};
+use crate::eurocode::fe_beam::FeBeam;
+use crate::eurocode::{additional_damping, check_speeds, counted_frequency, table_6_6};
+use crate::fem::damping::Rayleigh;
+use crate::fem::modes::Modes;
+use crate::output::csv;
+use crate::output::svg::{self, Plot, Series};
+use crate::signal::filter::lowpass_zero_phase;
+
+const TAU: f64 = std::f64::consts::TAU;
+
+/// The beam of a case on both paths.
+pub struct BeamModel {
+    pub spec: BeamSpec,
+    pub fe: FeBeam,
+    /// The closed form of a single span.
+    pub closed: Option<BeamBridge>,
+    /// Every mode of the FE mesh.
+    fe_modes: Modes,
+}
+
+/// The damping of a run: ζ of every mode on the modal path; on the FE path Rayleigh damping with
+/// ζ at f1 and at the last counted mode.
+#[derive(Clone, Copy, Debug)]
+pub struct BeamDamping {
+    pub zeta: f64,
+    pub rayleigh: Rayleigh,
+}
+
+impl BeamModel {
+    pub fn new(spec: &BeamSpec) -> Result<Self, AnalysisError> {
+        let fe = FeBeam::new(&spec.spans, spec.mass_per_length, spec.ei, spec.elements_per_span)
+            .map_err(|e| AnalysisError(format!("the beam's FE model: {e:?}")))?;
+        let fe_modes = fe
+            .modes(usize::MAX)
+            .map_err(|e| AnalysisError(format!("the beam's modes: {e:?}")))?;
+        let closed = match spec.spans.as_slice() {
+            [span] => Some(BeamBridge {
+                span: *span,
+                mass_per_length: spec.mass_per_length,
+                ei: spec.ei,
+                zeta: spec.zeta,
+            }),
+            _ => None,
+        };
+        Ok(Self {
+            spec: spec.clone(),
+            fe,
+            closed,
+            fe_modes,
+        })
+    }
+
+    /// The FE mesh's frequency of mode j ≥ 1, Hz (∞ past the last).
+    pub fn fe_frequency(&self, j: usize) -> f64 {
+        self.fe_modes.omega.get(j - 1).map_or(f64::INFINITY, |w| w / TAU)
+    }
+
+    /// The modal path's frequency of mode j ≥ 1, Hz: the closed form of a single span, else the
+    /// FE mesh's.
+    pub fn frequency(&self, j: usize) -> f64 {
+        match &self.closed {
+            Some(b) => b.frequency(j),
+            None => self.fe_frequency(j),
+        }
+    }
+
+    /// max(30 Hz, 1.5 f1, f3), Hz.
+    pub fn counted(&self) -> f64 {
+        counted_frequency(self.frequency(1), self.frequency(3))
+    }
+
+    /// The number of modes in the band (at least one).
+    pub fn counted_modes(&self) -> usize {
+        let top = self.counted() * (1.0 + 1e-9);
+        (1..).take_while(|&j| self.frequency(j) <= top).count().max(1)
+    }
+
+    /// Rayleigh damping with ζ at f1 and the last counted mode.
+    pub fn rayleigh(&self, zeta: f64) -> Rayleigh {
+        let top = self.frequency(self.counted_modes()).max(1.5 * self.frequency(1));
+        Rayleigh::from_two_modes(zeta, TAU * self.frequency(1), zeta, TAU * top)
+    }
+
+    /// The FE path's low-pass frequency: the geometric mean of the last counted mode and the next.
+    pub fn fe_cutoff(&self) -> f64 {
+        let n = self.counted_modes();
+        (self.fe_frequency(n) * self.fe_frequency(n + 1)).sqrt()
+    }
+
+    /// The length of the whole beam, m.
+    pub fn length(&self) -> f64 {
+        self.spec.spans.iter().sum()
+    }
+
+    /// A short description of a path.
+    pub fn path_text(&self, solver: SolverChoice) -> String {
+        match (solver, &self.closed) {
+            (SolverChoice::Modal, Some(_)) => format!(
+                "the modal path ({} closed-form sine modes up to {:.1} Hz, each marched exactly; the deflection by mode \
+                 acceleration)",
+                self.counted_modes(),
+                self.counted()
+            ),
+            (SolverChoice::Modal, None) => format!(
+                "the modal path ({} FE modes up to {:.1} Hz of {} Euler-Bernoulli elements per span, each marched \
+                 exactly; the deflection by mode acceleration)",
+                self.counted_modes(),
+                self.counted(),
+                self.spec.elements_per_span
+            ),
+            (SolverChoice::Full, _) => format!(
+                "the FE path ({} Euler-Bernoulli elements per span, Newmark average acceleration; the acceleration \
+                 low-passed at {:.1} Hz, between the last counted mode and the next)",
+                self.spec.elements_per_span,
+                self.fe_cutoff()
+            ),
+        }
+    }
+
+    /// One passage of `axles` at `speed`, the responses at `xs`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn passage(
+        &self,
+        solver: SolverChoice,
+        damping: BeamDamping,
+        axles: &[(f64, f64)],
+        speed: f64,
+        xs: &[f64],
+        dt: f64,
+        free: f64,
+    ) -> Result<Vec<Response>, AnalysisError> {
+        let modes = self.counted_modes();
+        let fem = |e| AnalysisError(format!("the beam's passage at {speed} m/s: {e:?}"));
+        match (solver, &self.closed) {
+            (SolverChoice::Modal, Some(b)) => {
+                let b = BeamBridge {
+                    zeta: damping.zeta,
+                    ..*b
+                };
+                Ok(b.passage_at(axles, speed, xs, modes, dt, free))
+            }
+            (SolverChoice::Modal, None) => {
+                let m = Modes {
+                    omega: self.fe_modes.omega[..modes].to_vec(),
+                    shapes: self.fe_modes.shapes.subcols(0, modes).to_owned(),
+                };
+                self.fe
+                    .passage_modal(&m, &vec![damping.zeta; modes], axles, speed, xs, dt, free)
+                    .map_err(fem)
+            }
+            (SolverChoice::Full, _) => {
+                let mut r = self
+                    .fe
+                    .passage_full(damping.rayleigh, axles, speed, xs, dt, free)
+                    .map_err(fem)?;
+                let cutoff = self.fe_cutoff();
+                if cutoff.is_finite() {
+                    for x in &mut r {
+                        x.acceleration = lowpass_zero_phase(&x.acceleration, dt, cutoff, 8);
+                    }
+                }
+                Ok(r)
+            }
+        }
+    }
+
+    /// The largest static deflection at `x` as `axles` cross.
+    pub fn static_max(&self, axles: &[(f64, f64)], x: f64) -> Result<f64, AnalysisError> {
+        match &self.closed {
+            Some(b) => Ok(static_maximum(axles, b.span, &|a| b.influence(x, a))),
+            None => self
+                .fe
+                .static_maximum(axles, x)
+                .map_err(|e| AnalysisError(format!("the beam's static deflection: {e:?}"))),
+        }
+    }
+}
+
+fn max_abs(v: &[f64]) -> f64 {
+    v.iter().fold(0.0f64, |m, x| m.max(x.abs()))
+}
+
+/// The peaks of each response: (acceleration in the band, deflection).
+fn peaks(r: &[Response]) -> Vec<(f64, f64)> {
+    r.iter()
+        .map(|x| (max_abs(&x.acceleration), max_abs(&x.deflection)))
+        .collect()
+}
+
+fn axles_of(train: &crate::train::Train) -> Vec<(f64, f64)> {
+    train.axles.iter().map(|a| (a.position, a.static_load)).collect()
+}
+
+fn speed_tag(v: f64) -> String {
+    let s = format!("{v:.1}");
+    format!("{}ms", s.trim_end_matches(".0").replace('.', "p"))
+}
+
+/// Runs every analysis of a beam case.
+pub fn run_beam_case(case: &BeamCase, log: &mut dyn FnMut(&str)) -> Result<RunOutput, AnalysisError> {
+    let mut out = RunOutput::default();
+    if case.analyses.is_empty() {
+        let _ = writeln!(out.text, "nothing to run: the case declares no analysis");
+    }
+    let beam = BeamModel::new(&case.beam)?;
+    let own = BeamDamping {
+        zeta: case.beam.zeta,
+        rayleigh: beam.rayleigh(case.beam.zeta),
+    };
+    let spans = spans_text(&case.beam.spans);
+    let _ = writeln!(
+        out.text,
+        "beam: {spans}, m = {:.0} kg/m, EI = {:.4e} N·m², ζ = {:.2} %; f1 = {:.3} Hz, band up to {:.1} Hz",
+        case.beam.mass_per_length,
+        case.beam.ei,
+        100.0 * case.beam.zeta,
+        beam.frequency(1),
+        beam.counted()
+    );
+    for analysis in &case.analyses {
+        match analysis {
+            Analysis::Modes {
+                label,
+                count,
+                max_frequency,
+                convergence,
+                ..
+            } => modes_output(&beam, label, *count, *max_frequency, *convergence, &mut out)?,
+            Analysis::Passage { label, speeds, options } => {
+                let train = case_train(case)?;
+                let axles = axles_of(&train);
+                let xs: Vec<f64> = options.points.iter().map(|p| p.x).collect();
+                let _ = writeln!(
+                    out.text,
+                    "\nanalysis {label}: {} as moving forces ({} axles) on {}",
+                    train.name,
+                    axles.len(),
+                    beam.path_text(options.solver)
+                );
+                let mut summary = Vec::new();
+                for &v in speeds {
+                    log(&format!("passage: {v} m/s on the beam"));
+                    let r = beam.passage(options.solver, own, &axles, v, &xs, options.dt, options.free_vibration)?;
+                    let tag = format!("{label}-{}", speed_tag(v));
+                    let mut headers = vec!["time_s".to_string()];
+                    let mut cols: Vec<&[f64]> = vec![&r[0].time];
+                    for (p, x) in options.points.iter().zip(&r) {
+                        headers.push(format!("{}_uz_m", p.name));
+                        headers.push(format!("{}_az_m_s2", p.name));
+                        cols.push(&x.deflection);
+                        cols.push(&x.acceleration);
+                    }
+                    let h: Vec<&str> = headers.iter().map(String::as_str).collect();
+                    out.file(format!("{tag}.csv"), csv::table(&h, &cols));
+                    let mut plot = Plot::new(
+                        format!("{} at {v} m/s on the beam", train.name),
+                        "time (s)",
+                        format!("acceleration, band up to {:.0} Hz (m/s²)", beam.counted()),
+                    );
+                    for (p, x) in options.points.iter().zip(&r) {
+                        plot.series
+                            .push(Series::line(p.name.clone(), x.time.clone(), x.acceleration.clone()));
+                    }
+                    out.file(format!("{tag}.svg"), svg::render(&plot));
+                    let mut point_rows = Vec::new();
+                    for (p, (a, u)) in options.points.iter().zip(peaks(&r)) {
+                        let stat = beam.static_max(&axles, p.x)?;
+                        let _ = writeln!(
+                            out.text,
+                            "  {v} m/s, {}: max |a| = {a:.3} m/s², max u = {:.3} mm, static {:.3} mm, amplification {:.3}",
+                            p.name,
+                            1e3 * u,
+                            1e3 * stat,
+                            u / stat
+                        );
+                        point_rows.push(json!({"point": p.name, "max_az_m_s2": a, "max_uz_m": u,
+                            "static_uz_m": stat, "dynamic_amplification": u / stat}));
+                    }
+                    summary.push(json!({"speed_m_s": v, "points": point_rows}));
+                }
+                out.summary.insert(
+                    label.clone(),
+                    json!({"kind": "passage", "structure": "beam", "train": train.name,
+                        "solver": beam.path_text(options.solver), "passages": summary}),
+                );
+            }
+            Analysis::Sweep {
+                label,
+                speeds,
+                options,
+                limit,
+            } => sweep_output(case, &beam, own, label, *speeds, options, *limit, log, &mut out)?,
+            Analysis::Eurocode(check) => eurocode_output(case, &beam, check, log, &mut out)?,
+            Analysis::Receptance { .. } => {
+                return Err(AnalysisError("a receptance needs the 3D bridge and its track".into()));
+            }
+        }
+    }
+    out.file(
+        "summary.json",
+        serde_json::to_string_pretty(&serde_json::Value::Object(out.summary.clone())).unwrap_or_default() + "\n",
+    );
+    Ok(out)
+}
+
+fn spans_text(spans: &[f64]) -> String {
+    match spans {
+        [l] => format!("simply supported, L = {l} m"),
+        _ => format!(
+            "continuous over {} spans ({} m)",
+            spans.len(),
+            spans.iter().map(|l| l.to_string()).collect::<Vec<_>>().join(" + ")
+        ),
+    }
+}
+
+fn case_train(case: &BeamCase) -> Result<crate::train::Train, AnalysisError> {
+    let spec = case
+        .train
+        .as_ref()
+        .ok_or_else(|| AnalysisError("a passage needs a train: add `train = library.hslm_a1`".into()))?;
+    crate::train::build(spec).map_err(|e| AnalysisError(format!("the train cannot be built: {e:?}")))
+}
+
+/// The regular distance of the case's train: the library's, else its characteristic distance.
+fn train_distance(case: &BeamCase, train: &crate::train::Train) -> f64 {
+    match &case.train {
+        Some(crate::case::TrainSpec::Library(name)) => crate::train::library::regular_distance(name),
+        _ => None,
+    }
+    .unwrap_or_else(|| train.characteristic_distance())
+}
+
+/// `analysis modes` on a beam: the modal path's frequencies beside the FE mesh's (and, for one
+/// span, the closed form's error), and with `convergence` the FE frequencies at half and twice
+/// the mesh.
+fn modes_output(
+    beam: &BeamModel,
+    label: &str,
+    count: usize,
+    max_frequency: Option<f64>,
+    convergence: bool,
+    out: &mut RunOutput,
+) -> Result<(), AnalysisError> {
+    let shown: Vec<usize> = (1..=beam.fe_modes.omega.len())
+        .filter(|&j| j <= count || max_frequency.is_some_and(|f| beam.fe_frequency(j) <= f))
+        .collect();
+    let n = beam.spec.elements_per_span;
+    let meshes: Vec<(usize, Vec<f64>)> = if convergence {
+        [n.div_ceil(2).max(2), 2 * n]
+            .into_iter()
+            .map(|m| {
+                FeBeam::new(&beam.spec.spans, beam.spec.mass_per_length, beam.spec.ei, m)
+                    .and_then(|b| b.modes(shown.len()))
+                    .map(|modes| (m, modes.frequencies()))
+                    .map_err(|e| AnalysisError(format!("the beam's modes: {e:?}")))
+            })
+            .collect::<Result<_, _>>()?
+    } else {
+        Vec::new()
+    };
+    let _ = writeln!(
+        out.text,
+        "\nanalysis {label}: {} modes of the beam ({} Euler-Bernoulli elements per span)",
+        shown.len(),
+        n
+    );
+    let closed = beam.closed.is_some();
+    let _ = writeln!(
+        out.text,
+        "  {:>4}  {:>10}  {:>10}{}",
+        "mode",
+        "f FE (Hz)",
+        if closed { "f exact" } else { "" },
+        if closed { "  FE error" } else { "" }
+    );
+    let mut headers = vec!["mode".to_string(), "frequency_fe_hz".to_string()];
+    let mut cols: Vec<Vec<f64>> = vec![
+        shown.iter().map(|&j| j as f64).collect(),
+        shown.iter().map(|&j| beam.fe_frequency(j)).collect(),
+    ];
+    for &j in &shown {
+        let fe = beam.fe_frequency(j);
+        match &beam.closed {
+            Some(b) => {
+                let _ = writeln!(
+                    out.text,
+                    "  {j:>4}  {fe:>10.4}  {:>10.4}  {:>+9.2e}",
+                    b.frequency(j),
+                    fe / b.frequency(j) - 1.0
+                );
+            }
+            None => {
+                let _ = writeln!(out.text, "  {j:>4}  {fe:>10.4}");
+            }
+        }
+    }
+    if let Some(b) = &beam.closed {
+        headers.push("frequency_exact_hz".into());
+        cols.push(shown.iter().map(|&j| b.frequency(j)).collect());
+    }
+    for (m, f) in &meshes {
+        headers.push(format!("frequency_{m}_elements_hz"));
+        cols.push(
+            shown
+                .iter()
+                .map(|&j| f.get(j - 1).copied().unwrap_or(f64::NAN))
+                .collect(),
+        );
+        let _ = writeln!(
+            out.text,
+            "  mesh of {m} elements per span: {}",
+            f.iter()
+                .take(shown.len())
+                .map(|x| format!("{x:.4}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    let h: Vec<&str> = headers.iter().map(String::as_str).collect();
+    let c: Vec<&[f64]> = cols.iter().map(Vec::as_slice).collect();
+    out.file(format!("{label}.csv"), csv::table(&h, &c));
+    out.summary.insert(
+        label.to_string(),
+        json!({"kind": "modes", "structure": "beam",
+            "frequencies_hz": shown.iter().map(|&j| beam.frequency(j)).collect::<Vec<_>>(),
+            "frequencies_fe_hz": shown.iter().map(|&j| beam.fe_frequency(j)).collect::<Vec<_>>()}),
+    );
+    Ok(())
+}
+
+/// `analysis sweep` on a beam: the case's train over the speeds, the peaks at every point, the
+/// limit and the resonance speeds f1·D/i.
+#[allow(clippy::too_many_arguments)]
+fn sweep_output(
+    case: &BeamCase,
+    beam: &BeamModel,
+    damping: BeamDamping,
+    label: &str,
+    range: [f64; 3],
+    options: &crate::case::PassageOptions,
+    limit: f64,
+    log: &mut dyn FnMut(&str),
+    out: &mut RunOutput,
+) -> Result<(), AnalysisError> {
+    let train = case_train(case)?;
+    let axles = axles_of(&train);
+    let speeds = sweep_speeds(range);
+    let points = &options.points;
+    let xs: Vec<f64> = points.iter().map(|p| p.x).collect();
+    log(&format!("sweep: {} speeds on the beam", speeds.len()));
+    let started = std::time::Instant::now();
+    let results: Vec<Vec<(f64, f64)>> = speeds
+        .par_iter()
+        .map(|&v| {
+            beam.passage(
+                options.solver,
+                damping,
+                &axles,
+                v,
+                &xs,
+                options.dt,
+                options.free_vibration,
+            )
+            .map(|r| peaks(&r))
+        })
+        .collect::<Result<_, _>>()?;
+    let seconds = started.elapsed().as_secs_f64();
+    let d = train_distance(case, &train);
+    let f1 = beam.frequency(1);
+    let _ = writeln!(
+        out.text,
+        "\nanalysis {label}: {} from {} to {} m/s every {} m/s ({} passages in {seconds:.1} s) on {}",
+        train.name,
+        range[0],
+        range[1],
+        range[2],
+        speeds.len(),
+        beam.path_text(options.solver)
+    );
+    let mut summary_points = Vec::new();
+    for (k, p) in points.iter().enumerate() {
+        let a: Vec<f64> = results.iter().map(|r| r[k].0).collect();
+        let u: Vec<f64> = results.iter().map(|r| r[k].1).collect();
+        let best = (0..a.len()).max_by(|&i, &j| a[i].total_cmp(&a[j])).unwrap_or(0);
+        let over: Vec<f64> = speeds
+            .iter()
+            .zip(&a)
+            .filter(|(_, x)| **x > limit)
+            .map(|(v, _)| *v)
+            .collect();
+        let _ = writeln!(
+            out.text,
+            "  {}: max |a| = {:.3} m/s² at {} m/s; {}",
+            p.name,
+            a[best],
+            speeds[best],
+            if over.is_empty() {
+                format!("below the limit {limit} m/s² at every speed")
+            } else {
+                format!(
+                    "above the limit {limit} m/s² at {} of {} speeds",
+                    over.len(),
+                    speeds.len()
+                )
+            }
+        );
+        summary_points.push(json!({"point": p.name, "max_az_m_s2": a, "max_uz_m": u,
+            "peak_speed_m_s": speeds[best], "exceeded_at_m_s": over}));
+    }
+    let mut headers = vec!["speed_m_s".to_string()];
+    let mut cols = vec![speeds.clone()];
+    for (k, p) in points.iter().enumerate() {
+        headers.push(format!("{}_max_az_band_m_s2", p.name));
+        cols.push(results.iter().map(|r| r[k].0).collect());
+        headers.push(format!("{}_max_uz_m", p.name));
+        cols.push(results.iter().map(|r| r[k].1).collect());
+    }
+    let h: Vec<&str> = headers.iter().map(String::as_str).collect();
+    let c: Vec<&[f64]> = cols.iter().map(Vec::as_slice).collect();
+    out.file(format!("{label}.csv"), csv::table(&h, &c));
+    let mut plot = Plot::new(
+        format!("Maximum acceleration against speed ({}, beam)", train.name),
+        "train speed (m/s)",
+        format!("max |a| up to {:.0} Hz (m/s²)", beam.counted()),
+    );
+    for (k, p) in points.iter().enumerate() {
+        plot.series.push(Series::line(
+            p.name.clone(),
+            speeds.clone(),
+            results.iter().map(|r| r[k].0).collect(),
+        ));
+    }
+    plot.hlines.push((limit, format!("limit {limit} m/s²")));
+    for (i, v) in super::passage_output::resonance_speeds(f1, d, range[0], range[1]) {
+        plot.vlines.push((v, format!("f1·D/{i}")));
+    }
+    out.file(format!("{label}.svg"), svg::render(&plot));
+    out.summary.insert(
+        label.to_string(),
+        json!({"kind": "sweep", "structure": "beam", "train": train.name, "speeds_m_s": speeds,
+            "first_frequency_hz": f1, "characteristic_distance_m": d, "limit_m_s2": limit,
+            "solver": beam.path_text(options.solver), "points": summary_points, "seconds": seconds}),
+    );
+    Ok(())
+}
+
+/// `analysis eurocode` on a beam.
+fn eurocode_output(
+    case: &BeamCase,
+    beam: &BeamModel,
+    check: &EurocodeCheck,
+    log: &mut dyn FnMut(&str),
+    out: &mut RunOutput,
+) -> Result<(), AnalysisError> {
+    let f1 = beam.frequency(1);
+    let counted = beam.counted();
+    // Table 6.6 by the longest span (the least damping of the spans: on the safe side for a
+    // continuous beam).
+    let span = beam.spec.spans.iter().fold(0.0f64, |m, l| m.max(*l));
+    let (zeta, damping_text) = match check.damping {
+        EurocodeDamping::Case => (
+            beam.spec.zeta,
+            format!("the beam's own: ζ = {:.2} % in every mode", 100.0 * beam.spec.zeta),
+        ),
+        EurocodeDamping::Table(deck) => {
+            let (base, extra) = (table_6_6(deck, span), additional_damping(span));
+            (
+                base + extra,
+                format!(
+                    "EN 1991-2 Table 6.6 ({}, L = {span} m{}): {:.2} %, plus Δζ = {:.2} % for moving forces (6.13): ζ = {:.2} %",
+                    super::eurocode::deck_name(deck),
+                    if beam.spec.spans.len() > 1 {
+                        ", the longest span"
+                    } else {
+                        ""
+                    },
+                    100.0 * base,
+                    100.0 * extra,
+                    100.0 * (base + extra)
+                ),
+            )
+        }
+    };
+    let damping_text = match check.solver {
+        SolverChoice::Modal => format!("{damping_text} in every mode"),
+        SolverChoice::Full => format!(
+            "{damping_text}, as Rayleigh damping at f1 = {f1:.2} Hz and at mode {} ({:.1} Hz)",
+            beam.counted_modes().max(2),
+            beam.frequency(beam.counted_modes().max(2))
+        ),
+    };
+    let damping = BeamDamping {
+        zeta,
+        rayleigh: beam.rayleigh(zeta),
+    };
+    let (trains, coaches): (Vec<crate::train::Train>, Vec<f64>) =
+        trains(case.train.as_ref(), check.trains)?.into_iter().unzip();
+    let speeds = check_speeds(check.from, check.line_speed, check.step, 4, &[f1], &coaches);
+    if speeds.is_empty() {
+        return Err(AnalysisError(format!(
+            "`analysis eurocode`: no speeds from {} m/s to 1.2 × {} m/s",
+            check.from, check.line_speed
+        )));
+    }
+    let xs: Vec<f64> = check.points.iter().map(|p: &Point| p.x).collect();
+    let started = std::time::Instant::now();
+    let mut results = Vec::new();
+    for (train, &coach) in trains.iter().zip(&coaches) {
+        log(&format!(
+            "eurocode: {} at {} speeds on the beam",
+            train.name,
+            speeds.len()
+        ));
+        let axles = axles_of(train);
+        let peaks: Vec<Vec<(f64, f64)>> = speeds
+            .par_iter()
+            .map(|&v| {
+                beam.passage(check.solver, damping, &axles, v, &xs, check.dt, check.free_vibration)
+                    .map(|r| peaks(&r))
+            })
+            .collect::<Result<_, _>>()?;
+        let static_max = xs
+            .iter()
+            .map(|&x| beam.static_max(&axles, x).map(Some))
+            .collect::<Result<Vec<_>, _>>()?;
+        results.push(TrainPeaks {
+            name: train.name.clone(),
+            coach,
+            peaks,
+            static_max,
+            axles,
+        });
+    }
+    let seconds = started.elapsed().as_secs_f64();
+    let simplified = beam.closed.as_ref().map(|b| (b.span, b.mass_per_length, zeta));
+    let report = Report {
+        check,
+        f1,
+        counted,
+        damping_text,
+        path_text: beam.path_text(check.solver),
+        simplified,
+        assumptions: format!(
+            "Assumptions: the bridge as a beam ({}, m = {:.0} kg/m, EI = {:.4e} N·m²) on rigid supports; moving forces (no \
+             vehicle-bridge interaction, hence Δζ with `damping = table`); {}.",
+            spans_text(&beam.spec.spans),
+            beam.spec.mass_per_length,
+            beam.spec.ei,
+            if simplified.is_some() {
+                "DER and LIR on the same beam, over the same speeds"
+            } else {
+                "DER and LIR are for simply supported spans and are not given for a continuous beam"
+            }
+        ),
+        seconds,
+    };
+    write_report(&report, &speeds, &results, out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec(spans: &[f64]) -> BeamSpec {
+        BeamSpec {
+            spans: spans.to_vec(),
+            mass_per_length: 15e3,
+            ei: BeamBridge::from_frequency(15.0, 15e3, 5.0, 0.0).ei,
+            zeta: 0.02,
+            elements_per_span: 20,
+        }
+    }
+
+    /// One span: the band holds modes 1-3 (f3 = 45 Hz), the FE path's low-pass lies between f3
+    /// and f4 = 80 Hz, and the modal path's frequencies are the closed form's.
+    #[test]
+    fn band_of_a_single_span() {
+        let b = BeamModel::new(&spec(&[15.0])).unwrap();
+        assert!((b.frequency(1) - 5.0).abs() < 1e-9);
+        assert_eq!(b.counted_modes(), 3);
+        assert!((b.counted() - 45.0).abs() < 1e-9);
+        let fc = b.fe_cutoff();
+        assert!(fc > 45.0 && fc < 80.0 && (fc - 60.0).abs() < 0.1, "{fc}");
+        assert!((b.fe_frequency(1) / 5.0 - 1.0).abs() < 1e-6);
+    }
+}
