@@ -127,6 +127,86 @@ fn show_prints_the_paper_case_in_si() {
 }
 
 #[test]
+fn show_prints_a_beam_case() {
+    let (code, stdout, stderr) = hst(&["show", "cases/en1991-beam-15m.hst"]);
+    assert_eq!(code, 0, "{stderr}");
+    insta::assert_snapshot!("show_beam_15m", stdout);
+}
+
+/// The bundled beam case: its modes against the closed form, the sweep, and the check with its
+/// governing speed at f1·D/i of the governing train.
+#[test]
+fn run_checks_a_beam() {
+    let dir = std::env::temp_dir().join(format!("hst-run-beam-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let (code, stdout, stderr) = hst(&["run", "cases/en1991-beam-15m.hst", "--out", dir.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    for f in [
+        "modes.csv",
+        "sweep.csv",
+        "sweep.svg",
+        "eurocode.md",
+        "eurocode.svg",
+        "eurocode.csv",
+        "summary.json",
+    ] {
+        assert!(dir.join(f).exists(), "{f} missing: {stdout}");
+    }
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    // f_j = j² f1 on a simply supported beam, and the FE mesh agrees.
+    let f: Vec<f64> = json["modes"]["frequencies_hz"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    let fe: Vec<f64> = json["modes"]["frequencies_fe_hz"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    for (j, (a, b)) in f.iter().zip(&fe).enumerate() {
+        let exact = 5.0 * ((j + 1) * (j + 1)) as f64;
+        assert!(
+            (a - exact).abs() < 1e-9 && (b / exact - 1.0).abs() < 2e-4,
+            "mode {}: {a} {b}",
+            j + 1
+        );
+    }
+    // ICE2's sweep peaks at f1·D = 5 Hz × 26.4 m = 132 m/s, within a step of 0.5 m/s.
+    let peak = json["sweep"]["points"][0]["peak_speed_m_s"].as_f64().unwrap();
+    assert!((peak - 132.0).abs() <= 0.5, "{peak}");
+    let e = &json["eurocode"];
+    let point = &e["points"][0];
+    let trains = point["trains"].as_array().unwrap();
+    assert_eq!(trains.len(), 13);
+    assert!(!point["passes"].as_bool().unwrap());
+    // The governing speed is a resonance speed f1·D/i of the governing train (refined to a
+    // quarter of the 2.5 m/s step round each).
+    let governing = point["governing_train"].as_str().unwrap();
+    let v = point["governing_speed"].as_f64().unwrap();
+    let d = trains.iter().find(|t| t["train"] == governing).unwrap()["coach_length"]
+        .as_f64()
+        .unwrap();
+    let nearest = (1..=4)
+        .map(|i| 5.0 * d / i as f64)
+        .fold(f64::INFINITY, |m, r| if (r - v).abs() < (m - v).abs() { r } else { m });
+    assert!((v - nearest).abs() <= 0.625, "{governing} at {v}, f1·D/i = {nearest}");
+    // DER and LIR on the beam itself lie near the full result for every train.
+    for t in trains {
+        let (a, der, lir) = (
+            t["max_acceleration"].as_f64().unwrap(),
+            t["der"].as_f64().unwrap(),
+            t["lir"].as_f64().unwrap(),
+        );
+        assert!((der / a - 1.0).abs() < 0.35 && (lir / a - 1.0).abs() < 0.35, "{t}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
 fn run_writes_modes_receptance_passage_and_sweep_results() {
     let dir = std::env::temp_dir().join(format!("hst-run-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
@@ -288,6 +368,14 @@ fn readme_examples_are_true() {
     let example = example.trim_start_matches(|c: char| c != '\n');
     if let Err(diags) = hst::case::load(example) {
         panic!("README example does not resolve: {diags:#?}");
+    }
+    let beam = blocks
+        .iter()
+        .find(|b| b.contains("beam {"))
+        .expect("README has the beam example");
+    match hst::case::load_any(beam) {
+        Ok(hst::case::Loaded::Beam(r)) => assert_eq!(r.case.analyses.len(), 3),
+        other => panic!("README's beam example is not a beam case: {other:#?}"),
     }
     let shown = blocks
         .iter()

@@ -348,7 +348,7 @@ pub(crate) fn write_report(
         );
         let _ = writeln!(
             text,
-            "| train | D (m) | max \\|a\\| (m/s²) | at (m/s) | nearest f1·D/i (m/s) | max \\|u\\| (mm) | static (mm) | DAF | DER (m/s²) | LIR (m/s²) | result |\n|---|---|---|---|---|---|---|---|---|---|---|"
+            "| train | D (m) | max \\|a\\| (m/s²) | at (m/s) | nearest f1·D/i (m/s) | max \\|u\\| (mm) | static (mm) | DAF | DER (m/s², against the full) | LIR (m/s², against the full) | result |\n|---|---|---|---|---|---|---|---|---|---|---|"
         );
         let mut train_rows = Vec::new();
         for r in results {
@@ -379,6 +379,11 @@ pub(crate) fn write_report(
                 .min_by(|x, y| (x - speeds[k]).abs().total_cmp(&(y - speeds[k]).abs()))
                 .unwrap_or(f64::NAN);
             let or_dash = |x: Option<f64>, scale: f64| x.map_or("-".to_string(), |x| format!("{:.3}", scale * x));
+            let against = |x: Option<f64>| {
+                x.map_or("-".to_string(), |x| {
+                    format!("{x:.3} ({:+.0} %)", 100.0 * (x / am - 1.0))
+                })
+            };
             let _ = writeln!(
                 text,
                 "| {} | {:.2} | {am:.3} | {:.2} | {nearest:.2} | {:.3} | {} | {} | {} | {} | {} |",
@@ -388,8 +393,8 @@ pub(crate) fn write_report(
                 1e3 * um,
                 or_dash(stat, 1e3),
                 or_dash(daf, 1.0),
-                or_dash(d, 1.0),
-                or_dash(l, 1.0),
+                against(d),
+                against(l),
                 if am <= limit { "pass" } else { "**fail**" }
             );
             train_rows.push(serde_json::json!({

@@ -106,6 +106,17 @@ impl Ctx {
         self.prov.push(Provenance { path, value, source });
     }
 
+    /// Replaces the recorded value of `path` (or records it).
+    fn replace(&mut self, path: String, value: String, source: Source) {
+        match self.prov.iter_mut().find(|p| p.path == path) {
+            Some(p) => {
+                p.value = value;
+                p.source = source;
+            }
+            None => self.record(path, value, source),
+        }
+    }
+
     fn derived(&mut self, path: String, value: f64, dim: Dim, how: &str) {
         self.record(path, format_si(value, dim), Source::Derived(how.to_string()));
     }
@@ -2719,6 +2730,11 @@ fn resolve_analyses(
                     );
                 }
                 model = VehicleModel::Force;
+                ctx.replace(
+                    r.child_path("model"),
+                    "force".into(),
+                    Source::Derived("a beam carries the train as moving forces".into()),
+                );
             }
             if point_force && model != VehicleModel::Force {
                 let word = if model == VehicleModel::Mass {

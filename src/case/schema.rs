@@ -1143,7 +1143,7 @@ const MODAL_CUTOFF: Field = f(
     Quantity(Dim::FREQUENCY),
     Si(100.0),
     Positive,
-    "Highest mode kept on the modal path (above the EN 1990 A2 acceleration band of max(30 Hz, 1.5 f1, f3); the rails' residual flexibility stands in for the rest).",
+    "Highest mode kept on the modal path (above the EN 1990 A2 acceleration band of max(30 Hz, 1.5 f1, f3); the rails' residual flexibility stands in for the rest). On a `beam` the modal path keeps exactly the modes of the band, and the deflection has the rest by mode acceleration.",
 );
 const CONTACT_STIFFNESS: Field = f(
     "contact_stiffness",

@@ -37,7 +37,7 @@ pub struct FeBeam {
 
 /// The section of a beam in vertical bending only: EI and the mass per length (the other terms do
 /// not enter, as every node's u_x, u_y, θ_x and θ_z are fixed).
-fn section(ei: f64, mass_per_length: f64) -> Section {
+pub(crate) fn bending_section(ei: f64, mass_per_length: f64) -> Section {
     let young = 3.0e10;
     let i = ei / young;
     Section {
@@ -70,7 +70,7 @@ pub fn beam_model(spans: &[f64], ei: f64, mass_per_length: f64, n: usize) -> (Mo
     for w in nodes.windows(2) {
         model.beams.push(BeamElement {
             nodes: [w[0], w[1]],
-            section: section(ei, mass_per_length),
+            section: bending_section(ei, mass_per_length),
             up: [0.0, 0.0, 1.0],
         });
     }
@@ -193,6 +193,21 @@ impl FeBeam {
         dt: f64,
         free: f64,
     ) -> Result<Vec<Response>, FemError> {
+        let length = axles.iter().fold(0.0f64, |m, a| m.max(a.0));
+        let steps = (((self.length() + length) / speed + free) / dt).ceil() as usize;
+        self.passage_steps(damping, axles, speed, xs, dt, steps)
+    }
+
+    /// [`FeBeam::passage_full`] for `steps` steps.
+    pub fn passage_steps(
+        &self,
+        damping: Rayleigh,
+        axles: &[(f64, f64)],
+        speed: f64,
+        xs: &[f64],
+        dt: f64,
+        steps: usize,
+    ) -> Result<Vec<Response>, FemError> {
         let sys = &self.system;
         let c = damping.matrix(sys.m.as_ref(), sys.k.as_ref(), sys.c.as_ref());
         let size = sys.dofs.len();
@@ -206,8 +221,6 @@ impl FeBeam {
                 }
             }
         };
-        let length = axles.iter().fold(0.0f64, |m, a| m.max(a.0));
-        let steps = (((end + length) / speed + free) / dt).ceil() as usize;
         let mut f = Col::zeros(size);
         force_at(0.0, &mut f);
         let mut nm = Newmark::new(

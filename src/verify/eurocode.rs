@@ -27,7 +27,225 @@ pub fn checks(settings: Settings) -> Vec<Check> {
     }
     timed(&mut out, |out| envelope_at_resonance(out, settings));
     timed(&mut out, amplification);
+    timed(&mut out, |out| continuous_frequencies(out, settings));
+    timed(&mut out, continuous_static_deflection);
+    timed(&mut out, |out| fe_modes_against_sine_modes(out, settings));
+    timed(&mut out, |out| continuous_modal_against_fe(out, settings));
     out
+}
+
+/// The 15 m span of the HSLM checks: 15 t/m, f1 = 5 Hz.
+fn fifteen_metre_ei() -> f64 {
+    BeamBridge::from_frequency(15.0, 15e3, 5.0, 0.0).ei
+}
+
+/// Continuous beams of equal spans on the FE path (`eurocode::fe_beam`, 20 elements a span, 40 at
+/// the full setting) against the closed forms: over any number of equal spans the first mode is
+/// each span's simply supported half-sine with alternating signs (zero moment and equal slopes
+/// at the inner supports), so f1 is the single span's π/(2L²)·√(EI/m); over two spans the
+/// second mode is symmetric, each span clamped at the middle support and pinned at its end, with
+/// λL = 3.92660231 (tan λL = tanh λL; Blevins, *Formulas for natural frequency and mode shape*,
+/// 1979, Table 8-1) and f = (λL)²/(2πL²)·√(EI/m).
+fn continuous_frequencies(out: &mut Vec<Check>, settings: Settings) {
+    use crate::eurocode::fe_beam::FeBeam;
+    let (l, m, ei) = (15.0, 15e3, fifteen_metre_ei());
+    let n = if settings.quick { 20 } else { 40 };
+    let root = 3.926_602_312_047_919f64;
+    let f_ss = std::f64::consts::PI / (2.0 * l * l) * (ei / m).sqrt();
+    let f_cp = root * root / (std::f64::consts::TAU * l * l) * (ei / m).sqrt();
+    let fe = |spans: &[f64]| {
+        FeBeam::new(spans, m, ei, n)
+            .and_then(|b| b.modes(2))
+            .map(|x| x.frequencies())
+            .unwrap_or_default()
+    };
+    let (two, three) = (fe(&[l, l]), fe(&[l, l, l]));
+    let computed = [two.first(), two.get(1), three.first()];
+    let expected = [f_ss, f_cp, f_ss];
+    let worst = computed
+        .iter()
+        .zip(&expected)
+        .map(|(c, e)| c.map_or(f64::INFINITY, |c| (c - e).abs() / e))
+        .fold(0.0f64, f64::max);
+    let shown = |x: Option<&f64>| x.map_or("-".to_string(), |x| format!("{x:.5}"));
+    out.push(check(
+        "eurocode.continuous_frequencies",
+        &format!(
+            "largest relative error of the first two frequencies of a beam continuous over two 15 m spans and the first \
+             over three (15 t/m, EI {ei:.4e} N·m², {n} Euler-Bernoulli elements a span): {} and {} Hz over two spans, {} \
+             Hz over three",
+            shown(computed[0]),
+            shown(computed[1]),
+            shown(computed[2])
+        ),
+        &format!(
+            "f1 = π/(2L²)·√(EI/m) = {f_ss:.5} Hz for any number of equal spans; over two spans f2 = (λL)²/(2πL²)·√(EI/m) \
+             = {f_cp:.5} Hz with λL = 3.92660231, the clamped-pinned span (Blevins 1979, Table 8-1)"
+        ),
+        worst,
+        0.0,
+        "",
+        Measure::Absolute,
+        1e-4,
+        "cubic Hermite elements converge as h⁴: at 20 elements the simply supported beam's second frequency is 7e-6 off \
+         (fem.ss_beam_frequency_2), and these modes have at most that wavenumber",
+    ));
+}
+
+/// The static deflection under a load at the middle of one of two equal spans: 23PL³/(1536EI)
+/// (AISC *Steel Construction Manual*, Beam Diagrams and Formulas, case 30; Roark's *Formulas for
+/// stress and strain*, Table 8.2), from the FE beam's influence line of the point.
+fn continuous_static_deflection(out: &mut Vec<Check>) {
+    use crate::eurocode::fe_beam::FeBeam;
+    let (l, m, ei) = (15.0f64, 15e3, fifteen_metre_ei());
+    let expected = 23.0 * l.powi(3) / (1536.0 * ei);
+    let computed = FeBeam::new(&[l, l], m, ei, 20)
+        .and_then(|b| b.influence_line(l / 2.0).map(|u| -b.deflection(l / 2.0, &u)))
+        .unwrap_or(f64::NAN);
+    out.push(check(
+        "eurocode.continuous_static_deflection",
+        "deflection at the load under a unit load at the middle of the first of two continuous 15 m spans, from the FE \
+         beam's influence line (20 elements a span)",
+        "23 P L³/(1536 EI) (AISC Manual, Beam Diagrams and Formulas, case 30; Roark, Table 8.2)",
+        computed,
+        expected,
+        "m/N",
+        Measure::Relative,
+        1e-9,
+        "cubic Hermite elements are exact for a prismatic beam under nodal loads (the exact deflection is cubic between \
+         them): only rounding remains",
+    ));
+}
+
+/// The modal path on FE modes (`FeBeam::passage_modal`, the three modes of the band) against the
+/// closed-form sine modes (`BeamBridge`), on the single 15 m span under HSLM-A1 at f1·D: the two
+/// differ only by the FE modes' error.
+fn fe_modes_against_sine_modes(out: &mut Vec<Check>, settings: Settings) {
+    use crate::eurocode::fe_beam::FeBeam;
+    let (l, m, ei) = (15.0, 15e3, fifteen_metre_ei());
+    let zeta = 0.02;
+    let n = if settings.quick { 20 } else { 40 };
+    let closed = BeamBridge {
+        span: l,
+        mass_per_length: m,
+        ei,
+        zeta,
+    };
+    let (_, coach, _, load) = HSLM_A[0];
+    let axles: Vec<(f64, f64)> = hslm_a_positions(1).into_iter().map(|x| (x, load)).collect();
+    let speed = 5.0 * coach;
+    let dt = 1.0 / (100.0 * closed.frequency(3));
+    let reference = closed.passage(&axles, speed, l / 2.0, 3, dt, 1.0);
+    let id = "eurocode.fe_modes_vs_sine_modes";
+    let Ok(r) = FeBeam::new(&[l], m, ei, n).and_then(|b| {
+        let modes = b.modes_up_to(45.1)?;
+        b.passage_modal(&modes, &[zeta; 3], &axles, speed, &[l / 2.0], dt, 1.0)
+    }) else {
+        out.push(super::failed(id, "the modal path on FE modes", "the FE beam"));
+        return;
+    };
+    let peak = |v: &[f64]| v.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    let worst = [
+        (peak(&r[0].acceleration), peak(&reference.acceleration)),
+        (peak(&r[0].deflection), peak(&reference.deflection)),
+    ]
+    .iter()
+    .map(|(c, e)| (c - e).abs() / e)
+    .fold(0.0f64, f64::max);
+    out.push(check(
+        id,
+        &format!(
+            "largest relative difference of max |a| and max w at midspan, HSLM-A1 at f1·D = {speed} m/s on the 15 m span \
+             (ζ = 2 %), the modal path on the three FE modes of the band ({n} elements) with the FE static influence line"
+        ),
+        "the same passage on the closed-form sine modes and the exact influence line (eurocode::beam, checked against \
+         Frýba in eurocode.dynamic_amplification)",
+        worst,
+        0.0,
+        "",
+        Measure::Absolute,
+        1e-3,
+        "the FE frequencies are off by (jπh/L)⁴/720-order (3e-5 for mode 3 at 20 elements); at resonance the response \
+         goes as 1/ζ, so a frequency error δ shifts it by about (δ/ζ)² ≈ 1e-6, and the shapes' error is of the same order",
+    ));
+}
+
+/// A beam continuous over two 15 m spans under HSLM-A1 at f1·D: the modal path (the FE modes of
+/// the band, each marched exactly) against the FE path (Newmark on the same elements, Rayleigh ζ
+/// at f1 and the last counted mode, low-passed between it and the next mode), both as
+/// `analysis::beam` runs them, at the middle of the first span.
+fn continuous_modal_against_fe(out: &mut Vec<Check>, settings: Settings) {
+    use crate::analysis::beam::{BeamDamping, BeamModel};
+    use crate::case::{BeamSpec, SolverChoice};
+    let (l, m, ei) = (15.0, 15e3, fifteen_metre_ei());
+    let spec = BeamSpec {
+        spans: vec![l, l],
+        mass_per_length: m,
+        ei,
+        zeta: 0.02,
+        elements_per_span: if settings.quick { 20 } else { 40 },
+    };
+    let id = "eurocode.continuous_modal_vs_fe";
+    let Ok(beam) = BeamModel::new(&spec) else {
+        out.push(super::failed(id, "the continuous beam", "the model"));
+        return;
+    };
+    let damping = BeamDamping {
+        zeta: 0.02,
+        rayleigh: beam.rayleigh(0.02),
+    };
+    let (_, coach, _, load) = HSLM_A[0];
+    let axles: Vec<(f64, f64)> = hslm_a_positions(1).into_iter().map(|x| (x, load)).collect();
+    let f1 = beam.frequency(1);
+    let speed = f1 * coach;
+    let dt = 1.0 / (400.0 * beam.frequency(beam.counted_modes()));
+    let run = |solver| beam.passage(solver, damping, &axles, speed, &[l / 2.0], dt, 1.0);
+    let (Ok(modal), Ok(fe)) = (run(SolverChoice::Modal), run(SolverChoice::Full)) else {
+        out.push(super::failed(id, "the continuous beam", "a passage"));
+        return;
+    };
+    let peak = |v: &[f64]| v.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    let mut plot = Plot::new(
+        format!("HSLM-A1 at {speed:.1} m/s (f1·D) over two continuous 15 m spans: acceleration at the first midspan"),
+        "time (s)",
+        format!("acceleration, band up to {:.0} Hz (m/s²)", beam.counted()),
+    );
+    plot.series.push(Series::line(
+        format!("modal path ({} FE modes)", beam.counted_modes()),
+        modal[0].time.clone(),
+        modal[0].acceleration.clone(),
+    ));
+    plot.series.push(Series {
+        label: "FE path (Newmark)".into(),
+        x: fe[0].time.clone(),
+        y: fe[0].acceleration.clone(),
+        style: Style::Dashed,
+    });
+    out.push(
+        check(
+            id,
+            &format!(
+                "max |a| at the middle of the first of two continuous 15 m spans (15 t/m, f1 = {f1:.3} Hz, ζ = 2 %), HSLM-A1 \
+                 at f1·D = {speed:.1} m/s, the modal path on the {} FE modes up to {:.1} Hz",
+                beam.counted_modes(),
+                beam.counted()
+            ),
+            &format!(
+                "the FE path on the same elements: Newmark at T/400 of the last counted mode, Rayleigh ζ at f1 and that \
+                 mode, low-passed at {:.1} Hz",
+                beam.fe_cutoff()
+            ),
+            peak(&modal[0].acceleration),
+            peak(&fe[0].acceleration),
+            "m/s²",
+            Measure::Relative,
+            0.01,
+            "as the single span's 1 % (eurocode.hslm_a*_modal_vs_fe): Rayleigh damping is below ζ between f1 and the last \
+             counted mode, the low-pass keeps the band to 1 % in amplitude, and the modes above the band add to the FE \
+             path a little of what the filter leaves",
+        )
+        .with_plot(plot),
+    );
 }
 
 /// The dynamic amplification of one undamped load on the beam (`eurocode::beam::Peaks`: the

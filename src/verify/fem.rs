@@ -31,19 +31,7 @@ const EI: f64 = 7.2e9;
 const MASS: f64 = 7156.0;
 
 fn section(ei: f64, mass: f64) -> Section {
-    let young = 3.1e10;
-    let i = ei / young;
-    Section {
-        young,
-        shear_modulus: young / 2.4,
-        density: 2500.0,
-        area: 1.0,
-        iy: i,
-        iz: i,
-        torsion: 2.0 * i,
-        shear_area: None,
-        mass_per_length: Some(mass),
-    }
+    crate::eurocode::fe_beam::bending_section(ei, mass)
 }
 
 /// A beam along x from `x0`, `n` elements of length `h`, vertical bending only (u_x, u_y, θ_x, θ_z
@@ -68,12 +56,9 @@ fn beam_line(n: usize, x0: f64, h: f64, ei: f64, mass: f64) -> (Model, Vec<usize
     (model, nodes)
 }
 
-/// A simply supported beam of `n` elements.
+/// A simply supported beam of `n` elements (the model of `eurocode::fe_beam`).
 fn simply_supported(n: usize, span: f64, ei: f64, mass: f64) -> (Model, Vec<usize>) {
-    let (mut model, nodes) = beam_line(n, 0.0, span / n as f64, ei, mass);
-    model.fix(nodes[0], 2);
-    model.fix(nodes[n], 2);
-    (model, nodes)
+    crate::eurocode::fe_beam::beam_model(&[span], ei, mass, n)
 }
 
 fn frequencies(sys: &System, count: usize) -> Vec<f64> {
@@ -95,8 +80,9 @@ fn passage(
     beam_passage((n, SPAN, EI, MASS), loads, c, rayleigh, t_end, dt)
 }
 
-/// [`passage`] on a beam of `n` Euler-Bernoulli elements, span, EI and mass per length given;
-/// the first force enters the span at t = 0.
+/// [`passage`] on a beam of `n` Euler-Bernoulli elements, span, EI and mass per length given:
+/// the FE path of `eurocode::fe_beam` (Newmark, average acceleration), the first force entering
+/// the span at t = 0, `t_end / dt` steps.
 pub(crate) fn beam_passage(
     (n, span, ei, mass): (usize, f64, f64, f64),
     loads: &[(f64, f64)],
@@ -105,51 +91,20 @@ pub(crate) fn beam_passage(
     t_end: f64,
     dt: f64,
 ) -> Vec<(f64, f64, f64)> {
-    let (model, nodes) = simply_supported(n, span, ei, mass);
-    let Ok(sys) = assemble(&model) else { return Vec::new() };
-    let Ok(line) = BeamLine::new(&model, &sys.dofs, &nodes) else {
-        return Vec::new();
-    };
-    let damping = match rayleigh {
-        Some(r) => r.matrix(sys.m.as_ref(), sys.k.as_ref(), sys.c.as_ref()),
-        None => sys.c.clone(),
-    };
-    let size = sys.dofs.len();
-    let force_at = |t: f64, f: &mut Col<f64>| {
-        f.fill(0.0);
-        for &(d, p) in loads {
-            line.add_force(c * t - d, -p, f);
-        }
-    };
-    let mut f = Col::zeros(size);
-    force_at(0.0, &mut f);
-    let Ok(mut nm) = Newmark::new(
-        sys.k.as_ref(),
-        sys.m.as_ref(),
-        damping.as_ref(),
-        dt,
-        NewmarkParams::default(),
-        Col::zeros(size),
-        Col::zeros(size),
-        &f,
-        Par::Seq,
-    ) else {
+    let Ok(beam) = crate::eurocode::fe_beam::FeBeam::new(&[span], mass, ei, n) else {
         return Vec::new();
     };
     let steps = (t_end / dt).round() as usize;
-    let mut out = Vec::with_capacity(steps + 1);
-    out.push((0.0, 0.0, -line.displacement(span / 2.0, &nm.acc)));
-    for s in 1..=steps {
-        let t = s as f64 * dt;
-        force_at(t, &mut f);
-        nm.step(&f);
-        out.push((
-            t,
-            -line.displacement(span / 2.0, &nm.u),
-            -line.displacement(span / 2.0, &nm.acc),
-        ));
+    let damping = rayleigh.unwrap_or(Rayleigh {
+        alpha0: 0.0,
+        alpha1: 0.0,
+    });
+    match beam.passage_steps(damping, loads, c, &[span / 2.0], dt, steps) {
+        Ok(r) => (0..r[0].time.len())
+            .map(|k| (r[0].time[k], r[0].deflection[k], r[0].acceleration[k]))
+            .collect(),
+        Err(_) => Vec::new(),
     }
-    out
 }
 
 /// A log-log convergence plot: the errors against the step or mesh size, and the line of the
