@@ -206,6 +206,37 @@ fn run_checks_a_beam() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// `trains` of `analysis eurocode` is a word or a chosen set.
+#[test]
+fn eurocode_trains_may_be_a_chosen_set() {
+    use hst::case::{Analysis, EurocodeTrains, Loaded, load_any};
+    let text = "beam { span = 15 m  mass = 15 t/m  f1 = 5 Hz  damping = 2 % }\ntrain = library.hslm_a2\n\
+                analysis eurocode { line_speed = 300 km/h  trains = [library.hslm_a1, library.ice2, case] }\n\
+                analysis eurocode { line_speed = 300 km/h  trains = all }\n";
+    let Ok(Loaded::Beam(r)) = load_any(text) else {
+        panic!("not a beam case")
+    };
+    let sets: Vec<&EurocodeTrains> = r
+        .case
+        .analyses
+        .iter()
+        .map(|a| match a {
+            Analysis::Eurocode(c) => &c.trains,
+            _ => panic!(),
+        })
+        .collect();
+    assert_eq!(
+        sets[0],
+        &EurocodeTrains::Listed {
+            library: vec!["hslm_a1".into(), "ice2".into()],
+            case: true
+        }
+    );
+    assert!(sets[0].case() && !sets[1].case());
+    assert_eq!(sets[1].library_trains().len(), 13);
+    assert_eq!(sets[1].library_trains()[10..], ["ice2", "talgo_av", "paper_hst"]);
+}
+
 #[test]
 fn run_writes_modes_receptance_passage_and_sweep_results() {
     let dir = std::env::temp_dir().join(format!("hst-run-{}", std::process::id()));
@@ -320,6 +351,11 @@ fn run_writes_the_eurocode_check() {
     assert_eq!(a_max, worst);
     assert_eq!(point["passes"].as_bool().unwrap(), a_max <= 5.0);
     assert!(e["speeds"].as_u64().unwrap() > 5);
+    let csv = std::fs::read_to_string(dir.join("eurocode.csv")).unwrap();
+    assert!(
+        csv.lines().next().unwrap().contains("deck.midspan_ice2_amplification"),
+        "{csv}"
+    );
     let md = std::fs::read_to_string(dir.join("eurocode.md")).unwrap();
     assert!(
         md.contains("talgo_av") && md.contains("Table 6.6") && md.contains("DAF"),

@@ -162,6 +162,7 @@ cases! {
     beam_point_on_a_rail => [Conflict, Conflict];
     beam_with_vehicles => [Conflict, Conflict, Conflict];
     beam_too_many_elements => [OutOfRange];
+    eurocode_trains_listed_wrongly => [UnknownLibraryItem, UnknownLibraryItem];
     analysis_unevenness_without_block => [MissingBlock];
     passage_without_train => [MissingBlock];
 

@@ -566,6 +566,50 @@ fn sweep_output(
     Ok(())
 }
 
+/// Every train (with its regular distance D) at every speed on the beam, the speeds in parallel:
+/// the peaks at each of `xs` and the largest static deflection there.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn train_peaks(
+    beam: &BeamModel,
+    solver: SolverChoice,
+    damping: BeamDamping,
+    trains: &[(crate::train::Train, f64)],
+    speeds: &[f64],
+    xs: &[f64],
+    dt: f64,
+    free: f64,
+    log: &mut dyn FnMut(&str),
+) -> Result<Vec<TrainPeaks>, AnalysisError> {
+    let mut results = Vec::new();
+    for (train, coach) in trains {
+        log(&format!(
+            "eurocode: {} at {} speeds on the beam",
+            train.name,
+            speeds.len()
+        ));
+        let axles = axles_of(train);
+        let peaks: Vec<Vec<(f64, f64)>> = speeds
+            .par_iter()
+            .map(|&v| {
+                beam.passage(solver, damping, &axles, v, xs, dt, free)
+                    .map(|r| peaks(&r))
+            })
+            .collect::<Result<_, _>>()?;
+        let static_max = xs
+            .iter()
+            .map(|&x| beam.static_max(&axles, x).map(Some))
+            .collect::<Result<Vec<_>, _>>()?;
+        results.push(TrainPeaks {
+            name: train.name.clone(),
+            coach: *coach,
+            peaks,
+            static_max,
+            axles,
+        });
+    }
+    Ok(results)
+}
+
 /// `analysis eurocode` on a beam.
 fn eurocode_output(
     case: &BeamCase,
@@ -616,7 +660,7 @@ fn eurocode_output(
         rayleigh: beam.rayleigh(zeta),
     };
     let (trains, coaches): (Vec<crate::train::Train>, Vec<f64>) =
-        trains(case.train.as_ref(), check.trains)?.into_iter().unzip();
+        trains(case.train.as_ref(), &check.trains)?.into_iter().unzip();
     let speeds = check_speeds(check.from, check.line_speed, check.step, 4, &[f1], &coaches);
     if speeds.is_empty() {
         return Err(AnalysisError(format!(
@@ -626,33 +670,18 @@ fn eurocode_output(
     }
     let xs: Vec<f64> = check.points.iter().map(|p: &Point| p.x).collect();
     let started = std::time::Instant::now();
-    let mut results = Vec::new();
-    for (train, &coach) in trains.iter().zip(&coaches) {
-        log(&format!(
-            "eurocode: {} at {} speeds on the beam",
-            train.name,
-            speeds.len()
-        ));
-        let axles = axles_of(train);
-        let peaks: Vec<Vec<(f64, f64)>> = speeds
-            .par_iter()
-            .map(|&v| {
-                beam.passage(check.solver, damping, &axles, v, &xs, check.dt, check.free_vibration)
-                    .map(|r| peaks(&r))
-            })
-            .collect::<Result<_, _>>()?;
-        let static_max = xs
-            .iter()
-            .map(|&x| beam.static_max(&axles, x).map(Some))
-            .collect::<Result<Vec<_>, _>>()?;
-        results.push(TrainPeaks {
-            name: train.name.clone(),
-            coach,
-            peaks,
-            static_max,
-            axles,
-        });
-    }
+    let pairs: Vec<(crate::train::Train, f64)> = trains.into_iter().zip(coaches).collect();
+    let results = train_peaks(
+        beam,
+        check.solver,
+        damping,
+        &pairs,
+        &speeds,
+        &xs,
+        check.dt,
+        check.free_vibration,
+        log,
+    )?;
     let seconds = started.elapsed().as_secs_f64();
     let simplified = beam.closed.as_ref().map(|b| (b.span, b.mass_per_length, zeta));
     let report = Report {

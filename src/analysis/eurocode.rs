@@ -80,7 +80,7 @@ pub(crate) fn deck_name(deck: crate::eurocode::DeckType) -> &'static str {
 /// built on: the library's for a library train, else [`Train::characteristic_distance`].
 pub(crate) fn trains(
     case_train: Option<&TrainSpec>,
-    which: EurocodeTrains,
+    which: &EurocodeTrains,
 ) -> Result<Vec<(Train, f64)>, AnalysisError> {
     let build = |spec: &TrainSpec| {
         let t = crate::train::build(spec).map_err(|e| AnalysisError(format!("the train cannot be built: {e:?}")))?;
@@ -91,14 +91,8 @@ pub(crate) fn trains(
         let d = d.unwrap_or_else(|| t.characteristic_distance());
         Ok((t, d))
     };
-    let mut names: Vec<String> = Vec::new();
-    if which.hslm() {
-        names.extend((1..=10).map(|n| format!("hslm_a{n}")));
-    }
-    if which.real() {
-        names.extend(crate::train::library::REAL_TRAINS.iter().map(|s| s.to_string()));
-    }
-    let mut out = names
+    let mut out = which
+        .library_trains()
         .into_iter()
         .map(|n| build(&TrainSpec::Library(n)))
         .collect::<Result<Vec<_>, AnalysisError>>()?;
@@ -162,7 +156,7 @@ pub(super) fn eurocode_analysis(
             )
         }
     };
-    let (trains, coaches): (Vec<Train>, Vec<f64>) = trains(case.train.as_ref(), check.trains)?.into_iter().unzip();
+    let (trains, coaches): (Vec<Train>, Vec<f64>) = trains(case.train.as_ref(), &check.trains)?.into_iter().unzip();
     let speeds = check_speeds(check.from, check.line_speed, check.step, 4, &[f1], &coaches);
     if speeds.is_empty() {
         return Err(AnalysisError(format!(
@@ -381,7 +375,7 @@ pub(crate) fn write_report(
             let or_dash = |x: Option<f64>, scale: f64| x.map_or("-".to_string(), |x| format!("{:.3}", scale * x));
             let against = |x: Option<f64>| {
                 x.map_or("-".to_string(), |x| {
-                    format!("{x:.3} ({:+.0} %)", 100.0 * (x / am - 1.0))
+                    format!("{x:.3} ({:+.1} %)", 100.0 * (x / am - 1.0))
                 })
             };
             let _ = writeln!(
@@ -442,7 +436,8 @@ pub(crate) fn write_report(
         }));
     }
     let _ = writeln!(text, "{}", report.assumptions);
-    // CSV: speed, then per train and point the acceleration and the displacement.
+    // CSV: speed, then per train and point the acceleration, the displacement and the dynamic
+    // amplification at that speed.
     let mut headers = vec!["speed_m_s".to_string()];
     let mut cols = vec![speeds.to_vec()];
     for (pi, point) in points.iter().enumerate() {
@@ -451,6 +446,10 @@ pub(crate) fn write_report(
             cols.push(r.peaks.iter().map(|p| p[pi].0).collect());
             headers.push(format!("{}_{}_u_m", point.name, r.name));
             cols.push(r.peaks.iter().map(|p| p[pi].1).collect());
+            if let Some(stat) = r.static_max[pi] {
+                headers.push(format!("{}_{}_amplification", point.name, r.name));
+                cols.push(r.peaks.iter().map(|p| p[pi].1 / stat).collect());
+            }
         }
     }
     let header_refs: Vec<&str> = headers.iter().map(String::as_str).collect();

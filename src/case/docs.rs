@@ -16,6 +16,10 @@ fn ty_text(ty: Ty) -> String {
         Ty::BogieOrShared => "bogie name or `shared`".into(),
         Ty::Library(schema::LibKind::Train) => "`library.` train".into(),
         Ty::Library(schema::LibKind::Rail) => "`library.` rail profile".into(),
+        Ty::TrainSet(words) => format!(
+            "{} or a list of `library.` trains (and `case`)",
+            words.iter().map(|w| format!("`{w}`")).collect::<Vec<_>>().join(" / ")
+        ),
         Ty::Text => "string".into(),
         Ty::QuantityList(d) => format!("list of {}", d.describe()),
         Ty::IntegerList => "list of whole numbers".into(),

@@ -467,8 +467,10 @@ pub enum Analysis {
 }
 
 /// The trains of an EN 1991-2 dynamic check.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub enum EurocodeTrains {
+    /// A chosen set: library trains by name, and the case's train if `case` is listed.
+    Listed { library: Vec<String>, case: bool },
     /// HSLM-A1 … A10.
     HslmA,
     /// The library's real trains (`train::library::REAL_TRAINS`).
@@ -482,14 +484,22 @@ pub enum EurocodeTrains {
 }
 
 impl EurocodeTrains {
-    pub fn hslm(self) -> bool {
-        matches!(self, Self::HslmA | Self::All | Self::Both)
+    /// The library trains of the check, by name, in order.
+    pub fn library_trains(&self) -> Vec<String> {
+        let hslm = (1..=10).map(|n| format!("hslm_a{n}"));
+        let real = crate::train::library::REAL_TRAINS.iter().map(|s| s.to_string());
+        match self {
+            Self::HslmA | Self::Both => hslm.collect(),
+            Self::Real => real.collect(),
+            Self::All => hslm.chain(real).collect(),
+            Self::Case => Vec::new(),
+            Self::Listed { library, .. } => library.clone(),
+        }
     }
-    pub fn real(self) -> bool {
-        matches!(self, Self::Real | Self::All)
-    }
-    pub fn case(self) -> bool {
-        matches!(self, Self::Case | Self::Both)
+
+    /// Whether the case's own train runs.
+    pub fn case(&self) -> bool {
+        matches!(self, Self::Case | Self::Both | Self::Listed { case: true, .. })
     }
 }
 

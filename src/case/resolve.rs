@@ -491,7 +491,7 @@ impl<'a> Reader<'a> {
     /// The word of a `Choice` field, one of the schema's words.
     fn choice(&self, ctx: &mut Ctx, key: &str) -> &'static str {
         let field = self.field(key);
-        let Ty::Choice(words) = field.ty else {
+        let (Ty::Choice(words) | Ty::TrainSet(words)) = field.ty else {
             debug_assert!(false, "`{key}` is not a choice");
             return "";
         };
@@ -638,6 +638,75 @@ impl<'a> Reader<'a> {
             Source::Given(format!("library.{}", name.name)),
         );
         Some((name.name.clone(), v.span.clone()))
+    }
+
+    /// A set of trains: one word of the field's set, or a list of `library.NAME` trains and the
+    /// word `case`.
+    fn train_set(&self, ctx: &mut Ctx, key: &str) -> EurocodeTrains {
+        let Some(ValueKind::List(items)) = self.value(key).map(|v| &v.kind) else {
+            return match self.choice(ctx, key) {
+                "case" => EurocodeTrains::Case,
+                "both" => EurocodeTrains::Both,
+                "real" => EurocodeTrains::Real,
+                "all" => EurocodeTrains::All,
+                _ => EurocodeTrains::HslmA,
+            };
+        };
+        let names: Vec<&str> = library::TRAINS.iter().map(|t| t.0).collect();
+        let (mut listed, mut case) = (Vec::new(), false);
+        for item in items {
+            let parts = match &item.kind {
+                ValueKind::Reference(parts) => parts,
+                _ => {
+                    self.wrong_type(ctx, key, item, "a library train `library.NAME` or `case`");
+                    continue;
+                }
+            };
+            match parts.as_slice() {
+                [word] if word.name == "case" => case = true,
+                [lib, name] if lib.name == "library" && names.contains(&name.name.as_str()) => {
+                    listed.push(name.name.clone())
+                }
+                [lib, name] if lib.name == "library" => ctx.error(
+                    Diagnostic::new(
+                        Kind::UnknownLibraryItem,
+                        format!("the library has no train `{}`", name.name),
+                        name.span.clone(),
+                        "unknown train",
+                    )
+                    .with_help(suggestion_help(&name.name, &names)),
+                ),
+                _ => {
+                    let last = parts.last().map_or("", |p| p.name.as_str());
+                    let help = if names.contains(&last) {
+                        format!("library items are written with `library.`: `library.{last}`")
+                    } else {
+                        format!("list trains as `library.NAME`, NAME one of {}", list_names(&names))
+                    };
+                    ctx.error(
+                        Diagnostic::new(
+                            Kind::UnknownLibraryItem,
+                            format!("`{}` is not a library train", ast::join_path(parts)),
+                            item.span.clone(),
+                            "expected `library.NAME` or `case`",
+                        )
+                        .with_help(help),
+                    )
+                }
+            }
+        }
+        let text = listed
+            .iter()
+            .map(|n| format!("library.{n}"))
+            .chain(case.then(|| "case".to_string()))
+            .collect::<Vec<_>>()
+            .join(", ");
+        ctx.record(
+            self.child_path(key),
+            format!("[{text}]"),
+            Source::Given(format!("[{text}]")),
+        );
+        EurocodeTrains::Listed { library: listed, case }
     }
 
     fn text(&self, ctx: &mut Ctx, key: &str) -> Option<String> {
@@ -2814,15 +2883,9 @@ fn resolve_analyses(
                 options: passage_options(ctx),
             },
             "eurocode" => {
-                use crate::case::{EurocodeCheck, EurocodeDamping, EurocodeTrains};
+                use crate::case::{EurocodeCheck, EurocodeDamping};
                 use crate::eurocode::{DeckType, TrackType};
-                let trains = match r.choice(ctx, "trains") {
-                    "case" => EurocodeTrains::Case,
-                    "both" => EurocodeTrains::Both,
-                    "real" => EurocodeTrains::Real,
-                    "all" => EurocodeTrains::All,
-                    _ => EurocodeTrains::HslmA,
-                };
+                let trains = r.train_set(ctx, "trains");
                 if trains.case() && !have_train {
                     ctx.error(
                         Diagnostic::new(

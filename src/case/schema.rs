@@ -95,6 +95,8 @@ pub enum Ty {
     BogieOrShared,
     /// `library.NAME`.
     Library(LibKind),
+    /// One word of a fixed set, or a list of library trains (and the word `case`).
+    TrainSet(&'static [&'static str]),
     /// A string.
     Text,
     /// A list of quantities of this dimension.
@@ -1301,10 +1303,10 @@ pub static EUROCODE: BlockSchema = analysis(
         ),
         f(
             "trains",
-            Choice(&["hslm_a", "real", "all", "case", "both"]),
+            TrainSet(&["hslm_a", "real", "all", "case", "both"]),
             Word("hslm_a"),
             Any,
-            "The trains: the ten HSLM-A (EN 1991-2 Annex E); `real`, the library's real trains (ICE2 and Talgo AV of IAPF-2007 Annex C, and the paper's Thalys-type HST as axle loads); `all`, both of those; the `case`'s train; or `both`, HSLM-A and the case's train.",
+            "The trains: the ten HSLM-A (EN 1991-2 Annex E); `real`, the library's real trains (ICE2 and Talgo AV of IAPF-2007 Annex C, and the paper's Thalys-type HST as axle loads); `all`, both of those; the `case`'s train; `both`, HSLM-A and the case's train; or a chosen set, `[library.hslm_a1, library.ice2, case]`.",
         ),
         f(
             "track",

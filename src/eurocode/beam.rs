@@ -2,8 +2,9 @@
 //! length, bending stiffness (or first frequency) and damping. Its moving-force response by modal
 //! superposition of the sine modes, each marched exactly (`signal::sdof`), with the higher modes'
 //! static share restored in the deflection (mode acceleration: the exact static influence line
-//! plus each counted mode's dynamic increment), and sweeps of trains over speeds with their
-//! envelope.
+//! plus each counted mode's dynamic increment), its peaks and dynamic amplification; and
+//! [`march_modes`], the marcher any beam's modes use (`fe_beam` for continuous beams). Sweeps of
+//! trains over speeds and their envelope are `analysis::beam`'s.
 //!
 //! Conventions: loads P > 0 downwards, deflection w and acceleration a positive downwards; the
 //! first axle enters the span (x = 0) at t = 0 and the axles travel in +x; `axles` are
@@ -144,36 +145,7 @@ impl BeamBridge {
     }
 }
 
-/// One train's peaks over the speeds of a sweep.
-#[derive(Clone, Debug, PartialEq)]
-pub struct TrainSweep {
-    pub train: String,
-    pub peaks: Vec<Peaks>,
-}
-
-/// The envelope of several trains' sweeps over the same speeds: at each speed the largest peak
-/// and the train that gives it (index into the sweeps).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Envelope {
-    pub speeds: Vec<f64>,
-    /// (m/s², governing train) per speed.
-    pub acceleration: Vec<(f64, usize)>,
-    /// (m, governing train) per speed.
-    pub deflection: Vec<(f64, usize)>,
-}
-
-impl Envelope {
-    /// The largest acceleration over all speeds: (speed, value, train).
-    pub fn governing(&self) -> Option<(f64, f64, usize)> {
-        self.speeds
-            .iter()
-            .zip(&self.acceleration)
-            .max_by(|a, b| a.1.0.total_cmp(&b.1.0))
-            .map(|(&v, &(a, t))| (v, a, t))
-    }
-}
-
-/// Settings of a sweep on a beam.
+/// Settings of a passage on a beam: the output, the modes, the step and the free vibration.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SweepSettings {
     /// The output point, m from the first bearing.
@@ -187,7 +159,7 @@ pub struct SweepSettings {
 }
 
 impl BeamBridge {
-    /// The default settings of a sweep at midspan: the modes up to max(30 Hz, 1.5 f1, f3), 100
+    /// The default settings of a passage at midspan: the modes up to max(30 Hz, 1.5 f1, f3), 100
     /// steps a period of the highest, 1 s of free vibration.
     pub fn sweep_settings(&self) -> SweepSettings {
         let cutoff = super::counted_frequency(self.frequency(1), self.frequency(3));
@@ -198,44 +170,6 @@ impl BeamBridge {
             dt: 1.0 / (100.0 * self.frequency(modes)),
             free: 1.0,
         }
-    }
-
-    /// Every train at every speed (in parallel), each passage's peaks.
-    pub fn sweep(&self, trains: &[(String, Vec<(f64, f64)>)], speeds: &[f64], s: SweepSettings) -> Vec<TrainSweep> {
-        use rayon::prelude::*;
-        trains
-            .iter()
-            .map(|(name, axles)| TrainSweep {
-                train: name.clone(),
-                peaks: speeds
-                    .par_iter()
-                    .map(|&v| self.peaks(axles, v, s.x, s.modes, s.dt, s.free))
-                    .collect(),
-            })
-            .collect()
-    }
-}
-
-/// The envelope of sweeps over the same speeds (empty if there are none).
-pub fn envelope(sweeps: &[TrainSweep]) -> Envelope {
-    let speeds: Vec<f64> = sweeps
-        .first()
-        .map_or(Vec::new(), |s| s.peaks.iter().map(|p| p.speed).collect());
-    let pick = |value: &dyn Fn(&Peaks) -> f64| -> Vec<(f64, usize)> {
-        (0..speeds.len())
-            .map(|k| {
-                sweeps
-                    .iter()
-                    .enumerate()
-                    .map(|(t, s)| (value(&s.peaks[k]), t))
-                    .fold((f64::NEG_INFINITY, 0), |best, x| if x.0 > best.0 { x } else { best })
-            })
-            .collect()
-    };
-    Envelope {
-        acceleration: pick(&|p| p.acceleration),
-        deflection: pick(&|p| p.deflection),
-        speeds,
     }
 }
 

@@ -284,15 +284,30 @@ fn amplification(out: &mut Vec<Check>) {
     ));
 }
 
-/// The HSLM-A envelope on the 15 m span of [`hslm_modal_against_fe`]: its largest acceleration
-/// lies at v = f1·D/i of the train that governs it. Speeds 40 m/s to 1.2 × 125 m/s every 2 m/s
-/// (quick: 4), refined to 0.25 m/s (quick: 1) over ±2 m/s (±4) round every f1·D/i.
+/// The HSLM-A envelope on the 15 m span of [`hslm_modal_against_fe`], computed as a beam case's
+/// `analysis eurocode` computes it (`analysis::beam::train_peaks` on the modal path and
+/// `analysis::eurocode::envelope_of`): its largest acceleration lies at v = f1·D/i of the train
+/// that governs it. Speeds 40 m/s to 1.2 × 125 m/s every 2 m/s (quick: 4), refined to 0.25 m/s
+/// (quick: 1) over ±2 m/s (±4) round every f1·D/i.
 fn envelope_at_resonance(out: &mut Vec<Check>, settings: Settings) {
-    use crate::eurocode::beam::envelope;
+    use crate::analysis::beam::{BeamDamping, BeamModel, train_peaks};
+    use crate::analysis::eurocode::envelope_of;
+    use crate::case::{BeamSpec, SolverChoice, TrainSpec};
     use crate::eurocode::check_speeds;
     let (span, mass, f1) = (15.0, 15e3, 5.0);
     let zeta = table_6_6(DeckType::PrestressedConcrete, span) + additional_damping(span);
-    let beam = BeamBridge::from_frequency(span, mass, f1, zeta);
+    let id = "eurocode.envelope_peak_at_resonance";
+    let spec = BeamSpec {
+        spans: vec![span],
+        mass_per_length: mass,
+        ei: BeamBridge::from_frequency(span, mass, f1, zeta).ei,
+        zeta,
+        elements_per_span: 20,
+    };
+    let Ok(beam) = BeamModel::new(&spec) else {
+        out.push(super::failed(id, "the HSLM-A envelope", "the beam"));
+        return;
+    };
     let numbers: Vec<usize> = if settings.quick {
         vec![1, 4, 7, 9, 10]
     } else {
@@ -301,22 +316,40 @@ fn envelope_at_resonance(out: &mut Vec<Check>, settings: Settings) {
     let (step, refine) = if settings.quick { (4.0, 4) } else { (2.0, 8) };
     let lengths: Vec<f64> = numbers.iter().map(|&n| HSLM_A[n - 1].1).collect();
     let speeds = check_speeds(40.0, 125.0, step, refine, &[f1], &lengths);
-    let trains: Vec<(String, Vec<(f64, f64)>)> = numbers
+    let Ok(trains) = numbers
         .iter()
-        .map(|&n| {
-            (
-                format!("HSLM-A{n}"),
-                hslm_a_positions(n).into_iter().map(|x| (x, HSLM_A[n - 1].3)).collect(),
-            )
-        })
-        .collect();
-    let sweeps = beam.sweep(&trains, &speeds, beam.sweep_settings());
-    let env = envelope(&sweeps);
-    let id = "eurocode.envelope_peak_at_resonance";
-    let Some((v, a, t)) = env.governing() else {
+        .map(|&n| crate::train::build(&TrainSpec::Library(format!("hslm_a{n}"))).map(|t| (t, HSLM_A[n - 1].1)))
+        .collect::<Result<Vec<_>, _>>()
+    else {
+        out.push(super::failed(id, "the HSLM-A envelope", "a train"));
+        return;
+    };
+    let damping = BeamDamping {
+        zeta,
+        rayleigh: beam.rayleigh(zeta),
+    };
+    let dt = 1.0 / (100.0 * beam.frequency(3));
+    let Ok(results) = train_peaks(
+        &beam,
+        SolverChoice::Modal,
+        damping,
+        &trains,
+        &speeds,
+        &[span / 2.0],
+        dt,
+        1.0,
+        &mut |_| {},
+    ) else {
+        out.push(super::failed(id, "the HSLM-A envelope", "a passage"));
+        return;
+    };
+    let env = envelope_of(&results, speeds.len(), |r, k| r.peaks[k][0].0);
+    let Some((k, &(a, t))) = env.iter().enumerate().max_by(|x, y| x.1.0.total_cmp(&y.1.0)) else {
         out.push(super::failed(id, "the HSLM-A envelope", "no speeds"));
         return;
     };
+    let v = speeds[k];
+    let names: Vec<String> = numbers.iter().map(|n| format!("HSLM-A{n}")).collect();
     let coach = HSLM_A[numbers[t] - 1].1;
     let (i, resonance) = (1..=4)
         .map(|i| (i, f1 * coach / i as f64))
@@ -325,7 +358,7 @@ fn envelope_at_resonance(out: &mut Vec<Check>, settings: Settings) {
     let fine = step / refine as f64;
     let der_curve: Vec<f64> = speeds
         .iter()
-        .map(|&s| der(&trains[t].1, span, mass, f1, zeta, s))
+        .map(|&s| der(&results[t].axles, span, mass, f1, zeta, s))
         .collect();
     let der_peak = speeds
         .iter()
@@ -339,11 +372,11 @@ fn envelope_at_resonance(out: &mut Vec<Check>, settings: Settings) {
     );
     plot.series.push(Series::line(
         format!("envelope of {} HSLM-A trains (modal moving forces)", numbers.len()),
-        env.speeds.clone(),
-        env.acceleration.iter().map(|x| x.0).collect(),
+        speeds.clone(),
+        env.iter().map(|x| x.0).collect(),
     ));
     plot.series.push(Series {
-        label: format!("{}, DER (ERRI D214)", trains[t].0),
+        label: format!("{}, DER (ERRI D214)", names[t]),
         x: speeds.clone(),
         y: der_curve.clone(),
         style: Style::Dashed,
@@ -351,7 +384,7 @@ fn envelope_at_resonance(out: &mut Vec<Check>, settings: Settings) {
     for k in 1..=3 {
         let r = f1 * coach / k as f64;
         if r >= speeds[0] {
-            plot.vlines.push((r, format!("f1·D/{k} of {}", trains[t].0)));
+            plot.vlines.push((r, format!("f1·D/{k} of {}", names[t])));
         }
     }
     plot.hlines
@@ -365,7 +398,7 @@ fn envelope_at_resonance(out: &mut Vec<Check>, settings: Settings) {
                  peak for that train is at {der_peak:.2} m/s",
                 numbers.len(),
                 speeds.len(),
-                trains[t].0
+                names[t]
             ),
             &format!(
                 "the resonance speed v = f1·D/i of the governing train (EN 1991-2 §6.4.6.2, paper Eq. 19): D = {coach} m, \
