@@ -219,10 +219,7 @@ fn speed_tag(v: f64) -> String {
 
 /// Runs every analysis of a beam case.
 pub fn run_beam_case(case: &BeamCase, log: &mut dyn FnMut(&str)) -> Result<RunOutput, AnalysisError> {
-    let mut out = RunOutput::default();
-    if case.analyses.is_empty() {
-        let _ = writeln!(out.text, "nothing to run: the case declares no analysis");
-    }
+    let mut out = RunOutput::starting(case.analyses.len());
     let beam = BeamModel::new(&case.beam)?;
     let own = BeamDamping {
         zeta: case.beam.zeta,
@@ -317,11 +314,7 @@ pub fn run_beam_case(case: &BeamCase, log: &mut dyn FnMut(&str)) -> Result<RunOu
             }
         }
     }
-    out.file(
-        "summary.json",
-        serde_json::to_string_pretty(&serde_json::Value::Object(out.summary.clone())).unwrap_or_default() + "\n",
-    );
-    Ok(out)
+    out.finished()
 }
 
 fn spans_text(spans: &[f64]) -> String {

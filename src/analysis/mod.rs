@@ -41,8 +41,27 @@ pub struct RunOutput {
 }
 
 impl RunOutput {
+    /// An output with the line saying so when a case has nothing to run.
+    fn starting(analyses: usize) -> Self {
+        let mut out = Self::default();
+        if analyses == 0 {
+            let _ = writeln!(out.text, "nothing to run: the case declares no analysis");
+        }
+        out
+    }
+
     fn file(&mut self, name: impl Into<String>, contents: impl Into<Vec<u8>>) {
         self.files.push((name.into(), contents.into()));
+    }
+
+    /// Adds `summary.json` (every analysis's entry) and returns the output.
+    fn finished(mut self) -> Result<Self, AnalysisError> {
+        let summary = serde_json::Value::Object(self.summary.clone());
+        self.file(
+            "summary.json",
+            serde_json::to_string_pretty(&summary).unwrap_or_default() + "\n",
+        );
+        Ok(self)
     }
 }
 
@@ -51,10 +70,7 @@ const PICTURES: usize = 4;
 
 /// Runs every analysis of a case. `log` receives progress lines as the work goes on.
 pub fn run_case(case: &Case, log: &mut dyn FnMut(&str)) -> Result<RunOutput, AnalysisError> {
-    let mut out = RunOutput::default();
-    if case.analyses.is_empty() {
-        let _ = writeln!(out.text, "nothing to run: the case declares no analysis");
-    }
+    let mut out = RunOutput::starting(case.analyses.len());
     let mut assembled = None;
     let mut modal_cache: Option<modal::ModalSolution> = None;
     let mut soil_cache = soil::SoilCache::default();
@@ -182,11 +198,7 @@ pub fn run_case(case: &Case, log: &mut dyn FnMut(&str)) -> Result<RunOutput, Ana
             }
         }
     }
-    out.file(
-        "summary.json",
-        serde_json::to_string_pretty(&serde_json::Value::Object(out.summary.clone())).unwrap_or_default() + "\n",
-    );
-    Ok(out)
+    out.finished()
 }
 
 /// The modes that set the damping (solved once per case) and the damping fit on them.

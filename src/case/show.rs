@@ -258,11 +258,15 @@ pub fn show_beam(resolved: &super::ResolvedBeam) -> String {
         ));
     }
     out.push_str(&derived_table(&derived));
-    if let Some(spec) = &case.train {
-        out.push_str(&train_section(spec));
-    }
-    out.push_str(&format!("\nanalyses: {}\n", case.analyses.len()));
-    for a in &case.analyses {
+    out.push_str(&train_and_analyses(case.train.as_ref(), &case.analyses));
+    out
+}
+
+/// The train's section and the list of analyses.
+fn train_and_analyses(train: Option<&super::TrainSpec>, analyses: &[super::Analysis]) -> String {
+    let mut out = train.map(train_section).unwrap_or_default();
+    out.push_str(&format!("\nanalyses: {}\n", analyses.len()));
+    for a in analyses {
         out.push_str(&format!("  {}\n", a.label()));
     }
     out
@@ -274,13 +278,7 @@ pub fn show(resolved: &Resolved) -> String {
     let mut out = provenance_table(&case.title, &resolved.provenance);
     let derived = derived_quantities(case);
     out.push_str(&derived_table(&derived));
-    if let Some(spec) = &case.train {
-        out.push_str(&train_section(spec));
-    }
-    out.push_str(&format!("\nanalyses: {}\n", case.analyses.len()));
-    for a in &case.analyses {
-        out.push_str(&format!("  {}\n", a.label()));
-    }
+    out.push_str(&train_and_analyses(case.train.as_ref(), &case.analyses));
     out
 }
 

@@ -53,20 +53,12 @@ pub(crate) fn bending_section(ei: f64, mass_per_length: f64) -> Section {
     }
 }
 
-/// The FE model of a beam along x over `spans`, vertical bending only, `n` elements per span,
-/// supported (u_z fixed) at every span end. Returns the model and its nodes in order.
-pub fn beam_model(spans: &[f64], ei: f64, mass_per_length: f64, n: usize) -> (Model, Vec<usize>) {
+/// A chain of Euler-Bernoulli elements through nodes at `xs` (increasing) along x, in vertical
+/// bending only (every node's u_x, u_y, θ_x and θ_z fixed), with no support. Returns the model
+/// and its nodes in order.
+pub fn line_model(xs: &[f64], ei: f64, mass_per_length: f64) -> (Model, Vec<usize>) {
     let mut model = Model::default();
-    let mut nodes = vec![model.add_frame_node([0.0, 0.0, 0.0])];
-    let mut supports = vec![nodes[0]];
-    let mut x0 = 0.0;
-    for &l in spans {
-        for i in 1..=n {
-            nodes.push(model.add_frame_node([x0 + l * i as f64 / n as f64, 0.0, 0.0]));
-        }
-        x0 += l;
-        supports.push(nodes[nodes.len() - 1]);
-    }
+    let nodes: Vec<usize> = xs.iter().map(|&x| model.add_frame_node([x, 0.0, 0.0])).collect();
     for w in nodes.windows(2) {
         model.beams.push(BeamElement {
             nodes: [w[0], w[1]],
@@ -79,8 +71,23 @@ pub fn beam_model(spans: &[f64], ei: f64, mass_per_length: f64, n: usize) -> (Mo
             model.fix(nd, c);
         }
     }
+    (model, nodes)
+}
+
+/// The FE model of a beam along x over `spans`, `n` elements per span, supported (u_z fixed) at
+/// every span end. Returns the model and its nodes in order.
+pub fn beam_model(spans: &[f64], ei: f64, mass_per_length: f64, n: usize) -> (Model, Vec<usize>) {
+    let mut xs = vec![0.0];
+    let mut supports = vec![0];
+    let mut x0 = 0.0;
+    for &l in spans {
+        xs.extend((1..=n).map(|i| x0 + l * i as f64 / n as f64));
+        x0 += l;
+        supports.push(xs.len() - 1);
+    }
+    let (mut model, nodes) = line_model(&xs, ei, mass_per_length);
     for s in supports {
-        model.fix(s, 2);
+        model.fix(nodes[s], 2);
     }
     (model, nodes)
 }

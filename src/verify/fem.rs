@@ -9,11 +9,10 @@ use faer::{Col, Mat, Par};
 use super::reference::{self, SimplySupportedBeam, WinklerBeam};
 use super::{Check, Measure, Settings, check, timed};
 use crate::fem::assembly::{System, assemble};
-use crate::fem::beam::Section;
 use crate::fem::damping::Rayleigh;
 use crate::fem::mesh::{Solid, add_box};
 use crate::fem::model::PointMass;
-use crate::fem::model::{BeamElement, Model, Spring};
+use crate::fem::model::{Model, Spring};
 use crate::fem::modes::{SubspaceSettings, dense_modes, lowest_modes};
 use crate::fem::moving::BeamLine;
 use crate::fem::newmark::{MassAt, MassWorkspace, Newmark, NewmarkParams};
@@ -30,30 +29,11 @@ const SPAN: f64 = 12.0;
 const EI: f64 = 7.2e9;
 const MASS: f64 = 7156.0;
 
-fn section(ei: f64, mass: f64) -> Section {
-    crate::eurocode::fe_beam::bending_section(ei, mass)
-}
-
 /// A beam along x from `x0`, `n` elements of length `h`, vertical bending only (u_x, u_y, θ_x, θ_z
 /// fixed at every node). Returns the model and its nodes.
 fn beam_line(n: usize, x0: f64, h: f64, ei: f64, mass: f64) -> (Model, Vec<usize>) {
-    let mut model = Model::default();
-    let nodes: Vec<usize> = (0..=n)
-        .map(|i| model.add_frame_node([x0 + i as f64 * h, 0.0, 0.0]))
-        .collect();
-    for w in nodes.windows(2) {
-        model.beams.push(BeamElement {
-            nodes: [w[0], w[1]],
-            section: section(ei, mass),
-            up: [0.0, 0.0, 1.0],
-        });
-    }
-    for &nd in &nodes {
-        for c in [0, 1, 3, 5] {
-            model.fix(nd, c);
-        }
-    }
-    (model, nodes)
+    let xs: Vec<f64> = (0..=n).map(|i| x0 + i as f64 * h).collect();
+    crate::eurocode::fe_beam::line_model(&xs, ei, mass)
 }
 
 /// A simply supported beam of `n` elements (the model of `eurocode::fe_beam`).
