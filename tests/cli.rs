@@ -206,6 +206,54 @@ fn run_checks_a_beam() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// A continuous beam: its modes (f1 = the single span's 5 Hz, f2 the clamped-pinned span's),
+/// the convergence table, and one passage on both paths, which agree.
+#[test]
+fn run_passes_a_train_over_a_continuous_beam() {
+    let dir = std::env::temp_dir().join(format!("hst-run-continuous-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let (code, stdout, stderr) = hst(&["run", "tests/cases/continuous-beam.hst", "--out", dir.to_str().unwrap()]);
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    for f in [
+        "modes.csv",
+        "modal-90ms.csv",
+        "modal-90ms.svg",
+        "full-90ms.csv",
+        "summary.json",
+    ] {
+        assert!(dir.join(f).exists(), "{f} missing: {stdout}");
+    }
+    assert!(
+        stdout.contains("mesh of 10 elements per span") && stdout.contains("mesh of 40 elements per span"),
+        "{stdout}"
+    );
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let f: Vec<f64> = json["modes"]["frequencies_hz"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert!(
+        (f[0] - 5.0).abs() < 1e-4 && (f[1] - 5.0 * (3.926_602_312_f64 / std::f64::consts::PI).powi(2)).abs() < 1e-3,
+        "{f:?}"
+    );
+    let peak =
+        |label: &str, point: usize, key: &str| json[label]["passages"][0]["points"][point][key].as_f64().unwrap();
+    for point in 0..2 {
+        let (a_m, a_f) = (peak("modal", point, "max_az_m_s2"), peak("full", point, "max_az_m_s2"));
+        let (u_m, u_f) = (peak("modal", point, "max_uz_m"), peak("full", point, "max_uz_m"));
+        assert!(
+            (a_m / a_f - 1.0).abs() < 0.01 && (u_m / u_f - 1.0).abs() < 0.01,
+            "{point}: {a_m} {a_f} {u_m} {u_f}"
+        );
+        // The static deflection under the train is the same on both paths (the FE influence line).
+        assert_eq!(peak("modal", point, "static_uz_m"), peak("full", point, "static_uz_m"));
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// `trains` of `analysis eurocode` is a word or a chosen set.
 #[test]
 fn eurocode_trains_may_be_a_chosen_set() {
