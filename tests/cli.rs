@@ -30,6 +30,16 @@ fn case_files() -> Vec<String> {
     files
 }
 
+/// The `summary.json` of a run.
+fn summary(dir: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
+}
+
+/// A JSON array of numbers.
+fn numbers(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
+}
+
 fn scratch(name: &str, text: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("hst-cli-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -152,21 +162,10 @@ fn run_checks_a_beam() {
     ] {
         assert!(dir.join(f).exists(), "{f} missing: {stdout}");
     }
-    let json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let json = summary(&dir);
     // f_j = j² f1 on a simply supported beam, and the FE mesh agrees.
-    let f: Vec<f64> = json["modes"]["frequencies_hz"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect();
-    let fe: Vec<f64> = json["modes"]["frequencies_fe_hz"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect();
+    let f: Vec<f64> = numbers(&json["modes"]["frequencies_hz"]);
+    let fe: Vec<f64> = numbers(&json["modes"]["frequencies_fe_hz"]);
     for (j, (a, b)) in f.iter().zip(&fe).enumerate() {
         let exact = 5.0 * ((j + 1) * (j + 1)) as f64;
         assert!(
@@ -227,14 +226,8 @@ fn run_passes_a_train_over_a_continuous_beam() {
         stdout.contains("mesh of 10 elements per span") && stdout.contains("mesh of 40 elements per span"),
         "{stdout}"
     );
-    let json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
-    let f: Vec<f64> = json["modes"]["frequencies_hz"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect();
+    let json = summary(&dir);
+    let f: Vec<f64> = numbers(&json["modes"]["frequencies_hz"]);
     assert!(
         (f[0] - 5.0).abs() < 1e-4 && (f[1] - 5.0 * (3.926_602_312_f64 / std::f64::consts::PI).powi(2)).abs() < 1e-3,
         "{f:?}"
@@ -371,8 +364,7 @@ fn run_writes_the_eurocode_check() {
     for f in ["eurocode.md", "eurocode.svg", "eurocode.csv", "summary.json"] {
         assert!(dir.join(f).exists(), "{f} missing: {stdout}");
     }
-    let json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let json = summary(&dir);
     let e = &json["eurocode"];
     assert_eq!(e["kind"], "eurocode");
     let point = &e["points"][0];
