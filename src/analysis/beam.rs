@@ -16,6 +16,8 @@ use rayon::prelude::*;
 use serde_json::json;
 
 use super::eurocode::{Report, TrainPeaks, trains, write_report};
+use super::passage::max_abs;
+use super::passage_output::{case_train, speed_tag};
 use super::{AnalysisError, RunOutput};
 use crate::case::{Analysis, BeamCase, BeamSpec, EurocodeCheck, EurocodeDamping, Point, SolverChoice, sweep_speeds};
 use crate::eurocode::beam::{BeamBridge, Response, static_maximum};
@@ -197,10 +199,6 @@ impl BeamModel {
     }
 }
 
-fn max_abs(v: &[f64]) -> f64 {
-    v.iter().fold(0.0f64, |m, x| m.max(x.abs()))
-}
-
 /// The peaks of each response: (acceleration in the band, deflection).
 fn peaks(r: &[Response]) -> Vec<(f64, f64)> {
     r.iter()
@@ -210,11 +208,6 @@ fn peaks(r: &[Response]) -> Vec<(f64, f64)> {
 
 fn axles_of(train: &crate::train::Train) -> Vec<(f64, f64)> {
     train.axles.iter().map(|a| (a.position, a.static_load)).collect()
-}
-
-fn speed_tag(v: f64) -> String {
-    let s = format!("{v:.1}");
-    format!("{}ms", s.trim_end_matches(".0").replace('.', "p"))
 }
 
 /// Runs every analysis of a beam case.
@@ -245,7 +238,7 @@ pub fn run_beam_case(case: &BeamCase, log: &mut dyn FnMut(&str)) -> Result<RunOu
                 ..
             } => modes_output(&beam, label, *count, *max_frequency, *convergence, &mut out)?,
             Analysis::Passage { label, speeds, options } => {
-                let train = case_train(case)?;
+                let train = case_train(case.train.as_ref())?;
                 let axles = axles_of(&train);
                 let xs: Vec<f64> = options.points.iter().map(|p| p.x).collect();
                 let _ = writeln!(
@@ -326,14 +319,6 @@ fn spans_text(spans: &[f64]) -> String {
             spans.iter().map(|l| l.to_string()).collect::<Vec<_>>().join(" + ")
         ),
     }
-}
-
-fn case_train(case: &BeamCase) -> Result<crate::train::Train, AnalysisError> {
-    let spec = case
-        .train
-        .as_ref()
-        .ok_or_else(|| AnalysisError("a passage needs a train: add `train = library.hslm_a1`".into()))?;
-    crate::train::build(spec).map_err(|e| AnalysisError(format!("the train cannot be built: {e:?}")))
 }
 
 /// The regular distance of the case's train: the library's, else its characteristic distance.
@@ -457,7 +442,7 @@ fn sweep_output(
     log: &mut dyn FnMut(&str),
     out: &mut RunOutput,
 ) -> Result<(), AnalysisError> {
-    let train = case_train(case)?;
+    let train = case_train(case.train.as_ref())?;
     let axles = axles_of(&train);
     let speeds = sweep_speeds(range);
     let points = &options.points;

@@ -83,7 +83,7 @@ pub(crate) fn trains(
     which: &EurocodeTrains,
 ) -> Result<Vec<(Train, f64)>, AnalysisError> {
     let build = |spec: &TrainSpec| {
-        let t = crate::train::build(spec).map_err(|e| AnalysisError(format!("the train cannot be built: {e:?}")))?;
+        let t = super::passage_output::build_train(spec)?;
         let d = match spec {
             TrainSpec::Library(name) => crate::train::library::regular_distance(name),
             _ => None,

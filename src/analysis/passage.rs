@@ -570,7 +570,7 @@ fn contact_law(options: &PassageOptions, vehicle: &Vehicle) -> Law {
     }
 }
 
-fn max_abs(x: &[f64]) -> f64 {
+pub(super) fn max_abs(x: &[f64]) -> f64 {
     x.iter().fold(0.0f64, |m, v| m.max(v.abs()))
 }
 

@@ -35,14 +35,22 @@ fn path_word(options: &PassageOptions) -> &'static str {
 }
 
 fn train_of(case: &Case) -> Result<Train, AnalysisError> {
-    let spec = case
-        .train
-        .as_ref()
-        .ok_or_else(|| AnalysisError("a passage needs a train: add `train = library.paper_hst`".into()))?;
+    case_train(case.train.as_ref())
+}
+
+/// The case's train, built (a deck's or a beam's).
+pub(super) fn case_train(spec: Option<&crate::case::TrainSpec>) -> Result<Train, AnalysisError> {
+    let spec = spec.ok_or_else(|| AnalysisError("a passage needs a train: add `train = library.paper_hst`".into()))?;
+    build_train(spec)
+}
+
+/// A train from its spec, its failure as an analysis error.
+pub(super) fn build_train(spec: &crate::case::TrainSpec) -> Result<Train, AnalysisError> {
     crate::train::build(spec).map_err(|e| AnalysisError(format!("the train cannot be built: {e:?}")))
 }
 
-fn speed_tag(v: f64) -> String {
+/// A speed in a file name: `80ms`, `87p5ms`.
+pub(super) fn speed_tag(v: f64) -> String {
     let s = format!("{v:.1}");
     format!("{}ms", s.trim_end_matches(".0").replace('.', "p"))
 }
