@@ -8,9 +8,12 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
+use crate::analysis::RunError;
+use crate::analysis::plan::{self, Limits, Plan};
 use crate::case::{self, Loaded};
 use crate::dsl::diagnostic::{Style, render_all};
 use crate::dsl::{format::format_file, parse::parse};
+use crate::output::dir::Staging;
 
 /// Width of rendered diagnostics.
 pub const DIAGNOSTIC_WIDTH: usize = 100;
@@ -29,6 +32,10 @@ struct Cli {
     /// When to colour diagnostics.
     #[arg(long, value_enum, default_value_t = Color::Auto, global = true)]
     color: Color,
+    /// The memory an analysis may plan to use (`16G`, `500M`, bytes); 80 % of the machine's by
+    /// default. A case that needs more is refused before anything is built.
+    #[arg(long, global = true, value_parser = parse_bytes)]
+    max_memory: Option<f64>,
     #[command(subcommand)]
     command: Command,
 }
@@ -134,18 +141,21 @@ pub fn main() -> ExitCode {
         stderr: &mut stderr,
         style,
     };
-    let code = run_command(&cli.command, &mut io);
+    let code = run_command(&cli.command, &limits_of(cli.max_memory), &mut io);
     ExitCode::from(code as u8)
 }
 
-fn run_command(command: &Command, io: &mut Io) -> Exit {
+fn run_command(command: &Command, limits: &Limits, io: &mut Io) -> Exit {
     match command {
         Command::Check { files } => {
             let mut exit = Exit::Ok;
             for f in files {
-                let e = match load_file(f, io) {
-                    Ok(r) => {
+                let e = match load_planned_file(f, limits, io) {
+                    Ok((r, plan)) => {
                         let _ = writeln!(io.stdout, "{}: ok ({} analyses)", f.display(), r.analysis_count());
+                        for d in &plan.defaults {
+                            let _ = writeln!(io.stdout, "  resolution: {d}");
+                        }
                         Exit::Ok
                     }
                     Err(e) => e,
@@ -162,29 +172,41 @@ fn run_command(command: &Command, io: &mut Io) -> Exit {
             exit
         }
         Command::Show { file } => match load_file(file, io) {
-            Ok(Loaded::Beam(r)) => {
-                let _ = write!(io.stdout, "{}", case::show::show_beam(&r));
-                Exit::Ok
-            }
-            Ok(Loaded::Deck(r)) => {
-                let _ = write!(io.stdout, "{}", case::show::show(&r));
-                match crate::bridge::build(&r.case, crate::bridge::model::Parts::default()) {
-                    Ok(model) => {
-                        let _ = write!(io.stdout, "{}", model.summary());
-                        if let Some(text) = crate::analysis::soil::describe(&model, &r.case) {
-                            let _ = write!(io.stdout, "{text}");
+            Ok(mut loaded) => {
+                let plan = plan::plan(&mut loaded, limits);
+                match &loaded {
+                    Loaded::Beam(r) => {
+                        let _ = write!(io.stdout, "{}", case::show::show_beam(r));
+                    }
+                    Loaded::Deck(r) => {
+                        let _ = write!(io.stdout, "{}", case::show::show(r));
+                        if plan.refusals.is_empty() {
+                            match crate::bridge::build(&r.case, crate::bridge::model::Parts::default()) {
+                                Ok(model) => {
+                                    let _ = write!(io.stdout, "{}", model.summary());
+                                    if let Some(text) = crate::analysis::soil::describe(&model, &r.case) {
+                                        let _ = write!(io.stdout, "{text}");
+                                    }
+                                }
+                                Err(e) => {
+                                    let _ = writeln!(io.stdout, "\nfinite-element model: cannot be built: {e}");
+                                }
+                            }
                         }
                     }
-                    Err(e) => {
-                        let _ = writeln!(io.stdout, "\nfinite-element model: cannot be built: {e}");
-                    }
                 }
-                Exit::Ok
+                let _ = write!(io.stdout, "{}", plan.text(limits));
+                if plan.refusals.is_empty() {
+                    Exit::Ok
+                } else {
+                    render_refusals(file, &loaded, &plan, io);
+                    Exit::Invalid
+                }
             }
             Err(e) => e,
         },
-        Command::Run { file, out } => match load_file(file, io) {
-            Ok(r) => run(file, &r, out, io),
+        Command::Run { file, out } => match load_planned_file(file, limits, io) {
+            Ok((r, plan)) => run(file, &r, &plan, out, io),
             Err(e) => e,
         },
         Command::Doc => {
@@ -195,37 +217,60 @@ fn run_command(command: &Command, io: &mut Io) -> Exit {
     }
 }
 
-/// `hst run`: every analysis is computed first; the files are written only when all succeeded.
-fn run(file: &Path, r: &Loaded, out: &Path, io: &mut Io) -> Exit {
+/// `hst run`: the results folder is prepared first (so an unwritable `--out` is found before
+/// any computing), every analysis is computed, and the files appear in `--out` together, only
+/// when all succeeded and were written (`output::dir::Staging`).
+fn run(file: &Path, r: &Loaded, plan: &Plan, out: &Path, io: &mut Io) -> Exit {
     let title = match r {
         Loaded::Deck(r) => &r.case.title,
         Loaded::Beam(r) => &r.case.title,
     };
     let _ = writeln!(io.stdout, "{}: {title}", file.display());
+    let staging = match Staging::begin(out, "summary.json", &[file]) {
+        Ok(s) => s,
+        Err(e) => {
+            let _ = writeln!(io.stderr, "error: cannot write the results: {e}");
+            return Exit::Usage;
+        }
+    };
     let stderr = &mut io.stderr;
     let mut log = |line: &str| {
         let _ = writeln!(stderr, "  … {line}");
     };
     let result = match r {
-        Loaded::Deck(r) => crate::analysis::run_case(&r.case, &mut log),
-        Loaded::Beam(r) => crate::analysis::beam::run_beam_case(&r.case, &mut log),
+        Loaded::Deck(d) => crate::analysis::run_case_with(&d.case, Some(&d.spans), &mut log),
+        Loaded::Beam(b) => crate::analysis::beam::run_beam_case(&b.case, &mut log).map_err(RunError::Analysis),
     };
     let result = match result {
         Ok(result) => result,
-        Err(e) => {
+        Err(RunError::Analysis(e)) => {
             let _ = writeln!(io.stderr, "error: {}: {e}", file.display());
             return Exit::Invalid;
         }
-    };
-    let _ = write!(io.stdout, "{}", result.text);
-    let written = std::fs::create_dir_all(out).and_then(|()| {
-        for (name, contents) in &result.files {
-            write_atomically(&out.join(name), contents)?;
+        Err(RunError::Refused(refusals)) => {
+            let plan = Plan {
+                refusals,
+                ..Plan::default()
+            };
+            render_refusals(file, r, &plan, io);
+            return Exit::Invalid;
         }
-        Ok(())
-    });
+    };
+    for d in &plan.defaults {
+        let _ = writeln!(io.stdout, "resolution: {d}");
+    }
+    let _ = write!(io.stdout, "{}", result.text);
+    let written = result
+        .files
+        .iter()
+        .try_for_each(|(name, contents)| staging.write(name, contents))
+        .and_then(|()| staging.commit());
     if let Err(e) = written {
-        let _ = writeln!(io.stderr, "error: cannot write the results in {}: {e}", out.display());
+        let _ = writeln!(
+            io.stderr,
+            "error: cannot write the results in {} (the previous results, if any, are untouched): {e}",
+            out.display()
+        );
         return Exit::Usage;
     }
     let _ = writeln!(io.stdout, "\n{} files written to {}", result.files.len(), out.display());
@@ -245,6 +290,13 @@ fn verify(out: &Path, quick: bool, only: Option<&str>, io: &mut Io) -> Exit {
         );
         return Exit::Usage;
     }
+    let staging = match Staging::begin(out, "report.json", &[]) {
+        Ok(s) => s,
+        Err(e) => {
+            let _ = writeln!(io.stderr, "error: cannot write the report: {e}");
+            return Exit::Usage;
+        }
+    };
     let settings = verify::Settings { quick };
     let stderr = &mut io.stderr;
     let started = std::time::Instant::now();
@@ -259,15 +311,18 @@ fn verify(out: &Path, quick: bool, only: Option<&str>, io: &mut Io) -> Exit {
     });
     let _ = write!(io.stdout, "{}", verify::summary_table(&run.checks));
     let figures = verify::figures(&run.checks);
-    let written = std::fs::create_dir_all(out.join("figures")).and_then(|()| {
-        for (file, svg) in &figures {
-            write_atomically(&out.join(file), svg.as_bytes())?;
-        }
-        write_atomically(&out.join("report.json"), verify::report_json(&run).as_bytes())?;
-        write_atomically(&out.join("report.md"), verify::report_markdown(&run).as_bytes())
-    });
+    let written = figures
+        .iter()
+        .try_for_each(|(file, svg)| staging.write(file, svg.as_bytes()))
+        .and_then(|()| staging.write("report.json", verify::report_json(&run).as_bytes()))
+        .and_then(|()| staging.write("report.md", verify::report_markdown(&run).as_bytes()))
+        .and_then(|()| staging.commit());
     if let Err(e) = written {
-        let _ = writeln!(io.stderr, "error: cannot write the report in {}: {e}", out.display());
+        let _ = writeln!(
+            io.stderr,
+            "error: cannot write the report in {} (the previous report, if any, is untouched): {e}",
+            out.display()
+        );
         return Exit::Usage;
     }
     let _ = writeln!(io.stdout, "report: {}", out.join("report.md").display());
@@ -283,6 +338,37 @@ fn read_source(path: &Path, io: &mut Io) -> Result<String, Exit> {
         let _ = writeln!(io.stderr, "error: cannot read {}: {e}", path.display());
         Exit::Usage
     })
+}
+
+/// Reads, parses, resolves and plans a file (`analysis::plan`), printing its diagnostics and
+/// refusals.
+fn load_planned_file(path: &Path, limits: &Limits, io: &mut Io) -> Result<(Loaded, Plan), Exit> {
+    let mut loaded = load_file(path, io)?;
+    let plan = plan::plan(&mut loaded, limits);
+    if plan.refusals.is_empty() {
+        Ok((loaded, plan))
+    } else {
+        render_refusals(path, &loaded, &plan, io);
+        Err(Exit::Invalid)
+    }
+}
+
+/// Prints a plan's refusals as located diagnostics.
+fn render_refusals(path: &Path, loaded: &Loaded, plan: &Plan, io: &mut Io) {
+    let spans = match loaded {
+        Loaded::Deck(r) => &r.spans,
+        Loaded::Beam(r) => &r.spans,
+    };
+    let mut diags: Vec<_> = plan.refusals.iter().map(|r| r.diagnostic(spans)).collect();
+    diags.sort_by_key(|d| d.offset());
+    // The source is read again only to render (it was read a moment ago).
+    let source = std::fs::read_to_string(path).unwrap_or_default();
+    let name = path.display().to_string();
+    let _ = write!(
+        io.stderr,
+        "{}",
+        render_all(&diags, &name, &source, io.style, DIAGNOSTIC_WIDTH)
+    );
 }
 
 /// Reads, parses and resolves a file, printing its diagnostics.
@@ -371,5 +457,43 @@ pub fn run_args(args: &[&str], stdout: &mut dyn Write, stderr: &mut dyn Write) -
         stderr,
         style: Style::Plain,
     };
-    run_command(&cli.command, &mut io)
+    run_command(&cli.command, &limits_of(cli.max_memory), &mut io)
+}
+
+fn limits_of(max_memory: Option<f64>) -> Limits {
+    let mut limits = Limits::of_machine();
+    if let Some(m) = max_memory {
+        limits.max_memory = m;
+    }
+    limits
+}
+
+/// `16G`, `500M`, `2GB`, `1.5e9`: bytes.
+fn parse_bytes(text: &str) -> Result<f64, String> {
+    let t = text.trim();
+    let split = t.find(|c: char| c.is_ascii_alphabetic()).unwrap_or(t.len());
+    let (number, unit) = t.split_at(split);
+    let factor = match unit.trim().to_ascii_uppercase().as_str() {
+        "" | "B" => 1.0,
+        "K" | "KB" => 1e3,
+        "M" | "MB" => 1e6,
+        "G" | "GB" => 1e9,
+        "T" | "TB" => 1e12,
+        "KIB" => 1024.0,
+        "MIB" => 1024.0 * 1024.0,
+        "GIB" => 1024.0 * 1024.0 * 1024.0,
+        other => {
+            return Err(format!(
+                "unknown size unit `{other}`: write e.g. 16G, 500M or a number of bytes"
+            ));
+        }
+    };
+    let x: f64 = number
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{text}` is not a size: write e.g. 16G, 500M or a number of bytes"))?;
+    if !(x > 0.0) || !x.is_finite() {
+        return Err(format!("`{text}` is not a positive size"));
+    }
+    Ok(x * factor)
 }

@@ -131,14 +131,14 @@ fn fmt_leaves_a_file_with_a_syntax_error_untouched() {
 
 #[test]
 fn show_prints_the_paper_case_in_si() {
-    let (code, stdout, stderr) = hst(&["show", "cases/paper-12m.hst"]);
+    let (code, stdout, stderr) = hst(&["show", "cases/paper-12m.hst", "--max-memory", "16G"]);
     assert_eq!(code, 0, "{stderr}");
     insta::assert_snapshot!("show_paper_12m", stdout);
 }
 
 #[test]
 fn show_prints_a_beam_case() {
-    let (code, stdout, stderr) = hst(&["show", "cases/en1991-beam-15m.hst"]);
+    let (code, stdout, stderr) = hst(&["show", "cases/en1991-beam-15m.hst", "--max-memory", "16G"]);
     assert_eq!(code, 0, "{stderr}");
     insta::assert_snapshot!("show_beam_15m", stdout);
 }

@@ -26,7 +26,8 @@ fn load_errors(name: &str) -> (String, String, Vec<Diagnostic>) {
     let path = errors_dir().join(format!("{name}.hst"));
     let source = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
     let shown = format!("tests/errors/{name}.hst");
-    let mut diags = match hst::case::load_any(&source) {
+    let limits = hst::analysis::plan::Limits { max_memory: 16e9 };
+    let mut diags = match hst::analysis::plan::load_planned(&source, &limits) {
         Ok(_) => panic!("{shown} loaded without error, but it should fail"),
         Err(d) => d,
     };
@@ -182,6 +183,12 @@ cases! {
     train_model_needs_vehicles => [Conflict];
     train_unknown_library_typo => [UnknownLibraryItem];
 
+    // What the plan refuses after resolution (`analysis::plan`): too coarse, or too costly.
+    under_resolved_beam_time_step => [UnderResolved];
+    under_resolved_check_speeds => [UnderResolved];
+    over_budget_free_vibration => [OverBudget];
+    over_budget_slow_speed => [OverBudget];
+
     // All errors of a file in one pass, in source order.
     several_errors => [UnknownUnit, OutOfRange, UnresolvedReference, OutOfRange, UnknownKey, MissingBlock];
 }
@@ -206,6 +213,8 @@ const ALL_KINDS: &[Kind] = &[
     Kind::UnresolvedReference,
     Kind::UnknownLibraryItem,
     Kind::UnknownWord,
+    Kind::UnderResolved,
+    Kind::OverBudget,
 ];
 
 fn _exhaustive(kind: Kind) {
@@ -226,7 +235,9 @@ fn _exhaustive(kind: Kind) {
         | Kind::Conflict
         | Kind::UnresolvedReference
         | Kind::UnknownLibraryItem
-        | Kind::UnknownWord => {}
+        | Kind::UnknownWord
+        | Kind::UnderResolved
+        | Kind::OverBudget => {}
     }
 }
 

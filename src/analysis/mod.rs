@@ -8,6 +8,7 @@ pub mod footings;
 pub mod modal;
 pub mod passage;
 mod passage_output;
+pub mod plan;
 pub mod receptance;
 pub mod soil;
 
@@ -70,11 +71,65 @@ const PICTURES: usize = 4;
 
 /// Runs every analysis of a case. `log` receives progress lines as the work goes on.
 pub fn run_case(case: &Case, log: &mut dyn FnMut(&str)) -> Result<RunOutput, AnalysisError> {
+    run_case_with(case, None, log).map_err(|e| match e {
+        RunError::Analysis(e) => e,
+        RunError::Refused(r) => AnalysisError(
+            r.iter()
+                .map(|r| format!("{} ({})", r.message, r.help))
+                .collect::<Vec<_>>()
+                .join("; "),
+        ),
+    })
+}
+
+/// Why a run stopped: an analysis failed, or the deck's own band refused a value once its modes
+/// were known (`plan::plan_deck_band`).
+#[derive(Clone, Debug, PartialEq)]
+pub enum RunError {
+    Analysis(AnalysisError),
+    Refused(Vec<plan::Refusal>),
+}
+
+impl From<AnalysisError> for RunError {
+    fn from(e: AnalysisError) -> Self {
+        RunError::Analysis(e)
+    }
+}
+
+/// [`run_case`] with the case's spans, so that a value the deck's band refuses is located (a
+/// default is replaced by an admissible value; without spans every value counts as a default).
+pub fn run_case_with(
+    case: &Case,
+    spans: Option<&crate::case::Spans>,
+    log: &mut dyn FnMut(&str),
+) -> Result<RunOutput, RunError> {
+    let mut case = case.clone();
     let mut out = RunOutput::starting(case.analyses.len());
     let mut assembled = None;
     let mut modal_cache: Option<modal::ModalSolution> = None;
     let mut soil_cache = soil::SoilCache::default();
-    for analysis in &case.analyses {
+    let mut band_checked = false;
+    for index in 0..case.analyses.len() {
+        if !band_checked && !matches!(case.analyses[index], Analysis::Modes { .. }) {
+            // The first analysis that steps in time: the band of the deck's own modes (solved
+            // now as that analysis would) sets the admissible step of it and all after it.
+            band_checked = true;
+            let a = get_model(&case, &mut assembled, log)?;
+            let (s, _) = damping_modes(&case, a, &mut modal_cache, "the time step", log)?;
+            if s.deck_mode(1).is_some() {
+                let band = passage::acceleration_cutoff(s);
+                let empty = crate::case::Spans::default();
+                let p = plan::plan_deck_band(&mut case, spans.unwrap_or(&empty), band);
+                if !p.refusals.is_empty() {
+                    return Err(RunError::Refused(p.refusals));
+                }
+                for d in &p.defaults {
+                    let _ = writeln!(out.text, "resolution: {d}");
+                }
+            }
+        }
+        let case = &case;
+        let analysis = &case.analyses[index];
         match analysis {
             Analysis::Modes {
                 label,
@@ -198,7 +253,7 @@ pub fn run_case(case: &Case, log: &mut dyn FnMut(&str)) -> Result<RunOutput, Ana
             }
         }
     }
-    out.finished()
+    Ok(out.finished()?)
 }
 
 /// The modes that set the damping (solved once per case) and the damping fit on them.
@@ -518,6 +573,20 @@ fn receptance_output(label: &str, what: &str, r: &receptance::Receptance, out: &
         opt(id.decay_zeta, 100.0),
         opt(id.half_power_zeta, 100.0)
     );
+    // Too short a record for the free-decay fit: three peaks after the filter's settling at
+    // both ends (`signal::identify::free_decay_filtered`, cutoff 1.5 f1).
+    let needed = r.pulse + (2.0 * crate::signal::identify::FREE_DECAY_FILTER_SETTLING / 1.5 + 2.0) / rf.frequency;
+    let decay_note = id.decay_frequency.is_none().then(|| {
+        format!(
+            "the record is too short for the free-decay fit of f1 and ζ: it needs about {:.2} s (three periods of f1 after \
+             the pulse and the filter's settling at both ends); make `duration` {:.2} s or longer",
+            needed - r.pulse,
+            needed.max(r.time.last().copied().unwrap_or(0.0))
+        )
+    });
+    if let Some(note) = &decay_note {
+        let _ = writeln!(t, "  note: {note}");
+    }
     if let Some((_, h)) = r.histories.first() {
         let peak = h.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let tail = h.len().saturating_sub(h.len() / 10);
@@ -566,9 +635,7 @@ fn receptance_output(label: &str, what: &str, r: &receptance::Receptance, out: &
     spec.vlines
         .push((rf.frequency, format!("modal f1 = {:.2} Hz", rf.frequency)));
     out.file(format!("{label}-spectrum.svg"), svg::render(&spec));
-    out.summary.insert(
-        label.to_string(),
-        json!({
+    let mut entry = json!({
             "kind": "receptance",
             "base": what,
             "soil": r.soil,
@@ -579,8 +646,11 @@ fn receptance_output(label: &str, what: &str, r: &receptance::Receptance, out: &
                 "point": p.name,
                 "peak_abs_uz_m": h.iter().fold(0.0f64, |m, v| m.max(v.abs())),
             })).collect::<Vec<_>>(),
-        }),
-    );
+    });
+    if let (Some(note), Some(m)) = (decay_note, entry.as_object_mut()) {
+        m.insert("not_identified".into(), json!(note));
+    }
+    out.summary.insert(label.to_string(), entry);
 }
 
 /// The receptance on the soil (the model rebuilt with free footing bases), with the fixed-base

@@ -69,6 +69,8 @@ pub struct Receptance {
     pub identified: Identified,
     pub reference: ModalReference,
     pub steps: usize,
+    /// The pulse's duration, s.
+    pub pulse: f64,
     /// The soil's mesh and cost, when it was on.
     pub soil: Option<SoilSize>,
 }
@@ -228,6 +230,7 @@ pub fn run(
         identified,
         reference,
         steps,
+        pulse: pulse_duration,
         soil: soil.map(|s| SoilSize {
             elements: s.mesh.elements.len(),
             nodes: s.mesh.nodes.len(),

@@ -10,7 +10,9 @@ pub mod resolve;
 pub mod schema;
 pub mod show;
 
-pub use resolve::{Loaded, Provenance, Resolved, ResolvedBeam, Source, load, load_any, resolve, resolve_any};
+pub use resolve::{
+    BlockSpans, Loaded, Provenance, Resolved, ResolvedBeam, Source, Spans, load, load_any, resolve, resolve_any,
+};
 
 /// An isotropic elastic material.
 #[derive(Clone, Debug, PartialEq)]

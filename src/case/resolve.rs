@@ -49,11 +49,60 @@ pub struct Provenance {
     pub source: Source,
 }
 
+/// Where a block and the values written in it are in the source, for the rules checked after
+/// resolution (`analysis::plan`), which point at the value they refuse.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct BlockSpans {
+    /// The block's path (`bridge.mesh`, `analysis.eurocode`; analyses of one kind share it).
+    pub path: String,
+    /// The block's kind in the source.
+    pub anchor: Span,
+    /// Every key written in the block and its value's span.
+    pub keys: Vec<(String, Span)>,
+}
+
+/// The spans of a case's blocks, in the order the resolver read them.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Spans {
+    pub blocks: Vec<BlockSpans>,
+}
+
+impl Spans {
+    /// The block of the `index`-th analysis (in the order of the case's analyses).
+    pub fn analysis(&self, index: usize) -> Option<&BlockSpans> {
+        self.blocks
+            .iter()
+            .filter(|b| b.path.starts_with("analysis."))
+            .nth(index)
+    }
+
+    /// The `index`-th block read with `path` (0 for unique blocks).
+    pub fn block(&self, path: &str, index: usize) -> Option<&BlockSpans> {
+        self.blocks.iter().filter(|b| b.path == path).nth(index)
+    }
+}
+
+impl BlockSpans {
+    /// The span of `key`'s value if it was written, else the block's.
+    pub fn key_or_block(&self, key: &str) -> Span {
+        self.keys
+            .iter()
+            .find(|(k, _)| k == key)
+            .map_or(self.anchor.clone(), |(_, s)| s.clone())
+    }
+
+    /// Whether `key` was written in the block.
+    pub fn given(&self, key: &str) -> bool {
+        self.keys.iter().any(|(k, _)| k == key)
+    }
+}
+
 /// A resolved case and the record of where each value came from.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Resolved {
     pub case: Case,
     pub provenance: Vec<Provenance>,
+    pub spans: Spans,
 }
 
 /// A resolved case whose bridge is a beam, and the record of where each value came from.
@@ -61,6 +110,7 @@ pub struct Resolved {
 pub struct ResolvedBeam {
     pub case: BeamCase,
     pub provenance: Vec<Provenance>,
+    pub spans: Spans,
 }
 
 /// A resolved case of either kind: a 3D deck (`bridge` and `track`) or a `beam`.
@@ -95,6 +145,9 @@ pub fn load_any(source: &str) -> Result<Loaded, Vec<Diagnostic>> {
 struct Ctx {
     diags: Vec<Diagnostic>,
     prov: Vec<Provenance>,
+    spans: Spans,
+    /// (path, anchor start) of the blocks in `spans`: a block read twice is listed once.
+    seen_blocks: std::collections::HashSet<(String, usize)>,
 }
 
 impl Ctx {
@@ -328,6 +381,16 @@ impl<'a> Reader<'a> {
                     blocks.push(b);
                 }
             }
+        }
+        if ctx.seen_blocks.insert((path.clone(), anchor.start)) {
+            ctx.spans.blocks.push(BlockSpans {
+                path: path.clone(),
+                anchor: anchor.clone(),
+                keys: assigns
+                    .iter()
+                    .map(|(k, a)| (k.to_string(), a.value.span.clone()))
+                    .collect(),
+            });
         }
         Reader {
             schema,
@@ -1395,6 +1458,8 @@ pub fn resolve_any(file: &File) -> Result<Loaded, Vec<Diagnostic>> {
     let mut ctx = Ctx {
         diags: Vec::new(),
         prov: Vec::new(),
+        spans: Spans::default(),
+        seen_blocks: Default::default(),
     };
     let top = Reader::new(&mut ctx, &file.items, &schema::FILE, String::new(), 0..0);
     let title = file
@@ -1443,6 +1508,7 @@ pub fn resolve_any(file: &File) -> Result<Loaded, Vec<Diagnostic>> {
         return Ok(Loaded::Beam(Box::new(ResolvedBeam {
             case,
             provenance: ctx.prov,
+            spans: ctx.spans,
         })));
     }
 
@@ -1511,6 +1577,7 @@ pub fn resolve_any(file: &File) -> Result<Loaded, Vec<Diagnostic>> {
     Ok(Loaded::Deck(Box::new(Resolved {
         case,
         provenance: ctx.prov,
+        spans: ctx.spans,
     })))
 }
 

@@ -48,6 +48,11 @@ pub enum Kind {
     UnknownLibraryItem,
     /// A word that is not one of the values a key accepts (`model = multibdy`).
     UnknownWord,
+    /// A value too coarse for the analysis to be right (a time step, a mesh, a cutoff), with the
+    /// admissible range (`analysis::plan`).
+    UnderResolved,
+    /// A value that makes an analysis cost more steps or memory than the run may use.
+    OverBudget,
 }
 
 impl Kind {
@@ -71,6 +76,8 @@ impl Kind {
             Kind::UnresolvedReference => "unresolved_reference",
             Kind::UnknownLibraryItem => "unknown_library_item",
             Kind::UnknownWord => "unknown_word",
+            Kind::UnderResolved => "under_resolved",
+            Kind::OverBudget => "over_budget",
         }
     }
 }

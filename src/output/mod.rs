@@ -1,5 +1,5 @@
-//! Result files: CSV tables, SVG plots and VTK (.vtu) meshes. Every file is written to a
-//! temporary name and renamed (see `cli::write_atomically`), so no half file is left behind.
+//! Result files: CSV tables, SVG plots and VTK (.vtu) meshes, and the folder they go into
+//! (`dir`: written all or nothing, so no half file and no mixed set is left behind).
 //!
 //! The writers here only make the text (`String`); the caller writes it. They never panic:
 //! non-finite values, empty series and zero ranges give a readable file, not an error.
@@ -11,5 +11,6 @@
 //!   ParaView collections (.pvd) of them.
 
 pub mod csv;
+pub mod dir;
 pub mod svg;
 pub mod vtu;
