@@ -237,3 +237,42 @@ fn the_issues_three_time_steps_are_refused_with_their_position() {
         "{e}"
     );
 }
+
+/// A run's own error estimate (issue 18, item 2): the EN 1991-2 check of the issue's beam at
+/// dt = 1 ms carries ± e from a re-run of the governing case at dt/2 (Richardson), and e bounds
+/// the distance to the value at a ten times finer step (measured: 28.647 ± 0.0098 against
+/// 28.657). The bound holds with a factor 1.5 for what Richardson's leading term leaves out.
+#[test]
+fn the_check_carries_its_own_numerical_error() {
+    let dir = scratch("error");
+    let run = |dt: &str| -> (f64, f64, String) {
+        let case = write(
+            &dir,
+            "case.hst",
+            &format!("{BEAM}analysis eurocode {{ line_speed = 300 km/h  dt = {dt}  trains = [library.hslm_a1] }}\n"),
+        );
+        let out = dir.join("out");
+        let (code, o, e) = hst(&["run", &case, "--out", out.to_str().unwrap()]);
+        assert_eq!(code, 0, "{o}{e}");
+        let s: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+        let p = &s["eurocode"]["points"][0];
+        (
+            p["max_acceleration"].as_f64().unwrap(),
+            p["max_acceleration_error"]["error"].as_f64().unwrap(),
+            p["verdict"].as_str().unwrap().to_string(),
+        )
+    };
+    let (coarse, error, verdict) = run("1 ms");
+    let (fine, fine_error, _) = run("0.1 ms");
+    assert!(error > 0.0 && fine_error < error, "{error} {fine_error}");
+    assert!(
+        (coarse - fine).abs() <= 1.5 * error,
+        "1 ms: {coarse} ± {error}; 0.1 ms: {fine}"
+    );
+    assert!(
+        (coarse - fine).abs() >= 0.5 * error,
+        "the estimate is far too large: {coarse} ± {error}, {fine}"
+    );
+    assert_eq!(verdict, "fails");
+}

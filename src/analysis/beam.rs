@@ -662,6 +662,22 @@ fn eurocode_output(
     )?;
     let seconds = started.elapsed().as_secs_f64();
     let simplified = beam.closed.as_ref().map(|b| (b.span, b.mass_per_length, zeta));
+    // The error estimate: the governing cases again at dt/2 (the modal path marches exactly for
+    // a force linear between samples and reads peaks at samples, both of order 2; the FE path is
+    // Newmark's average acceleration, of order 2). The beam's modal path carries exactly the
+    // band's modes, so there is no cutoff to raise.
+    let rerun = |t: usize, v: f64| -> Result<Vec<(f64, f64)>, AnalysisError> {
+        beam.passage(
+            check.solver,
+            damping,
+            &results[t].axles,
+            v,
+            &xs,
+            check.dt / 2.0,
+            check.free_vibration,
+        )
+        .map(|r| peaks(&r))
+    };
     let report = Report {
         check,
         f1,
@@ -682,6 +698,14 @@ fn eurocode_output(
             }
         ),
         seconds,
+        refinements: vec![super::eurocode::Refinement {
+            name: format!(
+                "dt/2 = {} (Richardson, order 2)",
+                super::plan::seconds_text(check.dt / 2.0)
+            ),
+            factor: 4.0 / 3.0,
+            run: Box::new(rerun),
+        }],
     };
     write_report(&report, &speeds, &results, out)
 }

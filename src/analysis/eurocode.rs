@@ -37,6 +37,38 @@ pub(crate) struct TrainPeaks {
     pub axles: Vec<(f64, f64)>,
 }
 
+/// One refinement of the resolution for a result's error estimate (issue 18): the governing
+/// train and speed run again with it, and the difference, times `factor`, is its part of the
+/// error. For a step halved in a scheme of order 2 the factor is 4/3 (Richardson: the error of
+/// the coarse value is (a_h − a_{h/2}) · 2²/(2² − 1)); for a raised modal cutoff it is 1 (the
+/// difference is the modes' part).
+pub(crate) struct Refinement<'a> {
+    /// "dt/2 = 0.5 ms (Richardson, order 2)".
+    pub name: String,
+    pub factor: f64,
+    /// The peaks (band-limited acceleration, displacement) at each point of train `t` at `speed`.
+    #[allow(clippy::type_complexity)]
+    pub run: Box<dyn Fn(usize, f64) -> Result<Vec<(f64, f64)>, AnalysisError> + Sync + 'a>,
+}
+
+/// The error estimate of one governing value: its parts by refinement, and their sum.
+#[derive(Clone, Debug, serde::Serialize)]
+pub(crate) struct ErrorEstimate {
+    pub error: f64,
+    pub parts: Vec<(String, f64)>,
+}
+
+/// The verdict on `value ± error` against `limit`: `None` when the margin is within the error.
+pub(crate) fn verdict(value: f64, error: f64, limit: f64) -> Option<bool> {
+    if value + error <= limit {
+        Some(true)
+    } else if value - error > limit {
+        Some(false)
+    } else {
+        None
+    }
+}
+
 /// What a check's report says about how it was computed, beside the peaks.
 pub(crate) struct Report<'a> {
     pub check: &'a EurocodeCheck,
@@ -51,6 +83,8 @@ pub(crate) struct Report<'a> {
     /// The closing paragraph.
     pub assumptions: String,
     pub seconds: f64,
+    /// The refinements the governing values are re-run with, for their error estimates.
+    pub refinements: Vec<Refinement<'a>>,
 }
 
 /// The mass per length of the simply supported beam whose first mode has the deck's first mode's
@@ -249,6 +283,60 @@ pub(super) fn eurocode_analysis(
     let beam_mass = first_mode_mass_per_length(a, modes, &check.points[0], span)
         .ok_or_else(|| AnalysisError(format!("the output point {} is not on the model", check.points[0].name)))?;
     let zeta1 = fit.rayleigh().zeta(std::f64::consts::TAU * f1);
+    // The error estimates: the governing cases again at dt/2 and, on the reduced path, with the
+    // modal cutoff raised by half.
+    log("eurocode: the error estimates' structure paths (dt/2, and a higher modal cutoff)");
+    let half = PassageOptions {
+        dt: check.dt / 2.0,
+        ..options.clone()
+    };
+    let solver = |cutoff: f64| match check.solver {
+        SolverChoice::Modal => Solver::Modal { cutoff },
+        SolverChoice::Full => Solver::Full,
+    };
+    let prepared_half = Prepared::new(a, modes, &fit, &trains[0], &half, solver(check.modal_cutoff))?;
+    let raised = 1.5 * check.modal_cutoff;
+    let prepared_cutoff = match check.solver {
+        SolverChoice::Modal => Some(Prepared::new(
+            a,
+            modes,
+            &fit,
+            &trains[0],
+            &PassageOptions {
+                modal_cutoff: raised,
+                ..options.clone()
+            },
+            solver(raised),
+        )?),
+        SolverChoice::Full => None,
+    };
+    let rerun = |p: &Prepared, t: usize, v: f64| -> Result<Vec<(f64, f64)>, AnalysisError> {
+        let train = &trains[t];
+        let (vehicle, stepper) = p
+            .other_level(train, VehicleModel::Force)
+            .ok_or_else(|| AnalysisError(format!("{}: no moving-force model", train.name)))?;
+        let length = train.axles.iter().fold(0.0f64, |m, x| m.max(x.position));
+        let r = p.run_with(&vehicle, &stepper, &[], v, p.steps_for(v, length), None)?;
+        Ok(r.peaks
+            .iter()
+            .map(|p| (p.acceleration_filtered, p.displacement))
+            .collect())
+    };
+    let mut refinements = vec![Refinement {
+        name: format!(
+            "dt/2 = {} (Richardson, order 2)",
+            super::plan::seconds_text(check.dt / 2.0)
+        ),
+        factor: 4.0 / 3.0,
+        run: Box::new(|t, v| rerun(&prepared_half, t, v)),
+    }];
+    if let Some(p) = &prepared_cutoff {
+        refinements.push(Refinement {
+            name: format!("modal cutoff {raised} Hz"),
+            factor: 1.0,
+            run: Box::new(move |t, v| rerun(p, t, v)),
+        });
+    }
     let report = Report {
         check,
         f1,
@@ -269,6 +357,7 @@ pub(super) fn eurocode_analysis(
             100.0 * zeta1
         ),
         seconds,
+        refinements,
     };
     write_report(&report, &speeds, &results, out)
 }
@@ -308,6 +397,9 @@ pub(crate) fn write_report(
     );
     let mut summary_points = Vec::new();
     let mut files_svg = Vec::new();
+    // Refined runs already made: (refinement, train, speed index, peaks at every point).
+    #[allow(clippy::type_complexity)]
+    let mut cache: Vec<(String, usize, usize, Vec<(f64, f64)>)> = Vec::new();
     for (pi, point) in points.iter().enumerate() {
         let env = envelope_of(results, speeds.len(), |r, k| r.peaks[k][pi].0);
         let env_u = envelope_of(results, speeds.len(), |r, k| r.peaks[k][pi].1);
@@ -321,6 +413,30 @@ pub(crate) fn write_report(
             .enumerate()
             .max_by(|x, y| x.1.0.total_cmp(&y.1.0))
             .ok_or_else(|| AnalysisError("no speeds".into()))?;
+        // The governing values' numerical error: each refinement re-runs the governing train at
+        // the governing speed (for the acceleration and, if another, for the displacement).
+        let mut estimate = |t: usize, k: usize, of: fn((f64, f64)) -> f64| -> Result<ErrorEstimate, AnalysisError> {
+            let base = of(results[t].peaks[k][pi]);
+            let mut parts = Vec::new();
+            for r in &report.refinements {
+                let refined = match cache.iter().find(|c| c.0 == r.name && c.1 == t && c.2 == k) {
+                    Some(c) => c.3.clone(),
+                    None => {
+                        let p = (r.run)(t, speeds[k])?;
+                        cache.push((r.name.clone(), t, k, p.clone()));
+                        p
+                    }
+                };
+                parts.push((r.name.clone(), r.factor * (base - of(refined[pi])).abs()));
+            }
+            Ok(ErrorEstimate {
+                error: parts.iter().map(|p| p.1).sum(),
+                parts,
+            })
+        };
+        let a_err = estimate(tg, kg, |p| p.0)?;
+        let u_err = estimate(tu, ku, |p| p.1)?;
+        let judged = verdict(a_max, a_err.error, limit);
         let passes = a_max <= limit;
         let at_top = if kg + 1 == speeds.len() {
             " (the top of the range: the peak may lie beyond it)"
@@ -330,16 +446,51 @@ pub(crate) fn write_report(
         let _ = writeln!(text, "## {}\n", point.name);
         let _ = writeln!(
             text,
-            "**{}**: max |a| = {a_max:.3} m/s² ({} {limit} m/s²) under {} at {:.2} m/s ({:.0} km/h){at_top}; max |u| = {:.3} mm under {} at {:.2} m/s.\n",
-            if passes { "passes" } else { "FAILS" },
-            if passes { "≤" } else { ">" },
+            "**{}**: max |a| = {a_max:.3} ± {:.3} m/s² ({} {limit} m/s²) under {} at {:.2} m/s ({:.0} km/h){at_top}; max |u| = {:.3} ± {:.3} mm under {} at {:.2} m/s.\n",
+            match judged {
+                Some(true) => "passes",
+                Some(false) => "FAILS",
+                None => "INDETERMINATE",
+            },
+            a_err.error,
+            match judged {
+                Some(true) => "≤",
+                Some(false) => ">",
+                None => "within its error of",
+            },
             results[tg].name,
             speeds[kg],
             speeds[kg] * 3.6,
             1e3 * u_max,
+            1e3 * u_err.error,
             results[tu].name,
             speeds[ku]
         );
+        if report.refinements.is_empty() {
+            let _ = writeln!(text, "Numerical error: not estimated on this path.\n");
+        } else {
+            let _ = writeln!(
+                text,
+                "Numerical error of the governing acceleration, by re-running {} at {:.2} m/s: {}.{}\n",
+                results[tg].name,
+                speeds[kg],
+                a_err
+                    .parts
+                    .iter()
+                    .map(|(name, e)| format!("{name}: {e:.2e} m/s²"))
+                    .collect::<Vec<_>>()
+                    .join("; "),
+                if judged.is_none() {
+                    format!(
+                        " The margin to the limit, {:.3} m/s², is smaller than the error: refine (a smaller `dt`, a \
+                         higher `modal_cutoff`) until the verdict is decided.",
+                        (limit - a_max).abs()
+                    )
+                } else {
+                    String::new()
+                }
+            );
+        }
         let _ = writeln!(
             text,
             "| train | D (m) | max \\|a\\| (m/s²) | at (m/s) | nearest f1·D/i (m/s) | max \\|u\\| (mm) | static (mm) | DAF | DER (m/s², against the full) | LIR (m/s², against the full) | result |\n|---|---|---|---|---|---|---|---|---|---|---|"
@@ -430,8 +581,11 @@ pub(crate) fn write_report(
         files_svg.push((name.clone(), svg::render(&plot)));
         let _ = writeln!(text, "![envelope]({name})\n");
         summary_points.push(serde_json::json!({
-            "point": point.name, "max_acceleration": a_max, "governing_train": results[tg].name,
-            "governing_speed": speeds[kg], "max_displacement": u_max, "limit": limit, "passes": passes,
+            "point": point.name, "max_acceleration": a_max, "max_acceleration_error": a_err,
+            "governing_train": results[tg].name,
+            "governing_speed": speeds[kg], "max_displacement": u_max, "max_displacement_error": u_err,
+            "limit": limit, "passes": passes,
+            "verdict": match judged { Some(true) => "passes", Some(false) => "fails", None => "indeterminate" },
             "trains": train_rows,
         }));
     }
@@ -466,7 +620,10 @@ pub(crate) fn write_report(
         speeds.len(),
         report.seconds
     );
-    for line in text.lines().filter(|l| l.starts_with("**")) {
+    for line in text
+        .lines()
+        .filter(|l| l.starts_with("**") || l.starts_with("Numerical error"))
+    {
         let _ = writeln!(out.text, "  {line}");
     }
     out.summary.insert(
@@ -494,4 +651,20 @@ pub(crate) fn envelope_of(
                 .fold((f64::NEG_INFINITY, 0), |b, x| if x.0 > b.0 { x } else { b })
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::verdict;
+
+    /// A verdict is given only when the margin to the limit exceeds the numerical error.
+    #[test]
+    fn a_margin_within_the_error_is_indeterminate() {
+        assert_eq!(verdict(3.0, 0.1, 3.5), Some(true));
+        assert_eq!(verdict(4.0, 0.1, 3.5), Some(false));
+        assert_eq!(verdict(3.45, 0.1, 3.5), None);
+        assert_eq!(verdict(3.55, 0.1, 3.5), None);
+        assert_eq!(verdict(3.5, 0.0, 3.5), Some(true));
+        assert_eq!(verdict(f64::NAN, 0.1, 3.5), None);
+    }
 }

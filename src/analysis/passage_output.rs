@@ -563,6 +563,9 @@ struct Curve {
     cutoff: f64,
     prepare_seconds: f64,
     sweep_seconds: f64,
+    /// The largest band-limited acceleration's numerical error at the first point, m/s², and its
+    /// parts (what was refined, the difference times its factor); `None` where not estimated.
+    error: Option<(f64, Vec<(String, f64)>)>,
 }
 
 impl Curve {
@@ -612,7 +615,59 @@ fn sweep_curve(
         cutoff: prepared.cutoff,
         prepare_seconds,
         sweep_seconds: started.elapsed().as_secs_f64(),
+        error: None,
     })
+}
+
+/// The numerical error of a curve's largest band-limited acceleration at the first point: its
+/// passage again at dt/2 (Richardson for a scheme of order 2: 4/3 of the difference) and, on the
+/// modal path, with the modal cutoff raised by half (the difference). Only the governing passage
+/// runs again, on two more prepared paths.
+fn curve_error<'a>(
+    curve: &mut Curve,
+    speeds: &[f64],
+    profile: Option<&Profile>,
+    options: &PassageOptions,
+    make: &dyn Fn(&PassageOptions) -> Result<Prepared<'a>, AnalysisError>,
+    log: &mut dyn FnMut(&str),
+) -> Result<(), AnalysisError> {
+    let a0 = curve.column(0, |p| p.acceleration_filtered);
+    let Some(k) = (0..a0.len()).max_by(|&x, &y| a0[x].total_cmp(&a0[y])) else {
+        return Ok(());
+    };
+    log(&format!(
+        "sweep: the error estimate at {} m/s (dt/2 and a higher modal cutoff)",
+        speeds[k]
+    ));
+    let mut refinements = vec![(
+        format!(
+            "dt/2 = {} (Richardson, order 2)",
+            super::plan::seconds_text(options.dt / 2.0)
+        ),
+        4.0 / 3.0,
+        PassageOptions {
+            dt: options.dt / 2.0,
+            ..options.clone()
+        },
+    )];
+    if options.solver == SolverChoice::Modal {
+        refinements.push((
+            format!("modal cutoff {} Hz", 1.5 * options.modal_cutoff),
+            1.0,
+            PassageOptions {
+                modal_cutoff: 1.5 * options.modal_cutoff,
+                ..options.clone()
+            },
+        ));
+    }
+    let mut parts = Vec::new();
+    for (name, factor, refined) in refinements {
+        let p = make(&refined)?;
+        let r = p.run(speeds[k], profile)?;
+        parts.push((name, factor * (a0[k] - r.peaks[0].acceleration_filtered).abs()));
+    }
+    curve.error = Some((parts.iter().map(|p| p.1).sum(), parts));
+    Ok(())
 }
 
 /// The soil's side of a sweep: the model with free footing bases, its boundary elements reduced
@@ -725,9 +780,32 @@ fn report_curve(
     if let Some(k) = peak_index {
         let _ = writeln!(
             out.text,
-            "    largest: {:.3} m/s² at {:.1} m/s ({} in the band up to {:.1} Hz)",
-            a0[k], speeds[k], point, curve.cutoff
+            "    largest: {:.3}{} m/s² at {:.1} m/s ({} in the band up to {:.1} Hz)",
+            a0[k],
+            curve.error.as_ref().map_or(String::new(), |e| format!(" ± {:.3}", e.0)),
+            speeds[k],
+            point,
+            curve.cutoff
         );
+        match &curve.error {
+            Some((_, parts)) => {
+                let _ = writeln!(
+                    out.text,
+                    "    numerical error of the largest, by re-running its passage: {}",
+                    parts
+                        .iter()
+                        .map(|(name, e)| format!("{name}: {e:.2e} m/s²"))
+                        .collect::<Vec<_>>()
+                        .join("; ")
+                );
+            }
+            None => {
+                let _ = writeln!(
+                    out.text,
+                    "    numerical error: not estimated on the soil (a re-run at dt/2 would march the soil's response again)"
+                );
+            }
+        }
     }
     let over: Vec<f64> = speeds
         .iter()
@@ -775,7 +853,7 @@ pub(super) fn sweep_analysis(
         let started = std::time::Instant::now();
         let prepared = Prepared::new(a, modes, fit, &train, options, Solver::of(options))?;
         let prepare = started.elapsed().as_secs_f64();
-        curves.push(sweep_curve(
+        let mut curve = sweep_curve(
             &prepared,
             &speeds,
             profile.as_ref(),
@@ -783,7 +861,10 @@ pub(super) fn sweep_analysis(
             prepare,
             fixed_f1,
             log,
-        )?);
+        )?;
+        let make = |o: &PassageOptions| Prepared::new(a, modes, fit, &train, o, Solver::of(o));
+        curve_error(&mut curve, &speeds, profile.as_ref(), options, &make, log)?;
+        curves.push(curve);
     }
     let soil = match options.soil {
         SoilSetting::Off => None,
@@ -867,6 +948,7 @@ pub(super) fn sweep_analysis(
                 "exceeded_at_m_s": over,
                 "acceleration_band_hz": curve.cutoff,
                 "max_az_band_m_s2": a0,
+                "largest_error_m_s2": curve.error.as_ref().map(|e| json!({"error": e.0, "parts": e.1})),
                 "seconds": {"prepare": curve.prepare_seconds, "passages": curve.sweep_seconds},
             }),
         ));

@@ -428,8 +428,10 @@ pub fn plan_deck(case: &mut Case, spans: &Spans, limits: &Limits) -> Plan {
         ));
         return plan;
     }
-    // A sparse factor of about 600 non-zeros a DOF (the paper case's fill) and its matrices.
-    let model_memory = dofs * 8.0 * 800.0;
+    // Calibrated on one measurement: the paper's bridge (15 638 DOFs, estimated 29 102) peaked
+    // at 1.09 GB for its modes and an HSLM-A4 sweep on the modal path (`/usr/bin/time -v`,
+    // BENCHMARKS.md): 37 kB an estimated DOF.
+    let model_memory = dofs * 8.0 * 4700.0;
     let element = case.bridge.mesh.element_size.min(case.track.sleeper.spacing);
     let length = case.bridge.span + 2.0 * case.track.approach;
     let train = case.train.clone();
@@ -438,25 +440,25 @@ pub fn plan_deck(case: &mut Case, spans: &Spans, limits: &Limits) -> Plan {
             Analysis::Modes { label, count, .. } => {
                 // Subspace iteration on 2p vectors, a few blocks of them.
                 let memory = model_memory + 6.0 * 8.0 * dofs * 2.0 * (*count as f64);
-                if (*count as f64) > dofs {
-                    plan.refusals.push(Refusal::budget(
-                        Place::Analysis(index),
-                        Some("count"),
-                        format!("{count} modes are more than the model's about {dofs:.0} degrees of freedom"),
-                        "more modes than DOFs",
-                        format!("ask for at most {:.0} modes", dofs.floor()),
-                    ));
-                } else if memory > limits.max_memory {
+                if memory > limits.max_memory {
                     plan.refusals.push(Refusal::budget(
                         Place::Analysis(index),
                         Some("count"),
                         format!(
-                            "{count} modes of about {dofs:.0} DOFs need about {}, more than --max-memory ({})",
+                            "{count} modes of a model of up to about {dofs:.0} DOFs need about {}, more than --max-memory ({})",
                             bytes_text(memory),
                             bytes_text(limits.max_memory)
                         ),
                         "too many modes",
-                        "ask for fewer modes, or raise --max-memory".into(),
+                        "ask for fewer modes (the lowest dozens are what the analyses use), or raise --max-memory".into(),
+                    ));
+                } else if (*count as f64) > dofs {
+                    plan.refusals.push(Refusal::budget(
+                        Place::Analysis(index),
+                        Some("count"),
+                        format!("{count} modes are more than the model's degrees of freedom (at most about {dofs:.0})"),
+                        "more modes than DOFs",
+                        "ask for fewer modes".into(),
                     ));
                 }
                 plan.estimates.push(Estimate {
@@ -800,6 +802,9 @@ fn resolve_stepping(s: &mut Stepping, model: &Model, plan: &mut Plan, limits: &L
         }
     }
     let mut replaced = None;
+    let crossing_rules = model
+        .element
+        .is_some_and(|l| l / (STEPS_PER_CROSSING * v_max) <= admissible * (1.0 + 1e-12));
     if s.dt > admissible * (1.0 + 1e-9) {
         if s.dt_given {
             plan.refusals.push(Refusal::resolution(
@@ -855,6 +860,11 @@ fn resolve_stepping(s: &mut Stepping, model: &Model, plan: &mut Plan, limits: &L
             (None, format!("a train {longest_train:.3e} m long"))
         } else if v_min < 10.0 {
             (Some(s.speed_key), format!("the speed {v_min} m/s"))
+        } else if replaced.is_some() && crossing_rules {
+            (
+                Some(s.speed_key),
+                format!("dt = {}, which the speed {v_max} m/s asks for", seconds_text(s.dt)),
+            )
         } else {
             (Some("dt"), format!("dt = {}", seconds_text(s.dt)))
         }
@@ -905,11 +915,18 @@ pub fn model_size(case: &Case) -> (f64, f64) {
     let t = &case.track;
     let m = &b.mesh;
     let length = b.span + 2.0 * (b.overhang + t.approach);
-    let along = length / m.element_size + length / t.sleeper.spacing + 4.0;
-    let across = b.slab.width / m.across + 2.0 * b.beams.count as f64 + 8.0;
-    let layers = (m.slab_layers + m.beam_layers + m.ballast_layers) as f64 + 3.0;
+    // Lines along: the element size and the sleepers' positions (which mostly coincide).
+    let along = length / m.element_size.min(t.sleeper.spacing) + 4.0;
+    let slab_across = b.slab.width / m.across + 2.0 * b.beams.count as f64 + 4.0;
+    let beam_across = 4.0 * b.beams.count as f64;
+    let ballast_across = t.ballast.width / m.across + 4.0;
+    let deck = along
+        * (slab_across * (m.slab_layers as f64 + 1.0)
+            + beam_across * m.beam_layers as f64
+            + ballast_across * m.ballast_layers as f64
+            + 4.0);
     let abutments = 2.0 * (b.abutment.width / m.across + 2.0) * (b.abutment.wall_height / m.abutment_size + 2.0) * 4.0;
-    let nodes = along * across * layers + abutments;
+    let nodes = deck + abutments;
     (nodes, 3.0 * nodes)
 }
 
