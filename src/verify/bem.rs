@@ -2,7 +2,7 @@
 //! Kelvin solution they must sum to, and the time marching against Lamb's problem for a patch
 //! step load (Kausel's closed form, `verify::lamb`, convolved over the same interpolated load).
 
-use super::{Check, Measure, Settings, check, timed};
+use super::{Check, Measure, NotRun, Settings, Step, check, group, timed};
 use crate::bem::element::{AdaptiveRule, SurfaceMesh, gauss_legendre, surface_mesh, surface_point};
 use crate::bem::kernels::{
     Medium, PAPER_SOIL, distance, g_kernel, h_kernel, kelvin_displacement, kelvin_traction, nonzero_lags,
@@ -35,7 +35,7 @@ pub(crate) fn max_diff(a: &Mat3, b: &Mat3) -> f64 {
 pub fn checks(settings: Settings) -> Vec<Check> {
     let mut out = Vec::new();
     timed(&mut out, lag_sums);
-    timed(&mut out, |out| lamb_patch(out, settings));
+    group(&mut out, &LAMB_PATCH.map(|(id, _)| id), |out| lamb_patch(out, settings));
     out
 }
 
@@ -233,6 +233,12 @@ fn extrapolated_reference(mesh: &SurfaceMesh, p: &[f64], x_obs: [f64; 2], t: f64
     (4.0 * lamb_reference(mesh, p, 8, x_obs, t) - lamb_reference(mesh, p, 4, x_obs, t)) / 3.0
 }
 
+/// The observation points of the Lamb checks: (id, point on the surface).
+const LAMB_PATCH: [(&str, [f64; 2]); 2] = [
+    ("bem.lamb_patch_centre", [0.0, 0.0]),
+    ("bem.lamb_patch_offset", [1.0, 0.0]),
+];
+
 /// Lamb's problem for a patch step load: 5 m × 5 m mesh of 1 m elements (the full setting: 0.5 m),
 /// load p_z = −q on the nodes of the 1 m × 1 m patch (tapering to zero over the ring of elements
 /// around it; the reference convolves the same interpolated load), β = C_pΔt/l = 0.5.
@@ -244,7 +250,7 @@ fn extrapolated_reference(mesh: &SurfaceMesh, p: &[f64], x_obs: [f64; 2], t: f64
 /// rest through the P, S and Rayleigh arrivals to within 1.5 % of static, so the whole transient
 /// is compared. The figure goes on past the window, where the truncated mesh is no longer Lamb's
 /// half-space.
-fn lamb_patch(out: &mut Vec<Check>, settings: Settings) {
+fn lamb_patch(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
     let half = 2.5;
     let size = if settings.quick { 1.0 } else { 0.5 };
     let mesh = lamb_mesh_of(half, size);
@@ -256,22 +262,12 @@ fn lamb_patch(out: &mut Vec<Check>, settings: Settings) {
         let d_edge = half - x_obs[0].abs().max(x_obs[1].abs());
         ((half - 0.5 - size + d_edge) / (SOIL.cp * dt) + 1e-9).floor() as usize
     };
-    let cases = [
-        ("centre", [0.0, 0.0], window([0.0, 0.0])),
-        ("offset", [1.0, 0.0], window([1.0, 0.0])),
-    ];
-    let Some(ids) = cases
+    let cases = LAMB_PATCH.map(|(id, x_obs)| (id, x_obs, window(x_obs)));
+    let ids = cases
         .iter()
         .map(|(_, o, _)| mesh.node_at(o[0], o[1]))
         .collect::<Option<Vec<usize>>>()
-    else {
-        out.push(super::failed(
-            "bem.lamb_patch",
-            "Lamb's problem",
-            "observation node not on the mesh",
-        ));
-        return;
-    };
+        .step("finding the observation nodes on the mesh")?;
     let shown = (12.0 / size) as usize;
     // At rest before the load: both start at zero.
     let mut histories = vec![(vec![0.0], vec![0.0], vec![0.0]); cases.len()];
@@ -284,7 +280,7 @@ fn lamb_patch(out: &mut Vec<Check>, settings: Settings) {
             histories[c].2.push(extrapolated_reference(&mesh, &p, cases[c].1, t));
         }
     }
-    for (c, (name, x_obs, window)) in cases.iter().enumerate() {
+    for (c, (id, x_obs, window)) in cases.iter().enumerate() {
         let (t, computed, reference) = &histories[c];
         let (mut error, mut norm) = (0.0, 0.0);
         for (u, r) in computed.iter().zip(reference).skip(1).take(*window) {
@@ -316,7 +312,7 @@ fn lamb_patch(out: &mut Vec<Check>, settings: Settings) {
         plot.vlines.push((*window as f64 * dt * 1e3, "mesh edge felt".into()));
         out.push(
             check(
-                &format!("bem.lamb_patch_{name}"),
+                id,
                 &format!(
                     "relative L2 error of the vertical displacement history at ({}, {}) m under a 1 m × 1 m patch \
                      step load, first {window} steps (until the mesh edge is felt), 5 m × 5 m mesh of {size} m elements \
@@ -339,4 +335,5 @@ fn lamb_patch(out: &mut Vec<Check>, settings: Settings) {
             .with_plot(plot),
         );
     }
+    Ok(())
 }

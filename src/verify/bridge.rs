@@ -5,7 +5,7 @@
 use faer::Col;
 
 use super::reference::{TimoshenkoBeam, eccentric_support_factor};
-use super::{Check, Measure, Settings, check, failed, timed};
+use super::{Check, Measure, NotRun, Settings, Step, check, group};
 use crate::analysis::modal::{assemble_case, convergence, damping_fit, refined, solve_until_deck_mode};
 use crate::analysis::receptance;
 use crate::bridge::deck::{Deck, add_deck};
@@ -29,35 +29,32 @@ pub fn paper_case() -> Case {
 pub fn checks(settings: Settings) -> Vec<Check> {
     let case = paper_case();
     let mut out = Vec::new();
-    timed(&mut out, |out| mass(&case, out));
-    timed(&mut out, |out| deck_against_beam(&case, settings, out));
-    timed(&mut out, |out| mesh_convergence(&case, settings, out));
-    timed(&mut out, |out| receptance_identification(&case, settings, out));
+    let mass_ids: Vec<String> = hand_mass(&case, Parts::default())
+        .iter()
+        .map(|(part, _)| mass_id(part.name()))
+        .collect();
+    group(&mut out, &mass_ids, |out| mass(&case, out));
+    group(&mut out, DECK, |out| deck_against_beam(&case, settings, out));
+    group(&mut out, &[CONVERGENCE], |out| mesh_convergence(&case, settings, out));
+    group(&mut out, RECEPTANCE, |out| {
+        receptance_identification(&case, settings, out)
+    });
     out
 }
 
-fn mass(case: &Case, out: &mut Vec<Check>) {
+/// The id of the mass check of a part of the model.
+fn mass_id(part: &str) -> String {
+    format!("bridge.mass_{}", part.replace(' ', "_"))
+}
+
+fn mass(case: &Case, out: &mut Vec<Check>) -> Result<(), NotRun> {
     let parts = Parts::default();
-    let Ok(bm) = build(case, parts) else {
-        out.push(check(
-            "bridge.model_builds",
-            "the paper's model builds",
-            "-",
-            0.0,
-            1.0,
-            "",
-            Measure::Exact,
-            0.0,
-            "a build error fails",
-        ));
-        return;
-    };
+    let bm = build(case, parts).step("building the paper's model")?;
     let fe = bm.element_mass();
     for (part, hand) in hand_mass(case, parts) {
         let computed = fe.iter().find(|(p, _)| *p == part).map_or(0.0, |(_, m)| *m);
-        let name = part.name().replace(' ', "_");
         out.push(check(
-            &format!("bridge.mass_{name}"),
+            &mass_id(part.name()),
             &format!("mass of the {} of the paper's model from its consistent element mass matrices", part.name()),
             "hand calculation from the case's dimensions and densities (ballast: ρ·width·height·length plus the sleepers' masses)",
             computed,
@@ -68,6 +65,7 @@ fn mass(case: &Case, out: &mut Vec<Check>) {
             "the elements tile the parts exactly, so only summation round-off (~1e-13) separates the two",
         ));
     }
+    Ok(())
 }
 
 /// The deck alone on rigid supports under the beams' bottom lines at the bearing lines: vertical
@@ -91,7 +89,9 @@ fn deck_on_rigid_supports(case: &Case) -> (Model, Deck) {
     (model, deck)
 }
 
-fn deck_against_beam(case: &Case, settings: Settings, out: &mut Vec<Check>) {
+const DECK: &[&str] = &["bridge.deck_first_bending", "bridge.deck_static_deflection"];
+
+fn deck_against_beam(case: &Case, settings: Settings, out: &mut Vec<Check>) -> Result<(), NotRun> {
     let mut case = case.clone();
     case.bridge.overhang = 0.0;
     if !settings.quick {
@@ -99,10 +99,7 @@ fn deck_against_beam(case: &Case, settings: Settings, out: &mut Vec<Check>) {
     }
     let b = &case.bridge;
     let (model, deck) = deck_on_rigid_supports(&case);
-    let sys = match assemble_sparse(&model) {
-        Ok(s) => s,
-        Err(e) => return out.push(failed("bridge.deck_first_bending", "deck assembly", &format!("{e:?}"))),
-    };
+    let sys = assemble_sparse(&model).step("the deck's assembly")?;
     let sec = deck_section(
         b.slab.width,
         b.slab.thickness,
@@ -128,7 +125,11 @@ fn deck_against_beam(case: &Case, settings: Settings, out: &mut Vec<Check>) {
     let eccentricity = b.slab.thickness + b.beams.depth - sec.centroid_from_top;
     let f_ref = omega_t * eccentric_support_factor(b.span, eccentricity) / (2.0 * std::f64::consts::PI);
     match lowest_modes_sparse(&sys.k, &sys.m, 4, SubspaceSettings::default()) {
-        Err(e) => out.push(failed("bridge.deck_first_bending", "deck modes", &format!("{e:?}"))),
+        Err(e) => out.push(super::failed(
+            "bridge.deck_first_bending",
+            "deck modes",
+            &format!("the deck's modes failed: {e:?}"),
+        )),
         Ok((modes, _)) => out.push(check(
             "bridge.deck_first_bending",
             "first bending frequency of the 3D deck (slab and beams of hexahedra) on rigid supports under the beams",
@@ -162,19 +163,13 @@ fn deck_against_beam(case: &Case, settings: Settings, out: &mut Vec<Check>) {
             }
         }
     }
-    let factor = match SparseFactor::new(&sys.k) {
-        Ok(f) => f,
-        Err(e) => {
-            return out.push(failed(
-                "bridge.deck_static_deflection",
-                "deck statics",
-                &format!("{e:?}"),
-            ));
-        }
-    };
+    let factor = SparseFactor::new(&sys.k).step("the factor of the deck's K")?;
     factor.solve_col_in_place(&mut f);
-    let mid = deck.x.iter().position(|x| (x - b.span / 2.0).abs() < 1e-9);
-    let Some(mid) = mid else { return };
+    let mid = deck
+        .x
+        .iter()
+        .position(|x| (x - b.span / 2.0).abs() < 1e-9)
+        .step("finding a cross-section of the deck's mesh at midspan")?;
     let mut sum = 0.0;
     let mut count = 0.0;
     for (_, cols) in &deck.beam_columns {
@@ -203,9 +198,12 @@ fn deck_against_beam(case: &Case, settings: Settings, out: &mut Vec<Check>) {
         "as for the first frequency, plus the local flexibility where the supports' reactions enter the beams' \
          bottoms, which a beam model does not have",
     ));
+    Ok(())
 }
 
-fn mesh_convergence(case: &Case, settings: Settings, out: &mut Vec<Check>) {
+const CONVERGENCE: &str = "bridge.mesh_convergence_f1";
+
+fn mesh_convergence(case: &Case, settings: Settings, out: &mut Vec<Check>) -> Result<(), NotRun> {
     // The deck on its bearings on the abutments, without the track (quick), or the whole model.
     let parts = Parts {
         track: !settings.quick,
@@ -219,11 +217,13 @@ fn mesh_convergence(case: &Case, settings: Settings, out: &mut Vec<Check>) {
     } else {
         &[0.5, 1.0, 1.5]
     };
-    let levels = match convergence(&case, parts, factors) {
-        Ok(l) => l,
-        Err(e) => return out.push(failed("bridge.mesh_convergence_f1", "mesh convergence", &e.0)),
+    let levels = convergence(&case, parts, factors).step("the mesh convergence study")?;
+    let [.., medium, fine] = levels.as_slice() else {
+        return Err(NotRun(format!(
+            "the mesh convergence study has {} levels, not 3",
+            levels.len()
+        )));
     };
-    let [.., medium, fine] = levels.as_slice() else { return };
     let mut plot = Plot::new(
         "Mesh convergence of the deck's modes: change from the finest mesh",
         "degrees of freedom",
@@ -250,7 +250,7 @@ fn mesh_convergence(case: &Case, settings: Settings, out: &mut Vec<Check>) {
     }
     plot.hlines.push((1.0, "the criterion for f1: 1 %".into()));
     out.push(check(
-        "bridge.mesh_convergence_f1",
+        CONVERGENCE,
         &format!(
             "first deck mode at the two finest of three meshes (refinement ×{} and ×{}: {} and {} DOFs)",
             medium.refine, fine.refine, medium.counts.dofs, fine.counts.dofs
@@ -273,9 +273,12 @@ fn mesh_convergence(case: &Case, settings: Settings, out: &mut Vec<Check>) {
         0.01,
         "issue 5's convergence criterion: the default mesh is converged when halving the elements moves f1 by < 1 %",
     ).with_plot(plot));
+    Ok(())
 }
 
-fn receptance_identification(case: &Case, settings: Settings, out: &mut Vec<Check>) {
+const RECEPTANCE: &[&str] = &["bridge.receptance_frequency", "bridge.receptance_damping"];
+
+fn receptance_identification(case: &Case, settings: Settings, out: &mut Vec<Check>) -> Result<(), NotRun> {
     let mut case = case.clone();
     if settings.quick {
         case.track.approach = 3.0;
@@ -283,32 +286,18 @@ fn receptance_identification(case: &Case, settings: Settings, out: &mut Vec<Chec
         case.bridge.mesh.abutment_size = 1.0;
         case.bridge.mesh.ballast_layers = 1;
     }
-    let id = "bridge.receptance_frequency";
-    let what = "receptance of the paper's model";
-    let a = match assemble_case(&case, Parts::default()) {
-        Ok(a) => a,
-        Err(e) => return out.push(failed(id, what, &e.0)),
-    };
-    let modes = match solve_until_deck_mode(&a, 12, case.bridge.damping.modes[1], 48) {
-        Ok(m) => m,
-        Err(e) => return out.push(failed(id, what, &e.0)),
-    };
-    let fit = match damping_fit(&case.bridge, &modes) {
-        Ok(f) => f,
-        Err(e) => return out.push(failed(id, what, &e.0)),
-    };
+    let a = assemble_case(&case, Parts::default()).step("the model's assembly")?;
+    let modes = solve_until_deck_mode(&a, 12, case.bridge.damping.modes[1], 48).step("the modes")?;
+    let fit = damping_fit(&case.bridge, &modes).step("the damping fit")?;
     let point = Point {
         name: "deck.midspan".into(),
         x: case.bridge.span / 2.0,
         y: 0.0,
         surface: Surface::Deck,
     };
-    let r = match receptance::modal_reference(&a, &modes, &fit)
+    let r = receptance::modal_reference(&a, &modes, &fit)
         .and_then(|reference| receptance::run(&a, &reference, &fit, -1.0, 0.045, 1.5, 1e-3, &[point], None))
-    {
-        Ok(r) => r,
-        Err(e) => return out.push(failed(id, what, &e.0)),
-    };
+        .step("the receptance")?;
     out.push(check(
         "bridge.receptance_frequency",
         "first frequency identified from the free decay of the deck's midspan after the paper's impulse (Newmark, dt = 1 ms)",
@@ -334,4 +323,34 @@ fn receptance_identification(case: &Case, settings: Settings, out: &mut Vec<Chec
         "the dashpots make the damping non-proportional, so the first-order value is approximate; the filtered \
          record holds some of the other symmetric modes",
     ));
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A model that does not build fails every mass check, each with the build error, instead of
+    /// dropping them.
+    #[test]
+    fn a_model_that_does_not_build_fails_its_checks_with_the_reason() {
+        let mut case = paper_case();
+        case.track.ballast.width = case.bridge.slab.width + 1.0;
+        let ids: Vec<String> = hand_mass(&case, Parts::default())
+            .iter()
+            .map(|(part, _)| mass_id(part.name()))
+            .collect();
+        assert!(ids.len() >= 2, "{ids:?}");
+        let mut out = Vec::new();
+        group(&mut out, &ids, |out| mass(&case, out));
+        assert_eq!(out.iter().map(|c| c.id.clone()).collect::<Vec<_>>(), ids);
+        for c in &out {
+            assert!(!c.passed && c.computed.is_nan(), "{c:?}");
+            let why = c.not_run.as_deref().unwrap_or("");
+            assert!(
+                why.starts_with("building the paper's model failed: the ballast") && c.reference.contains(why),
+                "{c:?}"
+            );
+        }
+    }
 }

@@ -3,7 +3,7 @@
 //! residual vibration of one load (Frýba's closed form, `verify::reference`).
 
 use super::reference::SimplySupportedBeam;
-use super::{Check, Measure, Settings, check, timed};
+use super::{Check, Measure, NotRun, Settings, Step, check, group, timed};
 use crate::eurocode::beam::BeamBridge;
 use crate::eurocode::simplified::{Method, der, lir};
 use crate::eurocode::{DeckType, additional_damping, counted_frequency, table_6_6};
@@ -17,21 +17,33 @@ pub fn checks(settings: Settings) -> Vec<Check> {
     let mut out = Vec::new();
     timed(&mut out, damping);
     timed(&mut out, simplified_single_load);
-    let trains: &[usize] = if settings.quick {
-        &[1, 5, 10]
-    } else {
-        &[1, 2, 3, 4, 5, 6, 7, 8, 9, 10]
-    };
-    for &n in trains {
-        timed(&mut out, |out| hslm_modal_against_fe(out, settings, n));
+    for &n in hslm_trains(settings) {
+        group(&mut out, &[hslm_id(n)], |out| hslm_modal_against_fe(out, settings, n));
     }
-    timed(&mut out, |out| envelope_at_resonance(out, settings));
+    group(&mut out, &[ENVELOPE], |out| envelope_at_resonance(out, settings));
     timed(&mut out, amplification);
     timed(&mut out, |out| continuous_frequencies(out, settings));
     timed(&mut out, continuous_static_deflection);
-    timed(&mut out, |out| fe_modes_against_sine_modes(out, settings));
-    timed(&mut out, |out| continuous_modal_against_fe(out, settings));
+    group(&mut out, &[FE_MODES], |out| fe_modes_against_sine_modes(out, settings));
+    group(&mut out, &[CONTINUOUS_MODAL], |out| {
+        continuous_modal_against_fe(out, settings)
+    });
     out
+}
+
+/// The HSLM-A trains of `eurocode.hslm_a*_modal_vs_fe`: three at the quick setting, all ten at
+/// the full one (the others are `verify::FULL_ONLY`).
+pub(crate) fn hslm_trains(settings: Settings) -> &'static [usize] {
+    if settings.quick {
+        &[1, 5, 10]
+    } else {
+        &[1, 2, 3, 4, 5, 6, 7, 8, 9, 10]
+    }
+}
+
+/// The id of HSLM-A`number`'s modal-against-FE check.
+pub(crate) fn hslm_id(number: usize) -> String {
+    format!("eurocode.hslm_a{number}_modal_vs_fe")
 }
 
 /// The 15 m span of the HSLM checks: 15 t/m, f1 = 5 Hz.
@@ -117,10 +129,12 @@ fn continuous_static_deflection(out: &mut Vec<Check>) {
     ));
 }
 
+const FE_MODES: &str = "eurocode.fe_modes_vs_sine_modes";
+
 /// The modal path on FE modes (`FeBeam::passage_modal`, the three modes of the band) against the
 /// closed-form sine modes (`BeamBridge`), on the single 15 m span under HSLM-A1 at f1·D: the two
 /// differ only by the FE modes' error.
-fn fe_modes_against_sine_modes(out: &mut Vec<Check>, settings: Settings) {
+fn fe_modes_against_sine_modes(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
     use crate::eurocode::fe_beam::FeBeam;
     let (l, m, ei) = (15.0, 15e3, fifteen_metre_ei());
     let zeta = 0.02;
@@ -136,14 +150,13 @@ fn fe_modes_against_sine_modes(out: &mut Vec<Check>, settings: Settings) {
     let speed = 5.0 * coach;
     let dt = 1.0 / (100.0 * closed.frequency(3));
     let reference = closed.passage(&axles, speed, l / 2.0, 3, dt, 1.0);
-    let id = "eurocode.fe_modes_vs_sine_modes";
-    let Ok(r) = FeBeam::new(&[l], m, ei, n).and_then(|b| {
-        let modes = b.modes_up_to(45.1)?;
-        b.passage_modal(&modes, &[zeta; 3], &axles, speed, &[l / 2.0], dt, 1.0)
-    }) else {
-        out.push(super::failed(id, "the modal path on FE modes", "the FE beam"));
-        return;
-    };
+    let id = FE_MODES;
+    let r = FeBeam::new(&[l], m, ei, n)
+        .and_then(|b| {
+            let modes = b.modes_up_to(45.1)?;
+            b.passage_modal(&modes, &[zeta; 3], &axles, speed, &[l / 2.0], dt, 1.0)
+        })
+        .step("the FE beam's modal passage")?;
     let peak = |v: &[f64]| v.iter().fold(0.0f64, |a, x| a.max(x.abs()));
     let worst = [
         (peak(&r[0].acceleration), peak(&reference.acceleration)),
@@ -168,13 +181,16 @@ fn fe_modes_against_sine_modes(out: &mut Vec<Check>, settings: Settings) {
         "the FE frequencies are off by (jπh/L)⁴/720-order (3e-5 for mode 3 at 20 elements); at resonance the response \
          goes as 1/ζ, so a frequency error δ shifts it by about (δ/ζ)² ≈ 1e-6, and the shapes' error is of the same order",
     ));
+    Ok(())
 }
+
+const CONTINUOUS_MODAL: &str = "eurocode.continuous_modal_vs_fe";
 
 /// A beam continuous over two 15 m spans under HSLM-A1 at f1·D: the modal path (the FE modes of
 /// the band, each marched exactly) against the FE path (Newmark on the same elements, Rayleigh ζ
 /// at f1 and the last counted mode, low-passed between it and the next mode), both as
 /// `analysis::beam` runs them, at the middle of the first span.
-fn continuous_modal_against_fe(out: &mut Vec<Check>, settings: Settings) {
+fn continuous_modal_against_fe(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
     use crate::analysis::beam::{BeamDamping, BeamModel};
     use crate::case::{BeamSpec, SolverChoice};
     let (l, m, ei) = (15.0, 15e3, fifteen_metre_ei());
@@ -185,11 +201,8 @@ fn continuous_modal_against_fe(out: &mut Vec<Check>, settings: Settings) {
         zeta: 0.02,
         elements_per_span: if settings.quick { 20 } else { 40 },
     };
-    let id = "eurocode.continuous_modal_vs_fe";
-    let Ok(beam) = BeamModel::new(&spec) else {
-        out.push(super::failed(id, "the continuous beam", "the model"));
-        return;
-    };
+    let id = CONTINUOUS_MODAL;
+    let beam = BeamModel::new(&spec).step("the continuous beam's model")?;
     let damping = BeamDamping {
         zeta: 0.02,
         rayleigh: beam.rayleigh(0.02),
@@ -200,10 +213,8 @@ fn continuous_modal_against_fe(out: &mut Vec<Check>, settings: Settings) {
     let speed = f1 * coach;
     let dt = 1.0 / (400.0 * beam.frequency(beam.counted_modes()));
     let run = |solver| beam.passage(solver, damping, &axles, speed, &[l / 2.0], dt, 1.0);
-    let (Ok(modal), Ok(fe)) = (run(SolverChoice::Modal), run(SolverChoice::Full)) else {
-        out.push(super::failed(id, "the continuous beam", "a passage"));
-        return;
-    };
+    let modal = run(SolverChoice::Modal).step("the modal passage")?;
+    let fe = run(SolverChoice::Full).step("the FE passage")?;
     let peak = |v: &[f64]| v.iter().fold(0.0f64, |a, x| a.max(x.abs()));
     let mut plot = Plot::new(
         format!("HSLM-A1 at {speed:.1} m/s (f1·D) over two continuous 15 m spans: acceleration at the first midspan"),
@@ -246,6 +257,7 @@ fn continuous_modal_against_fe(out: &mut Vec<Check>, settings: Settings) {
         )
         .with_plot(plot),
     );
+    Ok(())
 }
 
 /// The dynamic amplification of one undamped load on the beam (`eurocode::beam::Peaks`: the
@@ -284,19 +296,21 @@ fn amplification(out: &mut Vec<Check>) {
     ));
 }
 
+const ENVELOPE: &str = "eurocode.envelope_peak_at_resonance";
+
 /// The HSLM-A envelope on the 15 m span of [`hslm_modal_against_fe`], computed as a beam case's
 /// `analysis eurocode` computes it (`analysis::beam::train_peaks` on the modal path and
 /// `analysis::eurocode::envelope_of`): its largest acceleration lies at v = f1·D/i of the train
 /// that governs it. Speeds 40 m/s to 1.2 × 125 m/s every 2 m/s (quick: 4), refined to 0.25 m/s
 /// (quick: 1) over ±2 m/s (±4) round every f1·D/i.
-fn envelope_at_resonance(out: &mut Vec<Check>, settings: Settings) {
+fn envelope_at_resonance(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
     use crate::analysis::beam::{BeamDamping, BeamModel, train_peaks};
     use crate::analysis::eurocode::envelope_of;
     use crate::case::{BeamSpec, SolverChoice, TrainSpec};
     use crate::eurocode::check_speeds;
     let (span, mass, f1) = (15.0, 15e3, 5.0);
     let zeta = table_6_6(DeckType::PrestressedConcrete, span) + additional_damping(span);
-    let id = "eurocode.envelope_peak_at_resonance";
+    let id = ENVELOPE;
     let spec = BeamSpec {
         spans: vec![span],
         mass_per_length: mass,
@@ -304,10 +318,7 @@ fn envelope_at_resonance(out: &mut Vec<Check>, settings: Settings) {
         zeta,
         elements_per_span: 20,
     };
-    let Ok(beam) = BeamModel::new(&spec) else {
-        out.push(super::failed(id, "the HSLM-A envelope", "the beam"));
-        return;
-    };
+    let beam = BeamModel::new(&spec).step("the beam's model")?;
     let numbers: Vec<usize> = if settings.quick {
         vec![1, 4, 7, 9, 10]
     } else {
@@ -316,20 +327,17 @@ fn envelope_at_resonance(out: &mut Vec<Check>, settings: Settings) {
     let (step, refine) = if settings.quick { (4.0, 4) } else { (2.0, 8) };
     let lengths: Vec<f64> = numbers.iter().map(|&n| HSLM_A[n - 1].1).collect();
     let speeds = check_speeds(40.0, 125.0, step, refine, &[f1], &lengths);
-    let Ok(trains) = numbers
+    let trains = numbers
         .iter()
         .map(|&n| crate::train::build(&TrainSpec::Library(format!("hslm_a{n}"))).map(|t| (t, HSLM_A[n - 1].1)))
         .collect::<Result<Vec<_>, _>>()
-    else {
-        out.push(super::failed(id, "the HSLM-A envelope", "a train"));
-        return;
-    };
+        .step("building the HSLM-A trains")?;
     let damping = BeamDamping {
         zeta,
         rayleigh: beam.rayleigh(zeta),
     };
     let dt = 1.0 / (100.0 * beam.frequency(3));
-    let Ok(results) = train_peaks(
+    let results = train_peaks(
         &beam,
         SolverChoice::Modal,
         damping,
@@ -339,15 +347,14 @@ fn envelope_at_resonance(out: &mut Vec<Check>, settings: Settings) {
         dt,
         1.0,
         &mut |_| {},
-    ) else {
-        out.push(super::failed(id, "the HSLM-A envelope", "a passage"));
-        return;
-    };
+    )
+    .step("the trains' passages")?;
     let env = envelope_of(&results, speeds.len(), |r, k| r.peaks[k][0].0);
-    let Some((k, &(a, t))) = env.iter().enumerate().max_by(|x, y| x.1.0.total_cmp(&y.1.0)) else {
-        out.push(super::failed(id, "the HSLM-A envelope", "no speeds"));
-        return;
-    };
+    let (k, &(a, t)) = env
+        .iter()
+        .enumerate()
+        .max_by(|x, y| x.1.0.total_cmp(&y.1.0))
+        .step("the envelope's peak (no speeds)")?;
     let v = speeds[k];
     let names: Vec<String> = numbers.iter().map(|n| format!("HSLM-A{n}")).collect();
     let coach = HSLM_A[numbers[t] - 1].1;
@@ -415,6 +422,7 @@ fn envelope_at_resonance(out: &mut Vec<Check>, settings: Settings) {
         )
         .with_plot(plot),
     );
+    Ok(())
 }
 
 /// HSLM-A`number` at its first resonance speed v = f1·D on a 15 m prestressed span (15 t/m,
@@ -422,7 +430,7 @@ fn envelope_at_resonance(out: &mut Vec<Check>, settings: Settings) {
 /// the three modes up to the counted frequency, each marched exactly) against the FE path (20
 /// Euler-Bernoulli elements, 40 at the full setting, Rayleigh damping ζ at modes 1 and 3,
 /// Newmark at T3/400), both low-passed alike at the counted frequency.
-fn hslm_modal_against_fe(out: &mut Vec<Check>, settings: Settings, number: usize) {
+fn hslm_modal_against_fe(out: &mut Vec<Check>, settings: Settings, number: usize) -> Result<(), NotRun> {
     let (span, mass, f1) = (15.0, 15e3, 5.0);
     let zeta = table_6_6(DeckType::PrestressedConcrete, span) + additional_damping(span);
     let beam = BeamBridge::from_frequency(span, mass, f1, zeta);
@@ -442,15 +450,14 @@ fn hslm_modal_against_fe(out: &mut Vec<Check>, settings: Settings, number: usize
         2.0 * std::f64::consts::PI * beam.frequency(3),
     );
     let t_end = modal.time.last().copied().unwrap_or(0.0);
-    let fe = super::fem::beam_passage((n, span, beam.ei, mass), &axles, speed, Some(rayleigh), t_end, dt);
-    let id = format!("eurocode.hslm_a{number}_modal_vs_fe");
+    let fe = super::fem::beam_passage((n, span, beam.ei, mass), &axles, speed, Some(rayleigh), t_end, dt)?;
+    let id = hslm_id(number);
     if fe.len() != modal.time.len() {
-        out.push(super::failed(
-            &id,
-            "the modal solution against the FE path",
-            "the FE passage did not run",
-        ));
-        return;
+        return Err(NotRun(format!(
+            "the FE passage has {} samples, the modal one {}",
+            fe.len(),
+            modal.time.len()
+        )));
     }
     let a_modal = lowpass_zero_phase(&modal.acceleration, dt, cutoff, 4);
     let a_fe = lowpass_zero_phase(&fe.iter().map(|h| h.2).collect::<Vec<f64>>(), dt, cutoff, 4);
@@ -496,6 +503,7 @@ fn hslm_modal_against_fe(out: &mut Vec<Check>, settings: Settings, number: usize
         )
         .with_plot(plot),
     );
+    Ok(())
 }
 
 fn damping(out: &mut Vec<Check>) {

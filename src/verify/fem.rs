@@ -7,7 +7,7 @@ use faer::linalg::solvers::{DenseSolveCore, Solve};
 use faer::{Col, Mat, Par};
 
 use super::reference::{self, SimplySupportedBeam, WinklerBeam};
-use super::{Check, Measure, Settings, check, timed};
+use super::{Check, Measure, NotRun, Settings, Step, check, group, timed};
 use crate::fem::assembly::{System, assemble};
 use crate::fem::damping::Rayleigh;
 use crate::fem::mesh::{Solid, add_box};
@@ -56,13 +56,13 @@ fn passage(
     rayleigh: Option<Rayleigh>,
     t_end: f64,
     dt: f64,
-) -> Vec<(f64, f64, f64)> {
+) -> Result<Vec<(f64, f64, f64)>, NotRun> {
     beam_passage((n, SPAN, EI, MASS), loads, c, rayleigh, t_end, dt)
 }
 
 /// [`passage`] on a beam of `n` Euler-Bernoulli elements, span, EI and mass per length given:
 /// the FE path of `eurocode::fe_beam` (Newmark, average acceleration), the first force entering
-/// the span at t = 0, `t_end / dt` steps.
+/// the span at t = 0, `t_end / dt` steps; the [`NotRun`] of the beam or the passage that failed.
 pub(crate) fn beam_passage(
     (n, span, ei, mass): (usize, f64, f64, f64),
     loads: &[(f64, f64)],
@@ -70,21 +70,19 @@ pub(crate) fn beam_passage(
     rayleigh: Option<Rayleigh>,
     t_end: f64,
     dt: f64,
-) -> Vec<(f64, f64, f64)> {
-    let Ok(beam) = crate::eurocode::fe_beam::FeBeam::new(&[span], mass, ei, n) else {
-        return Vec::new();
-    };
+) -> Result<Vec<(f64, f64, f64)>, NotRun> {
+    let beam = crate::eurocode::fe_beam::FeBeam::new(&[span], mass, ei, n).step("the FE beam")?;
     let steps = (t_end / dt).round() as usize;
     let damping = rayleigh.unwrap_or(Rayleigh {
         alpha0: 0.0,
         alpha1: 0.0,
     });
-    match beam.passage_steps(damping, loads, c, &[span / 2.0], dt, steps) {
-        Ok(r) => (0..r[0].time.len())
-            .map(|k| (r[0].time[k], r[0].deflection[k], r[0].acceleration[k]))
-            .collect(),
-        Err(_) => Vec::new(),
-    }
+    let r = beam
+        .passage_steps(damping, loads, c, &[span / 2.0], dt, steps)
+        .step(&format!("the FE beam's passage at {c} m/s"))?;
+    Ok((0..r[0].time.len())
+        .map(|k| (r[0].time[k], r[0].deflection[k], r[0].acceleration[k]))
+        .collect())
 }
 
 /// A log-log convergence plot: the errors against the step or mesh size, and the line of the
@@ -134,14 +132,14 @@ pub fn checks(settings: Settings) -> Vec<Check> {
     let mut out = Vec::new();
     timed(&mut out, beam_frequencies);
     timed(&mut out, |out| solid_checks(out, settings));
-    timed(&mut out, |out| moving_force(out, settings));
-    timed(&mut out, |out| row_of_forces(out, settings));
-    timed(&mut out, rayleigh);
-    timed(&mut out, newmark);
-    timed(&mut out, |out| winkler(out, settings));
-    timed(&mut out, partial_eigen);
-    timed(&mut out, moving_mass);
-    timed(&mut out, |out| sparse_path(out, settings));
+    group(&mut out, &moving_force_ids(), |out| moving_force(out, settings));
+    group(&mut out, &row_of_forces_ids(), |out| row_of_forces(out, settings));
+    group(&mut out, RAYLEIGH, rayleigh);
+    group(&mut out, NEWMARK, newmark);
+    group(&mut out, &[WINKLER], |out| winkler(out, settings));
+    group(&mut out, &[SUBSPACE], partial_eigen);
+    group(&mut out, &[MOVING_MASS], moving_mass);
+    group(&mut out, SPARSE, |out| sparse_path(out, settings));
     out
 }
 
@@ -358,7 +356,27 @@ fn solid_checks(out: &mut Vec<Check>, settings: Settings) {
     ));
 }
 
-fn moving_force(out: &mut Vec<Check>, settings: Settings) {
+/// The speeds (α = c / 2 f1 L) and damping ratios of the Frýba histories.
+const FRYBA_ALPHAS: [f64; 3] = [0.1, 0.6, 1.2];
+const FRYBA_ZETAS: [f64; 2] = [0.0, 0.02];
+
+fn fryba_id(quantity: &str, alpha: f64, zeta: f64) -> String {
+    format!("fem.fryba_{quantity}_alpha{alpha}_zeta{zeta}")
+}
+
+fn moving_force_ids() -> Vec<String> {
+    let mut ids = Vec::new();
+    for alpha in FRYBA_ALPHAS {
+        for zeta in FRYBA_ZETAS {
+            ids.push(fryba_id("deflection", alpha, zeta));
+            ids.push(fryba_id("acceleration", alpha, zeta));
+        }
+    }
+    ids.push("fem.dynamic_amplification".into());
+    ids
+}
+
+fn moving_force(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
     let n = if settings.quick { 20 } else { 40 };
     let p = 100e3;
     let beam_zeta = |zeta: f64| {
@@ -393,14 +411,14 @@ fn moving_force(out: &mut Vec<Check>, settings: Settings) {
         modes: 1,
     }
     .frequency(1);
-    for &alpha in &[0.1, 0.6, 1.2] {
-        for &zeta in &[0.0, 0.02] {
+    for alpha in FRYBA_ALPHAS {
+        for zeta in FRYBA_ZETAS {
             let c = alpha * 2.0 * f1 * SPAN;
             let (r, exact) = beam_zeta(zeta);
             let t_on = SPAN / c;
             let t_end = t_on + 2.0 / f1;
             let dt = (1.0 / f1) / 2000.0;
-            let hist = passage(n, &[(0.0, p)], c, (zeta > 0.0).then_some(r), t_end, dt);
+            let hist = passage(n, &[(0.0, p)], c, (zeta > 0.0).then_some(r), t_end, dt)?;
             let w_ref: Vec<f64> = hist
                 .iter()
                 .map(|h| exact.moving_force(p, c, SPAN / 2.0, h.0).0)
@@ -441,7 +459,7 @@ fn moving_force(out: &mut Vec<Check>, settings: Settings) {
             let deflection_plot = history_plot("deflection", "mm", 1e3, &w, &w_ref);
             let acceleration_plot = history_plot("acceleration", "m/s²", 1.0, &a, &a_ref);
             out.push(check(
-                &format!("fem.fryba_deflection_alpha{alpha}_zeta{zeta}"),
+                &fryba_id("deflection", alpha, zeta),
                 &format!("midspan deflection history, one moving force, α = {alpha}, ζ = {zeta} ({n} elements, T1/2000 steps, on the span and 2 periods after)"),
                 "Frýba (1972) modal closed form, 60 modes (fewer where Rayleigh damping makes them overdamped), the FE's Rayleigh ζ(ω_j) per mode",
                 history_error(&w, &w_ref),
@@ -452,7 +470,7 @@ fn moving_force(out: &mut Vec<Check>, settings: Settings) {
                 "max |w − w_ref| / max |w_ref|: Newmark's period error (ωΔt)²/12 at T1/2000 is 1e-5 for mode 1 and 8e-4 for mode 3 per radian, whose share of the deflection is about 1 %",
             ).with_plot(deflection_plot));
             out.push(check(
-                &format!("fem.fryba_acceleration_alpha{alpha}_zeta{zeta}"),
+                &fryba_id("acceleration", alpha, zeta),
                 &format!("midspan acceleration history, the same passage, both low-passed at max(30 Hz, 1.5 f1, f3) = {cutoff:.0} Hz"),
                 "Frýba (1972) modal closed form, as above, filtered alike (zero-phase Butterworth, order 4)",
                 history_error(&a, &a_ref),
@@ -468,7 +486,7 @@ fn moving_force(out: &mut Vec<Check>, settings: Settings) {
     let mut worst = 0.0f64;
     for &alpha in &[0.2, 0.4, 0.6, 0.8, 1.0] {
         let c = alpha * 2.0 * f1 * SPAN;
-        let hist = passage(n, &[(0.0, 1.0)], c, None, SPAN / c + 1.5 / f1, (1.0 / f1) / 400.0);
+        let hist = passage(n, &[(0.0, 1.0)], c, None, SPAN / c + 1.5 / f1, (1.0 / f1) / 400.0)?;
         let exact = SimplySupportedBeam {
             span: SPAN,
             ei: EI,
@@ -491,9 +509,16 @@ fn moving_force(out: &mut Vec<Check>, settings: Settings) {
         5e-3,
         "both sample the history; the maxima agree to the deflection histories' accuracy",
     ));
+    Ok(())
 }
 
-fn row_of_forces(out: &mut Vec<Check>, settings: Settings) {
+fn row_of_forces_ids() -> Vec<String> {
+    let mut ids: Vec<String> = (1..=3).map(|i| format!("fem.row_of_forces_resonance_{i}")).collect();
+    ids.push("fem.cancellation_speed".into());
+    ids
+}
+
+fn row_of_forces(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
     let n = if settings.quick { 10 } else { 20 };
     let exact = SimplySupportedBeam {
         span: SPAN,
@@ -508,17 +533,17 @@ fn row_of_forces(out: &mut Vec<Check>, settings: Settings) {
     // Ten equal forces d apart (a train of bogies).
     let d = 18.7;
     let loads: Vec<(f64, f64)> = (0..10).map(|k| (k as f64 * d, 100e3)).collect();
-    let peak_acc = |c: f64| {
+    let peak_acc = |c: f64| -> Result<f64, NotRun> {
         let t_end = (9.0 * d + SPAN) / c + 0.5;
-        passage(n, &loads, c, Some(r), t_end, (1.0 / f1) / 100.0)
+        Ok(passage(n, &loads, c, Some(r), t_end, (1.0 / f1) / 100.0)?
             .iter()
-            .fold(0.0f64, |m, h| m.max(h.2.abs()))
+            .fold(0.0f64, |m, h| m.max(h.2.abs())))
     };
     for i in 1..=3usize {
         let v = reference::resonance_speed(f1, d, i);
         let step = 0.01 * v;
         let speeds: Vec<f64> = (-6..=6).map(|k| v + k as f64 * step).collect();
-        let acc: Vec<f64> = speeds.iter().map(|&c| peak_acc(c)).collect();
+        let acc: Vec<f64> = speeds.iter().map(|&c| peak_acc(c)).collect::<Result<_, _>>()?;
         let best = acc
             .iter()
             .enumerate()
@@ -537,16 +562,18 @@ fn row_of_forces(out: &mut Vec<Check>, settings: Settings) {
         ));
     }
     // Cancellation: one force leaves (almost) no free vibration at v = 2 f1 L / (2k − 1).
-    let free_amplitude = |c: f64| {
+    let free_amplitude = |c: f64| -> Result<f64, NotRun> {
         let t_on = SPAN / c;
-        passage(n, &[(0.0, 100e3)], c, None, t_on + 2.0 / f1, (1.0 / f1) / 200.0)
-            .iter()
-            .filter(|h| h.0 > t_on)
-            .fold(0.0f64, |m, h| m.max(h.1.abs()))
+        Ok(
+            passage(n, &[(0.0, 100e3)], c, None, t_on + 2.0 / f1, (1.0 / f1) / 200.0)?
+                .iter()
+                .filter(|h| h.0 > t_on)
+                .fold(0.0f64, |m, h| m.max(h.1.abs())),
+        )
     };
     let v2 = reference::cancellation_speed(f1, SPAN, 2);
-    let at = free_amplitude(v2);
-    let around = free_amplitude(0.8 * v2).min(free_amplitude(1.25 * v2));
+    let at = free_amplitude(v2)?;
+    let around = free_amplitude(0.8 * v2)?.min(free_amplitude(1.25 * v2)?);
     out.push(check(
         "fem.cancellation_speed",
         &format!("free-vibration amplitude after one force at v = 2 f1 L / 3 ({v2:.1} m/s), relative to the smaller one at 0.8 v and 1.25 v"),
@@ -558,13 +585,19 @@ fn row_of_forces(out: &mut Vec<Check>, settings: Settings) {
         0.1,
         "mode 1 cancels exactly; the small rest is mode 3 (amplitude ~ (f1/f3)² of mode 1)",
     ));
+    Ok(())
 }
 
-fn rayleigh(out: &mut Vec<Check>) {
+const RAYLEIGH: &[&str] = &[
+    "fem.rayleigh_coefficients",
+    "fem.rayleigh_modal_damping",
+    "fem.rayleigh_exact_at_mode_4",
+];
+
+fn rayleigh(out: &mut Vec<Check>) -> Result<(), NotRun> {
     let (model, _) = simply_supported(16, SPAN, EI, MASS);
-    let Ok(sys) = assemble(&model) else { return };
-    let modes = dense_modes(sys.k.as_ref(), sys.m.as_ref(), 6).ok();
-    let Some(modes) = modes else { return };
+    let sys = assemble(&model).step("assembly")?;
+    let modes = dense_modes(sys.k.as_ref(), sys.m.as_ref(), 6).step("the modes")?;
     let (wi, wj) = (modes.omega[0], modes.omega[3]);
     let r = Rayleigh::from_two_modes(0.02, wi, 0.02, wj);
     let (a0, a1) = reference::rayleigh_coefficients(0.02, wi, 0.02, wj);
@@ -594,7 +627,7 @@ fn rayleigh(out: &mut Vec<Check>) {
         (false, true) => -mk[(i - n, j)],
         (false, false) => -mc[(i - n, j - n)],
     });
-    let Ok(eigs) = a.eigenvalues() else { return };
+    let eigs = a.eigenvalues().step("the eigenvalues of the state matrix")?;
     let mut zetas: Vec<(f64, f64)> = eigs
         .iter()
         .filter(|l| l.im > 0.0)
@@ -661,9 +694,12 @@ fn rayleigh(out: &mut Vec<Check>) {
         tolerance,
         "10 ε ‖A‖ / |λ_1|, as above",
     ));
+    Ok(())
 }
 
-fn newmark(out: &mut Vec<Check>) {
+const NEWMARK: &[&str] = &["fem.newmark_order_sdof", "fem.newmark_order_beam", "fem.newmark_energy"];
+
+fn newmark(out: &mut Vec<Check>) -> Result<(), NotRun> {
     // A single DOF, m = 1, k = (2π)², free vibration from u = 1: exact cos(2πt), compared at
     // t = 1.25 T where the phase error shows linearly (at t = T it would show squared).
     let error_at = |dt: f64| -> f64 {
@@ -715,14 +751,10 @@ fn newmark(out: &mut Vec<Check>) {
     // The beam: free vibration from a mix of its modes 1 and 3 (1 mm and 0.3 mm at their
     // peaks), against modal superposition of the same discrete system, exact in time.
     let (model, nodes) = simply_supported(16, SPAN, EI, MASS);
-    let Ok(sys) = assemble(&model) else { return };
-    let Ok(line) = BeamLine::new(&model, &sys.dofs, &nodes) else {
-        return;
-    };
+    let sys = assemble(&model).step("assembly")?;
+    let line = BeamLine::new(&model, &sys.dofs, &nodes).step("the beam line")?;
     let n = sys.dofs.len();
-    let Ok(modes) = dense_modes(sys.k.as_ref(), sys.m.as_ref(), 3) else {
-        return;
-    };
+    let modes = dense_modes(sys.k.as_ref(), sys.m.as_ref(), 3).step("the modes")?;
     let scale1 = 1e-3 / line.displacement(SPAN / 2.0, &modes.shapes.col(0).to_owned());
     let scale3 = 0.3e-3 / line.displacement(SPAN / 2.0, &modes.shapes.col(2).to_owned());
     let u0 = Col::<f64>::from_fn(n, |i| scale1 * modes.shapes[(i, 0)] + scale3 * modes.shapes[(i, 2)]);
@@ -815,9 +847,12 @@ fn newmark(out: &mut Vec<Check>) {
         1e-10,
         "round-off accumulating over 2000 steps",
     ));
+    Ok(())
 }
 
-fn winkler(out: &mut Vec<Check>, settings: Settings) {
+const WINKLER: &str = "fem.winkler_moving_load";
+
+fn winkler(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
     // A rail (UIC60) on a continuous foundation of 50 MN/m², damped; the load moves at half the
     // critical speed. Springs and dashpots at the nodes (h k, h c) stand for the foundation.
     let (ei, m, kf, cf) = (6.45e6, 60.3, 5e7, 5e4);
@@ -841,10 +876,8 @@ fn winkler(out: &mut Vec<Check>, settings: Settings) {
             c: w * h * cf,
         });
     }
-    let Ok(sys) = assemble(&model) else { return };
-    let Ok(line) = BeamLine::new(&model, &sys.dofs, &nodes) else {
-        return;
-    };
+    let sys = assemble(&model).step("assembly")?;
+    let line = BeamLine::new(&model, &sys.dofs, &nodes).step("the beam line")?;
     let p = 100e3;
     let x0 = 8.0;
     let size = sys.dofs.len();
@@ -853,7 +886,7 @@ fn winkler(out: &mut Vec<Check>, settings: Settings) {
     // Start from the static deflection, so the transient is only the static-to-moving difference.
     let u0 = sys.k.as_ref().partial_piv_lu().solve(&f);
     let dt = h / v / 4.0;
-    let Ok(mut nm) = Newmark::new(
+    let mut nm = Newmark::new(
         sys.k.as_ref(),
         sys.m.as_ref(),
         sys.c.as_ref(),
@@ -863,9 +896,8 @@ fn winkler(out: &mut Vec<Check>, settings: Settings) {
         Col::zeros(size),
         &f,
         Par::Seq,
-    ) else {
-        return;
-    };
+    )
+    .step("the Newmark integrator")?;
     let travel = 22.0;
     let steps = (travel / v / dt).round() as usize;
     for s in 1..=steps {
@@ -882,7 +914,7 @@ fn winkler(out: &mut Vec<Check>, settings: Settings) {
         worst = worst.max((w - wb.moving(p, v, xi)).abs() / peak);
     }
     out.push(check(
-        "fem.winkler_moving_load",
+        WINKLER,
         &format!("deflection of a damped rail on a Winkler foundation, load at v = v_cr/2 = {v:.0} m/s, ξ in [−4, 4] m after 22 m of travel, elements of {h} m"),
         "steady state by the inverse Fourier transform of P/(EIκ⁴ − mv²κ² + k − icvκ) (references.md §3)",
         worst,
@@ -892,12 +924,15 @@ fn winkler(out: &mut Vec<Check>, settings: Settings) {
         0.02,
         "relative to the static peak Pβ/2k: the lumped foundation (O(h²)), Δt = h/4v and the decayed start-up transient",
     ));
+    Ok(())
 }
 
-fn partial_eigen(out: &mut Vec<Check>) {
+const SUBSPACE: &str = "fem.subspace_iteration";
+
+fn partial_eigen(out: &mut Vec<Check>) -> Result<(), NotRun> {
     // The lowest modes of a 200-element beam by subspace iteration against the dense solver.
     let (model, _) = simply_supported(200, SPAN, EI, MASS);
-    let Ok(sys) = assemble(&model) else { return };
+    let sys = assemble(&model).step("assembly")?;
     let dense = frequencies(&sys, 10);
     let partial = lowest_modes(sys.k.as_ref(), sys.m.as_ref(), 10, SubspaceSettings::default()).ok();
     let (worst, iterations) = partial.map_or((f64::NAN, 0), |(m, it)| {
@@ -908,7 +943,7 @@ fn partial_eigen(out: &mut Vec<Check>) {
         )
     });
     out.push(check(
-        "fem.subspace_iteration",
+        SUBSPACE,
         &format!("10 lowest frequencies of a 200-element beam (400 DOFs) by shift-invert subspace iteration ({iterations} iterations)"),
         "the dense Cholesky-reduction solver on the same matrices (a second method)",
         worst,
@@ -918,9 +953,12 @@ fn partial_eigen(out: &mut Vec<Check>) {
         1e-9,
         "the iteration stops at a 1e-10 relative change of ω²; both solvers are accurate to round-off relative to the lowest modes",
     ));
+    Ok(())
 }
 
-fn moving_mass(out: &mut Vec<Check>) {
+const MOVING_MASS: &str = "fem.moving_mass_at_rest";
+
+fn moving_mass(out: &mut Vec<Check>) -> Result<(), NotRun> {
     // A 2 t mass with its weight standing at midspan (a node), suddenly loaded: the Woodbury
     // moving-mass step against a model with the same mass lumped on the node.
     let (mass, g) = (2000.0, 9.81);
@@ -928,12 +966,9 @@ fn moving_mass(out: &mut Vec<Check>) {
     let mid = nodes[8];
     let mut lumped = model.clone();
     lumped.masses.push(PointMass { at: (mid, 2), mass });
-    let (Ok(sys), Ok(sys_l)) = (assemble(&model), assemble(&lumped)) else {
-        return;
-    };
-    let Ok(line) = BeamLine::new(&model, &sys.dofs, &nodes) else {
-        return;
-    };
+    let sys = assemble(&model).step("assembly")?;
+    let sys_l = assemble(&lumped).step("assembly with the lumped mass")?;
+    let line = BeamLine::new(&model, &sys.dofs, &nodes).step("the beam line")?;
     let n = sys.dofs.len();
     let mut f = Col::<f64>::zeros(n);
     line.add_force(SPAN / 2.0, -mass * g, &mut f);
@@ -945,32 +980,30 @@ fn moving_mass(out: &mut Vec<Check>) {
     // Both start at rest with the load on: the moving-mass run gets its initial acceleration
     // from the beam alone, the lumped one from beam + mass, so start both from the static state.
     let u_static = sys.k.as_ref().partial_piv_lu().solve(&f);
-    let (Ok(mut a), Ok(mut b)) = (
-        Newmark::new(
-            sys.k.as_ref(),
-            sys.m.as_ref(),
-            sys.c.as_ref(),
-            dt,
-            NewmarkParams::default(),
-            u_static.clone(),
-            zero.clone(),
-            &f,
-            Par::Seq,
-        ),
-        Newmark::new(
-            sys_l.k.as_ref(),
-            sys_l.m.as_ref(),
-            sys_l.c.as_ref(),
-            dt,
-            NewmarkParams::default(),
-            u_static,
-            zero.clone(),
-            &f,
-            Par::Seq,
-        ),
-    ) else {
-        return;
-    };
+    let mut a = Newmark::new(
+        sys.k.as_ref(),
+        sys.m.as_ref(),
+        sys.c.as_ref(),
+        dt,
+        NewmarkParams::default(),
+        u_static.clone(),
+        zero.clone(),
+        &f,
+        Par::Seq,
+    )
+    .step("the Newmark integrator")?;
+    let mut b = Newmark::new(
+        sys_l.k.as_ref(),
+        sys_l.m.as_ref(),
+        sys_l.c.as_ref(),
+        dt,
+        NewmarkParams::default(),
+        u_static,
+        zero.clone(),
+        &f,
+        Par::Seq,
+    )
+    .step("the Newmark integrator with the lumped mass")?;
     // Then a sudden extra downward force of 10 kN at midspan sets both vibrating.
     let mut f2 = f.clone();
     line.add_force(SPAN / 2.0, -1e4, &mut f2);
@@ -985,7 +1018,7 @@ fn moving_mass(out: &mut Vec<Check>) {
         scale = scale.max(wb.abs());
     }
     out.push(check(
-        "fem.moving_mass_at_rest",
+        MOVING_MASS,
         "a mass standing at a node, integrated as a moving mass (Woodbury on the stored factor), against the same mass lumped on the node, 500 steps",
         "the lumped-mass model, factorised directly (a second method)",
         worst / scale,
@@ -995,6 +1028,7 @@ fn moving_mass(out: &mut Vec<Check>) {
         1e-10,
         "the same equations solved two ways: round-off of the capacitance solve",
     ));
+    Ok(())
 }
 
 /// A deck-like slab of concrete, 12 × 7 × 1 m in `nx × ny × nz` hexahedra, clamped at both ends.
@@ -1041,13 +1075,14 @@ fn norm_1(a: &SparseMatrix) -> f64 {
         .fold(0.0, f64::max)
 }
 
-fn sparse_path(out: &mut Vec<Check>, settings: Settings) {
+const SPARSE: &[&str] = &["fem.sparse_modes_match_dense", "fem.sparse_newmark_matches_dense"];
+
+fn sparse_path(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
     // Modes: the 12 lowest of the slab, sparse block Lanczos against the dense subspace iteration.
     let (nx, ny, nz) = if settings.quick { (24, 6, 4) } else { (40, 8, 4) };
     let (model, _) = clamped_slab(nx, ny, nz);
-    let (Ok(dense), Ok(sparse)) = (assemble(&model), assemble_sparse(&model)) else {
-        return;
-    };
+    let dense = assemble(&model).step("dense assembly")?;
+    let sparse = assemble_sparse(&model).step("sparse assembly")?;
     let n = sparse.dofs.len();
     let count = 12;
     let reference = lowest_modes(dense.k.as_ref(), dense.m.as_ref(), count, SubspaceSettings::default()).ok();
@@ -1093,13 +1128,15 @@ fn sparse_path(out: &mut Vec<Check>, settings: Settings) {
     // 100 kN at the centre of its top face.
     let (nx, ny, nz) = if settings.quick { (16, 4, 4) } else { (24, 6, 4) };
     let (model, id) = clamped_slab(nx, ny, nz);
-    let (Ok(dense), Ok(sparse)) = (assemble(&model), assemble_sparse(&model)) else {
-        return;
-    };
+    let dense = assemble(&model).step("dense assembly")?;
+    let sparse = assemble_sparse(&model).step("sparse assembly")?;
     let n = sparse.dofs.len();
-    let Ok(Some(centre)) = sparse.dofs.index((id(nx / 2, ny / 2, nz), 2)) else {
-        return;
-    };
+    let centre = sparse
+        .dofs
+        .index((id(nx / 2, ny / 2, nz), 2))
+        .ok()
+        .flatten()
+        .step("the slab's centre DOF")?;
     let r = Rayleigh::from_two_modes(0.02, TWO_PI * 30.0, 0.02, TWO_PI * 120.0);
     let c_dense = r.matrix(dense.m.as_ref(), dense.k.as_ref(), dense.c.as_ref());
     let c_sparse = rayleigh_sparse(&r, &sparse.m, &sparse.k, &sparse.c);
@@ -1169,4 +1206,5 @@ fn sparse_path(out: &mut Vec<Check>, settings: Settings) {
         bound,
         &format!("N ε κ₁(K̂) = {steps} · ε · {:.2e}: the solves' round-off (κ₁ by Hager's estimate) added over the steps", bound / (steps as f64 * f64::EPSILON)),
     ));
+    Ok(())
 }

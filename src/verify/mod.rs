@@ -70,6 +70,10 @@ pub struct Check {
     /// The figure: the computed curve against its reference.
     #[serde(skip)]
     pub plot: Option<Box<Plot>>,
+    /// Why the check was not computed, if it was not (it then fails): the step that failed and its
+    /// error ([`NotRun`]), or that a pinned check was not produced at all ([`MISSING`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub not_run: Option<String>,
 }
 
 impl Check {
@@ -250,12 +254,14 @@ pub fn check(
         topic: topic_of(id),
         figure: None,
         plot: None,
+        not_run: None,
     }
 }
 
-/// A check that could not be computed: it fails, and says why.
+/// A check that could not be computed: it fails (its computed value is NaN), and says why, in
+/// its reference and in [`Check::not_run`].
 pub fn failed(id: &str, what: &str, why: &str) -> Check {
-    check(
+    let mut c = check(
         id,
         what,
         &format!("not computed: {why}"),
@@ -265,7 +271,181 @@ pub fn failed(id: &str, what: &str, why: &str) -> Check {
         Measure::Absolute,
         0.0,
         "a check that cannot run fails",
-    )
+    );
+    c.not_run = Some(why.to_string());
+    c
+}
+
+/// Why a group of checks could not be computed: the step that failed and its error, as
+/// "assembly failed: NotPositiveDefinite { what: \"K\" }". A check function that stops early
+/// returns it, and [`recorded`] turns it into a failed check for each check it did not push.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NotRun(pub String);
+
+/// The text of an error in a [`NotRun`] (the crate's FE errors have no `Display`).
+pub trait Reason {
+    fn reason(&self) -> String;
+}
+
+impl Reason for crate::fem::model::FemError {
+    fn reason(&self) -> String {
+        format!("{self:?}")
+    }
+}
+
+impl Reason for crate::analysis::AnalysisError {
+    fn reason(&self) -> String {
+        self.0.clone()
+    }
+}
+
+impl Reason for crate::bridge::model::BuildError {
+    fn reason(&self) -> String {
+        self.to_string()
+    }
+}
+
+impl Reason for faer::linalg::evd::EvdError {
+    fn reason(&self) -> String {
+        format!("{self:?}")
+    }
+}
+
+impl Reason for crate::train::TrainError {
+    fn reason(&self) -> String {
+        format!("{self:?}")
+    }
+}
+
+impl Reason for crate::interaction::passage::PassageError {
+    fn reason(&self) -> String {
+        format!("{self:?}")
+    }
+}
+
+impl Reason for String {
+    fn reason(&self) -> String {
+        self.clone()
+    }
+}
+
+/// A step a group of checks needs: its value, or the [`NotRun`] "`what` failed: <error>" (an
+/// `Option`: "`what` failed"), for `?`.
+pub trait Step<T> {
+    fn step(self, what: &str) -> Result<T, NotRun>;
+}
+
+impl<T, E: Reason> Step<T> for Result<T, E> {
+    fn step(self, what: &str) -> Result<T, NotRun> {
+        self.map_err(|e| NotRun(format!("{what} failed: {}", e.reason())))
+    }
+}
+
+impl<T> Step<T> for Option<T> {
+    fn step(self, what: &str) -> Result<T, NotRun> {
+        self.ok_or_else(|| NotRun(format!("{what} failed")))
+    }
+}
+
+/// Runs `f`, which pushes the checks `ids` onto `out`. If it stops with a [`NotRun`], or ends
+/// without pushing some of them, each one it did not push is pushed as [`failed`] with the
+/// reason: a check that cannot run fails in the report under its own id instead of vanishing.
+pub fn recorded<S: AsRef<str>>(out: &mut Vec<Check>, ids: &[S], f: impl FnOnce(&mut Vec<Check>) -> Result<(), NotRun>) {
+    let first = out.len();
+    let why = match f(out) {
+        Ok(()) => NotRun("the computation ended without producing it".into()),
+        Err(e) => e,
+    };
+    let pushed: Vec<String> = out[first..].iter().map(|c| c.id.clone()).collect();
+    for id in ids.iter().map(AsRef::as_ref) {
+        if !pushed.iter().any(|p| p == id) {
+            out.push(failed(id, "the check could not be computed", &why.0));
+        }
+    }
+}
+
+/// [`recorded`] under [`timed`]: runs the group of checks `ids` that `f` pushes, timed, and
+/// records each one it could not produce as failed.
+pub fn group<S: AsRef<str>>(out: &mut Vec<Check>, ids: &[S], f: impl FnOnce(&mut Vec<Check>) -> Result<(), NotRun>) {
+    timed(out, |out| recorded(out, ids, f));
+}
+
+/// The reason of a pinned check a run did not produce (see [`pinned_ids`]).
+pub const MISSING: &str = "missing: this pinned check was not produced";
+
+/// The start of the reason of a check id a run produced more than once.
+pub const DUPLICATED: &str = "duplicated: this check id was produced";
+
+/// The pinned check ids at the quick setting, in run order: the insta snapshot that
+/// `tests/verification.rs` writes from a run of every family, so a check is added or removed
+/// deliberately (`cargo insta accept`, or edit the file).
+const PINNED_QUICK: &str = include_str!("../../tests/snapshots/verification__check_ids.snap");
+
+/// The check ids the full setting runs besides the quick ones: the HSLM-A trains the quick
+/// setting leaves out of `eurocode.hslm_a*_modal_vs_fe` (`eurocode::hslm_trains`).
+pub const FULL_ONLY: &[&str] = &[
+    "eurocode.hslm_a2_modal_vs_fe",
+    "eurocode.hslm_a3_modal_vs_fe",
+    "eurocode.hslm_a4_modal_vs_fe",
+    "eurocode.hslm_a6_modal_vs_fe",
+    "eurocode.hslm_a7_modal_vs_fe",
+    "eurocode.hslm_a8_modal_vs_fe",
+    "eurocode.hslm_a9_modal_vs_fe",
+];
+
+/// The body of an insta snapshot: the lines after its `---` header.
+fn snapshot_body(snap: &str) -> impl Iterator<Item = &str> {
+    let mut dashes = 0;
+    snap.lines()
+        .skip_while(move |line| {
+            if line.trim() == "---" {
+                dashes += 1;
+                return true;
+            }
+            dashes < 2
+        })
+        .map(str::trim)
+        .filter(|line| !line.is_empty())
+}
+
+/// The pinned ids of a setting (all families, or the one named `only`): every check a run must
+/// produce. [`run_reporting`] fails a run that does not produce one of them.
+pub fn pinned_ids(settings: Settings, only: Option<&str>) -> Vec<&'static str> {
+    let full = if settings.quick { &[][..] } else { FULL_ONLY };
+    snapshot_body(PINNED_QUICK)
+        .chain(full.iter().copied())
+        .filter(|id| only.is_none_or(|o| family_of(id) == o))
+        .collect()
+}
+
+fn family_of(id: &str) -> &str {
+    id.split('.').next().unwrap_or(id)
+}
+
+/// The failed checks that keep a run honest about its pinned ids: one for each of `pinned` not
+/// among `produced` ([`MISSING`]), one for each id produced more than once ([`DUPLICATED`]).
+pub fn pinning_failures(pinned: &[&str], produced: &[Check]) -> Vec<Check> {
+    let mut out: Vec<Check> = pinned
+        .iter()
+        .filter(|id| !produced.iter().any(|c| c.id == **id))
+        .map(|id| failed(id, "a pinned check", MISSING))
+        .collect();
+    let mut seen: Vec<&str> = Vec::new();
+    for c in produced {
+        let times = produced.iter().filter(|d| d.id == c.id).count();
+        if times > 1 && !seen.contains(&c.id.as_str()) {
+            seen.push(&c.id);
+            out.push(failed(&c.id, "a check id", &format!("{DUPLICATED} {times} times")));
+        }
+    }
+    out
+}
+
+/// Whether a check is one of [`pinning_failures`] rather than a check a family produced.
+pub fn is_pinning_failure(c: &Check) -> bool {
+    c.not_run
+        .as_deref()
+        .is_some_and(|why| why == MISSING || why.starts_with(DUPLICATED))
 }
 
 /// A family of checks: its name and the function that runs them.
@@ -344,7 +524,9 @@ pub fn run_timed(settings: Settings, only: Option<&str>) -> Run {
     run_reporting(settings, only, &mut |_, _| {})
 }
 
-/// As [`run_timed`], calling `done` after each family with its name and its checks.
+/// As [`run_timed`], calling `done` after each family with its name and its checks. A pinned
+/// check ([`pinned_ids`]) the family did not produce is added as failed ([`MISSING`]), and so is
+/// an id it produced twice, so `hst verify` fails when a check vanishes.
 pub fn run_reporting(settings: Settings, only: Option<&str>, done: &mut dyn FnMut(&str, &[Check])) -> Run {
     let mut checks = Vec::new();
     let mut family_seconds = Vec::new();
@@ -352,6 +534,8 @@ pub fn run_reporting(settings: Settings, only: Option<&str>, done: &mut dyn FnMu
         let start = Instant::now();
         let first = checks.len();
         checks.extend((fam.run)(settings));
+        let failures = pinning_failures(&pinned_ids(settings, Some(fam.name)), &checks[first..]);
+        checks.extend(failures);
         family_seconds.push((fam.name, start.elapsed().as_secs_f64()));
         done(fam.name, &checks[first..]);
     }
@@ -427,6 +611,10 @@ pub fn report_markdown(run: &Run) -> String {
     if !failed.is_empty() {
         out.push_str("## Failed\n\n");
         for c in &failed {
+            if let Some(why) = &c.not_run {
+                out.push_str(&format!("- `{}`: not computed: {why}\n", c.id));
+                continue;
+            }
             out.push_str(&format!(
                 "- `{}`: computed {}, reference {}, error {} > tolerance {}\n",
                 c.id,
@@ -556,17 +744,155 @@ pub fn summary_table(checks: &[Check]) -> String {
     let w = checks.iter().map(|c| c.id.len()).max().unwrap_or(10);
     let mut out = String::new();
     for c in checks {
+        let what = match &c.not_run {
+            Some(why) => format!("not computed: {why}"),
+            None => c.what.clone(),
+        };
         out.push_str(&format!(
-            "{} {:<w$}  error {:>11} ≤ {:<10} {:>9}  {}\n",
+            "{} {:<w$}  error {:>11} ≤ {:<10} {:>9}  {what}\n",
             if c.passed { "pass" } else { "FAIL" },
             c.id,
             number(c.error),
             number(c.tolerance),
             seconds_text(c.seconds),
-            c.what
         ));
     }
     let passed = checks.iter().filter(|c| c.passed).count();
     out.push_str(&format!("{passed} passed, {} failed\n", checks.len() - passed));
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn passing(id: &str) -> Check {
+        check(
+            id,
+            "a check",
+            "a reference",
+            1.0,
+            1.0,
+            "",
+            Measure::Relative,
+            1e-9,
+            "equal",
+        )
+    }
+
+    fn ids(checks: &[Check]) -> Vec<&str> {
+        checks.iter().map(|c| c.id.as_str()).collect()
+    }
+
+    #[test]
+    fn a_group_that_stops_early_fails_the_checks_it_did_not_push() {
+        let mut out = Vec::new();
+        recorded(&mut out, &["fem.a", "fem.b", "fem.c"], |out| {
+            out.push(passing("fem.a"));
+            let _: Vec<f64> = Err(crate::fem::model::FemError::NoConvergence { iterations: 7 }).step("the modes")?;
+            out.push(passing("fem.b"));
+            Ok(())
+        });
+        assert_eq!(ids(&out), ["fem.a", "fem.b", "fem.c"]);
+        assert!(out[0].passed && out[0].not_run.is_none());
+        for c in &out[1..] {
+            assert!(!c.passed && c.computed.is_nan(), "{c:?}");
+            assert_eq!(
+                c.not_run.as_deref(),
+                Some("the modes failed: NoConvergence { iterations: 7 }")
+            );
+            assert_eq!(c.family, "fem");
+            assert_eq!(c.topic, "elements");
+        }
+    }
+
+    #[test]
+    fn a_group_that_ends_without_a_check_fails_it() {
+        let mut out = Vec::new();
+        recorded(&mut out, &["fem.a", "fem.b"], |out| {
+            out.push(passing("fem.b"));
+            Ok(())
+        });
+        assert_eq!(ids(&out), ["fem.b", "fem.a"]);
+        assert!(!out[1].passed);
+        assert_eq!(
+            out[1].not_run.as_deref(),
+            Some("the computation ended without producing it")
+        );
+        // An option that is none names the step.
+        let none: Option<usize> = None;
+        assert_eq!(
+            none.step("finding the node"),
+            Err(NotRun("finding the node failed".into()))
+        );
+    }
+
+    #[test]
+    fn a_run_fails_a_missing_or_duplicated_pinned_check() {
+        let produced = [passing("fem.a"), passing("fem.c"), passing("fem.c"), passing("fem.d")];
+        let failures = pinning_failures(&["fem.a", "fem.b", "fem.c"], &produced);
+        assert_eq!(ids(&failures), ["fem.b", "fem.c"]);
+        assert!(failures.iter().all(|c| !c.passed && is_pinning_failure(c)));
+        assert_eq!(failures[0].not_run.as_deref(), Some(MISSING));
+        assert_eq!(
+            failures[1].not_run.as_deref(),
+            Some("duplicated: this check id was produced 2 times")
+        );
+        assert!(!produced.iter().any(is_pinning_failure));
+        // Nothing to add when every pinned check is there once (an unpinned one is the test's
+        // business: `tests/verification.rs`).
+        assert!(pinning_failures(&["fem.a", "fem.d"], &[passing("fem.d"), passing("fem.a")]).is_empty());
+    }
+
+    #[test]
+    fn the_report_shows_why_a_check_was_not_computed() {
+        let run = Run {
+            settings: Settings { quick: true },
+            checks: vec![passing("fem.a"), failed("fem.b", "a check", "the modes failed: no")],
+            family_seconds: vec![("fem", 1.0)],
+        };
+        assert_eq!(run.passed(), 1);
+        let md = report_markdown(&run);
+        assert!(md.contains("- `fem.b`: not computed: the modes failed: no\n"), "{md}");
+        assert!(md.contains("not computed: the modes failed: no | NaN"), "{md}");
+        let json: serde_json::Value = serde_json::from_str(&report_json(&run)).unwrap();
+        assert_eq!(json["checks"][1]["not_run"], "the modes failed: no");
+        assert_eq!(json["checks"][1]["passed"], false);
+        // A check that ran has no `not_run` key: the report of a passing run keeps its bytes.
+        assert!(json["checks"][0].get("not_run").is_none());
+        let table = summary_table(&run.checks);
+        assert!(
+            table.contains("FAIL fem.b") && table.contains("not computed: the modes failed: no"),
+            "{table}"
+        );
+    }
+
+    #[test]
+    fn the_pinned_ids_are_read_from_the_snapshot() {
+        let snap = "---\nsource: tests/verification.rs\nexpression: ids\n---\nfem.a\n\nbem.b\n";
+        assert_eq!(snapshot_body(snap).collect::<Vec<_>>(), ["fem.a", "bem.b"]);
+        let quick = pinned_ids(Settings { quick: true }, None);
+        assert!(quick.len() > 100, "{}", quick.len());
+        for id in &quick {
+            assert!(FAMILIES.iter().any(|f| f.name == family_of(id)), "{id}");
+            assert_eq!(quick.iter().filter(|x| x == &id).count(), 1, "{id} is pinned twice");
+            assert!(!FULL_ONLY.contains(id), "{id}");
+        }
+        let full = pinned_ids(Settings { quick: false }, None);
+        assert_eq!(full.len(), quick.len() + FULL_ONLY.len());
+        let fem = pinned_ids(Settings { quick: true }, Some("fem"));
+        assert!(!fem.is_empty() && fem.iter().all(|id| id.starts_with("fem.")));
+    }
+
+    /// The full setting's extra ids are the HSLM-A trains the quick setting leaves out.
+    #[test]
+    fn the_full_only_ids_are_the_trains_the_quick_setting_leaves_out() {
+        let quick = eurocode::hslm_trains(Settings { quick: true });
+        let extra: Vec<String> = eurocode::hslm_trains(Settings { quick: false })
+            .iter()
+            .filter(|n| !quick.contains(n))
+            .map(|&n| eurocode::hslm_id(n))
+            .collect();
+        assert_eq!(extra, FULL_ONLY);
+    }
 }

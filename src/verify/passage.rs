@@ -8,7 +8,7 @@
 use std::f64::consts::PI;
 
 use super::reference::SimplySupportedBeam;
-use super::{Check, Measure, Settings, check, failed, timed};
+use super::{Check, Measure, NotRun, Settings, Step, check, failed, group, recorded};
 use crate::analysis::footings::FootingResponse;
 use crate::analysis::modal::{Assembled, DampingFit, ModalSolution, assemble_case, damping_fit, solve_until_deck_mode};
 use crate::analysis::passage::{Prepared, SoilModel, Solver, acceleration_cutoff, case_options, transmitted_load};
@@ -104,47 +104,45 @@ fn history_error(computed: &[f64], reference: &[f64]) -> f64 {
 
 pub fn checks(settings: Settings) -> Vec<Check> {
     let mut out = Vec::new();
-    timed(&mut out, |out| fryba(out, settings));
-    timed(&mut out, |out| beam_equivalent(out, settings));
-    timed(&mut out, rigid_track);
-    timed(&mut out, |out| energy(out, settings));
-    timed(&mut out, |out| bridge(out, settings));
-    timed(&mut out, |out| soil(out, settings));
+    group(&mut out, FRYBA, |out| fryba(out, settings));
+    group(&mut out, &beam_equivalent_ids(), |out| beam_equivalent(out, settings));
+    group(&mut out, &rigid_track_ids(), rigid_track);
+    group(&mut out, &[ENERGY], |out| energy(out, settings));
+    group(&mut out, BRIDGE, |out| bridge(out, settings));
+    group(&mut out, &soil_ids(), |out| soil(out, settings));
     out
+}
+
+const SOIL_AT_REST: &str = "passage.soil_starts_at_rest";
+
+/// The speeds of the reduced path against the full one on the soil.
+const SOIL_SPEEDS: [&str; 2] = ["resonance", "away"];
+
+fn soil_reduced_id(name: &str) -> String {
+    format!("passage.soil_reduced_vs_full_{name}")
+}
+
+fn soil_ids() -> Vec<String> {
+    let mut ids = vec![SOIL_AT_REST.to_string()];
+    ids.extend(SOIL_SPEEDS.map(soil_reduced_id));
+    ids
 }
 
 /// On the soil: the static start is at rest (the soil's history filled with its static state),
 /// and the deck's response to a passage against the fixed base.
-fn soil(out: &mut Vec<Check>, settings: Settings) {
-    let id = "passage.soil_starts_at_rest";
+fn soil(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
+    let id = SOIL_AT_REST;
     let (case, mut options) = bridge_case(settings);
-    let Some(block) = case.soil.as_ref() else {
-        out.push(failed(id, "a passage on the soil", "the case has no soil"));
-        return;
-    };
-    let Ok((_, modes, fit)) = crate::analysis::passage::modal_setup(&case) else {
-        out.push(failed(id, "a passage on the soil", "the fixed-base modes"));
-        return;
-    };
+    let block = case.soil.as_ref().step("finding the case's soil")?;
+    let (_, modes, fit) = crate::analysis::passage::modal_setup(&case).step("the fixed-base modes")?;
     let parts = Parts {
         soil: true,
         ..Parts::default()
     };
-    let (Ok(a), Some(Ok(tr))) = (assemble_case(&case, parts), case.train.as_ref().map(train::build)) else {
-        out.push(failed(
-            id,
-            "a passage on the soil",
-            "the model on the soil or the train",
-        ));
-        return;
-    };
-    let mut coupling = match crate::analysis::soil::couple(&a.bridge, &a.system.dofs, block, options.dt) {
-        Ok(c) => c,
-        Err(e) => {
-            out.push(failed(id, "a passage on the soil", &e.0));
-            return;
-        }
-    };
+    let a = assemble_case(&case, parts).step("the model's assembly on the soil")?;
+    let tr = train::build(case.train.as_ref().step("finding the case's train")?).step("building the train")?;
+    let mut coupling =
+        crate::analysis::soil::couple(&a.bridge, &a.system.dofs, block, options.dt).step("coupling the soil")?;
     let response = FootingResponse::new(
         &mut coupling,
         &a.bridge.foundations,
@@ -153,7 +151,7 @@ fn soil(out: &mut Vec<Check>, settings: Settings) {
         &|_| {},
     );
     options.free_vibration = 0.0;
-    let Ok(p) = Prepared::new_on_soil(
+    let p = Prepared::new_on_soil(
         &a,
         &modes,
         &fit,
@@ -161,18 +159,31 @@ fn soil(out: &mut Vec<Check>, settings: Settings) {
         &options,
         SoilModel::BoundaryElements(coupling),
         Solver::Full,
-    ) else {
-        out.push(failed(id, "a passage on the soil", "the passage's set-up"));
-        return;
-    };
+    )
+    .step("the passage's set-up on the soil")?;
     // The train standing on the bridge's approach: nothing moves but what the start itself would
     // set going.
     let steps = 200;
     let speed = 0.0;
-    let Ok(r) = p.run_steps(speed, steps, None) else {
-        out.push(failed(id, "a passage on the soil", "the passage failed"));
-        return;
-    };
+    // The reduced path runs whether the start at rest could be checked or not.
+    recorded(out, &[id], |out| {
+        let r = p
+            .run_steps(speed, steps, None)
+            .step("the passage standing at the start")?;
+        starts_at_rest(out, id, &p, &r, steps);
+        Ok(())
+    });
+    reduced_soil(out, &options, (&a, &modes, &fit, &tr), &p, response)
+}
+
+/// The check of the soil's static start from the passage `r` of `steps` steps at speed 0.
+fn starts_at_rest(
+    out: &mut Vec<Check>,
+    id: &str,
+    p: &Prepared<'_>,
+    r: &crate::analysis::passage::Passage,
+    steps: usize,
+) {
     let h = &r.history;
     let n = steps.min(h.time.len());
     let mut drift = 0.0f64;
@@ -197,7 +208,6 @@ fn soil(out: &mut Vec<Check>, settings: Settings) {
         1e-6,
         "relative to the static displacement: round-off of the coupled step and of the static solve; before the static solve was refined (Woodbury on the nearly singular K of free footings loses digits) this was 1.2e-4, the structure settling to the true equilibrium",
     ));
-    reduced_soil(out, &options, (&a, &modes, &fit, &tr), &p, response);
 }
 
 /// The reduced path on the soil (modes of the structure on the soil's static stiffness, the soil
@@ -210,17 +220,11 @@ fn reduced_soil(
     (a, modes, fit, tr): (&Assembled, &ModalSolution, &DampingFit, &Train),
     full: &Prepared<'_>,
     response: Result<FootingResponse, crate::analysis::AnalysisError>,
-) {
-    let id = |name: &str| format!("passage.soil_reduced_vs_full_{name}");
-    let response = match response {
-        Ok(r) => r,
-        Err(e) => {
-            out.push(failed(&id("resonance"), "the soil reduced to the footings", &e.0));
-            return;
-        }
-    };
+) -> Result<(), NotRun> {
+    let id = soil_reduced_id;
+    let response = response.step("the soil reduced to the footings")?;
     let (length, settled, skew) = (response.length(), response.settled, response.skew);
-    let modal = match Prepared::new_on_soil(
+    let modal = Prepared::new_on_soil(
         a,
         modes,
         fit,
@@ -230,33 +234,23 @@ fn reduced_soil(
         Solver::Modal {
             cutoff: options.modal_cutoff,
         },
-    ) {
-        Ok(p) => p,
-        Err(e) => {
-            out.push(failed(&id("resonance"), "the reduced path on the soil", &e.0));
-            return;
-        }
-    };
+    )
+    .step("the reduced path's set-up on the soil")?;
     let short = Train {
         name: format!("{} (first ten axles, moving forces)", tr.name),
         axles: tr.axles.iter().take(10).cloned().collect(),
         multibody: None,
         ..tr.clone()
     };
-    let (Some((vf, sf)), Some((vm, sm))) = (
-        full.other_level(&short, VehicleModel::Force),
-        modal.other_level(&short, VehicleModel::Force),
-    ) else {
-        out.push(failed(
-            &id("resonance"),
-            "the reduced path on the soil",
-            "the short train",
-        ));
-        return;
-    };
-    let Some(m1) = modes.deck_mode(1) else { return };
+    let (vf, sf) = full
+        .other_level(&short, VehicleModel::Force)
+        .step("the short train's moving forces on the full path")?;
+    let (vm, sm) = modal
+        .other_level(&short, VehicleModel::Force)
+        .step("the short train's moving forces on the reduced path")?;
+    let m1 = modes.deck_mode(1).step("finding the first deck mode")?;
     let v12 = modes.frequencies[m1] * tr.characteristic_distance() / 2.0;
-    for (name, v) in [("resonance", v12), ("away", 0.8 * v12)] {
+    for (name, v) in SOIL_SPEEDS.into_iter().zip([v12, 0.8 * v12]) {
         let steps = full.steps_for(v, short.axle_span());
         let (rf, rm) = match (
             full.run_with(&vf, &sf, &[], v, steps, None),
@@ -264,7 +258,11 @@ fn reduced_soil(
         ) {
             (Ok(f), Ok(m)) => (f, m),
             (Err(e), _) | (_, Err(e)) => {
-                out.push(failed(&id(name), "a passage on the soil", &e.0));
+                out.push(failed(
+                    &id(name),
+                    "a passage on the soil",
+                    &format!("a passage failed: {}", e.0),
+                ));
                 continue;
             }
         };
@@ -282,6 +280,18 @@ fn reduced_soil(
             "the issue's requirement for the reduced path (2 %); it holds three approximations, each measured on the test case with the multibody train at 80 m/s: the footings taken as rigid for the soil (0.2 %), the step response's tail (settled to 1e-3) and the modes up to the cut-off (0.2 %)",
         ));
     }
+    Ok(())
+}
+
+/// The speeds of the mode-acceleration checks.
+const MODE_ACCELERATION_SPEEDS: [&str; 3] = ["resonance", "away", "slow"];
+
+fn mode_acceleration_id(name: &str) -> String {
+    format!("passage.moving_forces_mode_acceleration_{name}")
+}
+
+fn beam_equivalent_ids() -> Vec<String> {
+    MODE_ACCELERATION_SPEEDS.map(mode_acceleration_id).to_vec()
 }
 
 /// Moving forces on the paper's track-bridge against the mode-acceleration solution (Williams
@@ -301,44 +311,28 @@ fn reduced_soil(
 /// 0.6): a 3D deck's midspan deflection is not one sine mode (the bearings' compliance, the
 /// slab's transverse bending under the rails, the higher modes' static share). The beam's value
 /// is still reported beside.
-fn beam_equivalent(out: &mut Vec<Check>, settings: Settings) {
+fn beam_equivalent(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
     let (case, mut options) = bridge_case(settings);
     options.free_vibration = 0.5;
     options.model = VehicleModel::Force;
-    let id = |name: &str| format!("passage.moving_forces_mode_acceleration_{name}");
+    let id = mode_acceleration_id;
     let what = "moving forces against the mode-acceleration solution";
-    let (Ok(a), Some(Ok(tr))) = (
-        assemble_case(&case, Parts::default()),
-        case.train.as_ref().map(train::build),
-    ) else {
-        out.push(failed(&id("away"), what, "the model or the train"));
-        return;
-    };
-    let (Ok(modes), Some(point)) = (
-        solve_until_deck_mode(&a, 12, case.bridge.damping.modes[1], 96),
-        options.points.first().cloned(),
-    ) else {
-        out.push(failed(&id("away"), what, "the modes"));
-        return;
-    };
-    let (Ok(fit), Some(m1)) = (damping_fit(&case.bridge, &modes), modes.deck_mode(1)) else {
-        out.push(failed(&id("away"), what, "the first deck mode"));
-        return;
-    };
-    let Some((phi, omega, zeta, dof)) = mode_at(&a, &modes, &fit, m1, &point) else {
-        out.push(failed(&id("away"), what, "the output point"));
-        return;
-    };
-    let Ok(p) = Prepared::new(&a, &modes, &fit, &tr, &options, Solver::Full) else {
-        out.push(failed(&id("away"), what, "the passage's set-up"));
-        return;
-    };
+    let a = assemble_case(&case, Parts::default()).step("the model's assembly")?;
+    let tr = train::build(case.train.as_ref().step("finding the case's train")?).step("building the train")?;
+    let modes = solve_until_deck_mode(&a, 12, case.bridge.damping.modes[1], 96).step("the modes")?;
+    let point = options
+        .points
+        .first()
+        .cloned()
+        .step("finding the case's output point")?;
+    let fit = damping_fit(&case.bridge, &modes).step("the damping fit")?;
+    let m1 = modes.deck_mode(1).step("finding the first deck mode")?;
+    let (phi, omega, zeta, dof) =
+        mode_at(&a, &modes, &fit, m1, &point).step("finding the first mode at the output point")?;
+    let p = Prepared::new(&a, &modes, &fit, &tr, &options, Solver::Full).step("the passage's set-up")?;
     let n = a.system.dofs.len();
     // The output's static influence line: u = K⁻¹ e_out, read along the rails.
-    let Ok(factor) = crate::fem::sparse::SparseFactor::new(&a.system.k) else {
-        out.push(failed(&id("away"), what, "the static factor of K"));
-        return;
-    };
+    let factor = crate::fem::sparse::SparseFactor::new(&a.system.k).step("the static factor of K")?;
     let mut influence = faer::Col::<f64>::zeros(n);
     influence[dof] = 1.0;
     factor.solve_col_in_place(&mut influence);
@@ -357,10 +351,13 @@ fn beam_equivalent(out: &mut Vec<Check>, settings: Settings) {
     let loads: Vec<(f64, f64)> = p.vehicle.axles.iter().map(|x| (x.offset, x.static_load)).collect();
     let x_bearing = a.bridge.model_x(0.0);
     let v12 = modes.frequencies[m1] * tr.characteristic_distance() / 2.0;
-    for (name, v) in [("resonance", v12), ("away", 0.8 * v12), ("slow", 0.6 * v12)] {
-        let Ok(r) = p.run(v, None) else {
-            out.push(failed(&id(name), what, "the passage failed"));
-            continue;
+    for (name, v) in MODE_ACCELERATION_SPEEDS.into_iter().zip([v12, 0.8 * v12, 0.6 * v12]) {
+        let r = match p.run(v, None) {
+            Ok(r) => r,
+            Err(e) => {
+                out.push(failed(&id(name), what, &format!("the passage failed: {}", e.0)));
+                continue;
+            }
         };
         let u = &r.history.outputs[0][0];
         let u0 = u[0];
@@ -434,6 +431,7 @@ fn beam_equivalent(out: &mut Vec<Check>, settings: Settings) {
             .with_plot(plot),
         );
     }
+    Ok(())
 }
 
 /// The generalised force Σ_wheels F_w vᵀN(x_w) of each vector v (over the model's DOFs) at
@@ -524,9 +522,11 @@ fn mode_at(
     Some((phi, omega, zeta, dof))
 }
 
+const FRYBA: &[&str] = &["passage.fryba_full", "passage.fryba_modal"];
+
 /// One force P crossing the pair of rails at α = 0.6, undamped: the full and the modal path
 /// against Frýba's series.
-fn fryba(out: &mut Vec<Check>, settings: Settings) {
+fn fryba(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
     let span = 20.0;
     let n = if settings.quick { 20 } else { 40 };
     let beam = SimplySupportedBeam {
@@ -543,9 +543,14 @@ fn fryba(out: &mut Vec<Check>, settings: Settings) {
     let t_end = span / speed + 2.0 / f1;
     let p = 100e3;
     let (model, rails) = two_rails(n, span, false);
-    let Ok(sys) = assemble_sparse(&model) else { return };
+    let sys = assemble_sparse(&model).step("assembly")?;
     let rl = whole_rails(&model, &sys.dofs, &rails);
-    let mid = sys.dofs.index((rails[0][n / 2], 2)).ok().flatten().unwrap_or(0);
+    let mid = sys
+        .dofs
+        .index((rails[0][n / 2], 2))
+        .ok()
+        .flatten()
+        .step("finding the rails' midspan DOF")?;
     let train = train::build(&TrainSpec::PointForces {
         name: "one force".into(),
         positions: vec![0.0],
@@ -592,9 +597,11 @@ fn fryba(out: &mut Vec<Check>, settings: Settings) {
         plot.vlines.push((span / speed, "the force leaves the span".into()));
         plot
     };
-    if let Ok(full) = FullStructure::new(&sys.k, &sys.m, zero.clone(), dt, rl.dofs().to_vec(), vec![mid])
-        && let Ok(h) = passage::run(&full, &rl, &vehicle, &stepper, &setup)
-    {
+    // Each path is checked whether the other runs or not.
+    recorded(out, &["passage.fryba_full"], |out| {
+        let full = FullStructure::new(&sys.k, &sys.m, zero.clone(), dt, rl.dofs().to_vec(), vec![mid])
+            .step("the full structure")?;
+        let h = passage::run(&full, &rl, &vehicle, &stepper, &setup).step("the passage on the full path")?;
         out.push(check(
                 "passage.fryba_full",
                 &format!(
@@ -609,10 +616,13 @@ fn fryba(out: &mut Vec<Check>, settings: Settings) {
                 5e-4,
                 "max |w − w_ref| / max |w_ref|, as fem.fryba_deflection: Newmark's period error at T1/2000 on the modes that carry the deflection",
             ).with_plot(fryba_plot("full path", &h.outputs[0][0])));
-    }
+        Ok(())
+    });
     let count = 24;
-    if let Ok((modes, _)) = lowest_modes_sparse(&sys.k, &sys.m, count, SubspaceSettings::default())
-        && let Ok(modal) = ModalStructure::new(
+    recorded(out, &["passage.fryba_modal"], |out| {
+        let (modes, _) =
+            lowest_modes_sparse(&sys.k, &sys.m, count, SubspaceSettings::default()).step("the rails' modes")?;
+        let modal = ModalStructure::new(
             &sys.k,
             &zero,
             modes.shapes.as_ref(),
@@ -621,8 +631,8 @@ fn fryba(out: &mut Vec<Check>, settings: Settings) {
             rl.dofs().to_vec(),
             vec![mid],
         )
-        && let Ok(h) = passage::run(&modal, &rl, &vehicle, &stepper, &setup)
-    {
+        .step("the modal structure")?;
+        let h = passage::run(&modal, &rl, &vehicle, &stepper, &setup).step("the passage on the reduced path")?;
         out.push(check(
             "passage.fryba_modal",
             &format!(
@@ -637,85 +647,89 @@ fn fryba(out: &mut Vec<Check>, settings: Settings) {
             1e-3,
             "the full path's 5e-4 plus the residual flexibility's quasi-static stand-in for modes 13-60 (their dynamic share at α = 0.6 is below 1e-4 of the deflection)",
         ).with_plot(fryba_plot("reduced path", &h.outputs[0][0])));
-    }
+        Ok(())
+    });
+    Ok(())
+}
+
+/// The vehicle levels and contact laws of the rigid track (id suffixes).
+const RIGID_TRACK_CASES: [&str; 3] = ["", "_mass", "_hertz"];
+const RIGID_TRACK_TOTAL: &str = "passage.rigid_track_total_load";
+
+fn rigid_track_id(suffix: &str) -> String {
+    format!("passage.rigid_track_static_loads{suffix}")
+}
+
+fn rigid_track_ids() -> Vec<String> {
+    let mut ids = vec![rigid_track_id(RIGID_TRACK_CASES[0]), RIGID_TRACK_TOTAL.into()];
+    ids.extend(RIGID_TRACK_CASES[1..].iter().map(|s| rigid_track_id(s)));
+    ids
 }
 
 /// The paper's train at 80 m/s on a rigid, smooth track: nothing should move, at either vehicle
 /// level and with either contact law.
-fn rigid_track(out: &mut Vec<Check>) {
+fn rigid_track(out: &mut Vec<Check>) -> Result<(), NotRun> {
     let (model, rails) = two_rails(4, 20.0, true);
-    let Ok(dofs) = crate::fem::model::Dofs::new(&model) else {
-        return;
-    };
+    let dofs = crate::fem::model::Dofs::new(&model).step("the rails' DOFs")?;
     let rl = Rails::new(&model, &dofs, &rails).expect("rails");
-    let Ok(tr) = train::build(&TrainSpec::Library("paper_hst".into())) else {
-        return;
-    };
+    let tr = train::build(&TrainSpec::Library("paper_hst".into())).step("building the paper's train")?;
     let dt = 1e-3;
     let wheel_loads: Vec<f64> = tr.axles.iter().flat_map(|a| [a.static_load / 2.0; 2]).collect();
     let cases = [
         (
-            "",
+            RIGID_TRACK_CASES[0],
             VehicleModel::Multibody,
             Law::Linear {
                 k: PAPER_HERTZ_STIFFNESS,
             },
         ),
         (
-            "_mass",
+            RIGID_TRACK_CASES[1],
             VehicleModel::Mass,
             Law::Linear {
                 k: PAPER_HERTZ_STIFFNESS,
             },
         ),
         (
-            "_hertz",
+            RIGID_TRACK_CASES[2],
             VehicleModel::Multibody,
             Law::hertz_tangent_at(PAPER_HERTZ_STIFFNESS, &wheel_loads),
         ),
     ];
     for (suffix, level, law) in cases {
-        let id = format!("passage.rigid_track_static_loads{suffix}");
-        let Some(vehicle) = Vehicle::new(&tr, level) else {
-            out.push(failed(
-                &id,
-                "contact forces on a rigid track",
-                "the train has no such level",
-            ));
-            continue;
+        let id = rigid_track_id(suffix);
+        // The first case also checks the total load; each case runs whether the others do or not.
+        let ids = if suffix.is_empty() {
+            vec![id.clone(), RIGID_TRACK_TOTAL.into()]
+        } else {
+            vec![id.clone()]
         };
-        let Some(stepper) = VehicleStepper::new(&vehicle, dt, Default::default()) else {
-            out.push(failed(
-                &id,
-                "contact forces on a rigid track",
-                "the train's effective matrix is not positive definite",
-            ));
-            continue;
-        };
-        let hertz = matches!(law, Law::Hertz { .. });
-        let setup = Setup {
-            speed: 80.0,
-            start: 5.0,
-            dt,
-            steps: 2000,
-            law,
-            unevenness: None,
-            record: vec![],
-            energy: false,
-        };
-        let Ok(h) = passage::run(&Rigid, &rl, &vehicle, &stepper, &setup) else {
-            continue;
-        };
-        let worst = h
-            .axle_forces
-            .iter()
-            .zip(&tr.axles)
-            .map(|(f, a)| {
-                f.iter()
-                    .fold(0.0f64, |m, x| m.max((x - a.static_load).abs() / a.static_load))
-            })
-            .fold(0.0, f64::max);
-        out.push(check(
+        recorded(out, &ids, |out| {
+            let vehicle = Vehicle::new(&tr, level).step("the train at this vehicle level")?;
+            let stepper = VehicleStepper::new(&vehicle, dt, Default::default())
+                .step("the train's stepper (its effective matrix is not positive definite)")?;
+            let hertz = matches!(law, Law::Hertz { .. });
+            let setup = Setup {
+                speed: 80.0,
+                start: 5.0,
+                dt,
+                steps: 2000,
+                law,
+                unevenness: None,
+                record: vec![],
+                energy: false,
+            };
+            let h = passage::run(&Rigid, &rl, &vehicle, &stepper, &setup).step("the passage")?;
+            let worst = h
+                .axle_forces
+                .iter()
+                .zip(&tr.axles)
+                .map(|(f, a)| {
+                    f.iter()
+                        .fold(0.0f64, |m, x| m.max((x - a.static_load).abs() / a.static_load))
+                })
+                .fold(0.0, f64::max);
+            out.push(check(
             &id,
             &format!(
                 "contact force of every axle of the paper's train ({}, {} contact) at every step of 2 s at 80 m/s on a rigid smooth track, from the static state of the coupled solve",
@@ -730,9 +744,9 @@ fn rigid_track(out: &mut Vec<Check>) {
             1e-9,
             "max over axles and steps of |F − P| / P: with nothing to excite it the train stays in equilibrium; only round-off of the contact solve (and Newton's 1e-10 tolerance for Hertz) remains",
         ));
-        if suffix.is_empty() {
-            out.push(check(
-                "passage.rigid_track_total_load",
+            if suffix.is_empty() {
+                out.push(check(
+                RIGID_TRACK_TOTAL,
                 "sum of the contact forces at the end of that passage",
                 "the train's weight, g Σ (bodies + bogies + 2 wheelsets), from the masses of Table 1",
                 h.axle_forces.iter().map(|f| f.last().copied().unwrap_or(0.0)).sum::<f64>(),
@@ -742,8 +756,11 @@ fn rigid_track(out: &mut Vec<Check>) {
                 1e-9,
                 "equilibrium of the whole train; round-off of the train's static solve and of the contact solve, as the check above",
             ));
-        }
+            }
+            Ok(())
+        });
     }
+    Ok(())
 }
 
 /// A rigid track: no rail DOFs, nothing moves.
@@ -806,17 +823,17 @@ fn undamped_car() -> Train {
     train::from_cars("one car", "Table 1, undamped", Vec::new(), &[car]).expect("one car")
 }
 
+const ENERGY: &str = "passage.energy_balance";
+
 /// The energy balance of an undamped passage with unevenness; its error at two steps.
-fn energy(out: &mut Vec<Check>, settings: Settings) {
+fn energy(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
     let span = 60.0;
     let n = if settings.quick { 60 } else { 120 };
     let (model, rails) = two_rails(n, span, false);
-    let Ok(sys) = assemble_sparse(&model) else { return };
+    let sys = assemble_sparse(&model).step("assembly")?;
     let rl = whole_rails(&model, &sys.dofs, &rails);
     let tr = undamped_car();
-    let Some(vehicle) = Vehicle::new(&tr, VehicleModel::Multibody) else {
-        return;
-    };
+    let vehicle = Vehicle::new(&tr, VehicleModel::Multibody).step("the car's multibody level")?;
     let profile = Profile::new(&crate::case::Unevenness {
         psd: crate::case::Psd::PowerLaw {
             s0: 2.0 * std::f64::consts::PI * 1e-8,
@@ -831,9 +848,10 @@ fn energy(out: &mut Vec<Check>, settings: Settings) {
     // No damping: the rails have no dashpots, and no Rayleigh term is added.
     let zero: SparseMatrix = combine(&[(0.0, &sys.c)]);
     let speed = 40.0;
-    let run = |dt: f64| -> Option<(f64, passage::Energy)> {
-        let stepper = VehicleStepper::new(&vehicle, dt, Default::default())?;
-        let full = FullStructure::new(&sys.k, &sys.m, zero.clone(), dt, rl.dofs().to_vec(), vec![]).ok()?;
+    let run = |dt: f64| -> Result<(f64, passage::Energy), NotRun> {
+        let stepper = VehicleStepper::new(&vehicle, dt, Default::default()).step("the car's stepper")?;
+        let full = FullStructure::new(&sys.k, &sys.m, zero.clone(), dt, rl.dofs().to_vec(), vec![])
+            .step("the full structure")?;
         let setup = Setup {
             speed,
             start: 30.0,
@@ -846,20 +864,20 @@ fn energy(out: &mut Vec<Check>, settings: Settings) {
             record: vec![],
             energy: true,
         };
-        let h: History = passage::run(&full, &rl, &vehicle, &stepper, &setup).ok()?;
-        let e = h.energy?;
+        let h: History = passage::run(&full, &rl, &vehicle, &stepper, &setup).step("the passage")?;
+        let e = h.energy.step("the passage's energy record")?;
         let scale = e
             .structure
             .abs()
             .max(e.vehicle.abs())
             .max(e.contact.abs())
             .max(e.moving.abs());
-        Some(((e.structure + e.vehicle + e.contact - e.moving).abs() / scale, e))
+        Ok(((e.structure + e.vehicle + e.contact - e.moving).abs() / scale, e))
     };
     let dt = 1e-3;
-    let Some((coarse, e)) = run(dt) else { return };
+    let (coarse, e) = run(dt)?;
     out.push(check(
-        "passage.energy_balance",
+        ENERGY,
         &format!(
             "undamped rails and car, unevenness (λ 1-50 m), {speed} m/s for 0.5 s, Δt = {dt} s: ΔE_structure + ΔE_train + ΔE_contact − ∫ΣF v ∂(u_r + r)/∂x dt (ΔE: {:.1}, {:.1}, {:.2} J; work {:.1} J)",
             e.structure, e.vehicle, e.contact, e.moving
@@ -872,6 +890,7 @@ fn energy(out: &mut Vec<Check>, settings: Settings) {
         2e-3,
         "relative to the largest term: the trapezoidal rule balances each side's energy exactly, so what remains is the quadrature of the moving term and the finite-difference slope of the unevenness (about 3e-5 here); a force applied with the wrong weights, sign or time level breaks the balance by the size of the terms",
     ));
+    Ok(())
 }
 
 /// The case of the paper with its passage options; in quick mode the small test case's mesh.
@@ -912,41 +931,56 @@ fn reduced_against_full(
     )
 }
 
+const BRIDGE: &[&str] = &[
+    "passage.modal_vs_full_resonance",
+    "passage.modal_vs_full_away",
+    HSLM_MODAL,
+    FIG9[0],
+    FIG9[1],
+    FIG9[2],
+    SWEEP,
+];
+const HSLM_MODAL: &str = "passage.hslm_modal_vs_full";
+const FIG9: [&str; 3] = [
+    "passage.fig9_bogie_passing",
+    "passage.fig9_axle_passing",
+    "passage.fig9_differ_above",
+];
+const SWEEP: &str = "passage.sweep_peak_speed";
+
 /// On the paper's track-bridge: the modal path against the full one at and away from resonance,
 /// the moving-force and multibody loads at the passing frequencies, the sweep's peak.
-fn bridge(out: &mut Vec<Check>, settings: Settings) {
+fn bridge(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
     let (case, mut options) = bridge_case(settings);
     options.free_vibration = 0.5;
-    let Ok(a) = assemble_case(&case, Parts::default()) else {
-        return;
-    };
-    let Ok(modes) = solve_until_deck_mode(&a, 12, case.bridge.damping.modes[1], 96) else {
-        return;
-    };
-    let Ok(fit) = damping_fit(&case.bridge, &modes) else {
-        return;
-    };
-    let Some(Ok(tr)) = case.train.as_ref().map(train::build) else {
-        return;
-    };
-    let Some(m1) = modes.deck_mode(1) else { return };
+    let a = assemble_case(&case, Parts::default()).step("the model's assembly")?;
+    let modes = solve_until_deck_mode(&a, 12, case.bridge.damping.modes[1], 96).step("the modes")?;
+    let fit = damping_fit(&case.bridge, &modes).step("the damping fit")?;
+    let tr = train::build(case.train.as_ref().step("finding the case's train")?).step("building the train")?;
+    let m1 = modes.deck_mode(1).step("finding the first deck mode")?;
     let f1 = modes.frequencies[m1];
     // The paper's d (§4.3): the Jacobs bogies 18.7 m apart, the coach length of Fig. 8.
     let d = 18.7;
     let v12 = f1 * d / 2.0;
-    let (Ok(full), Ok(modal)) = (
-        Prepared::new(&a, &modes, &fit, &tr, &options, Solver::Full),
-        Prepared::new(&a, &modes, &fit, &tr, &options, Solver::Modal { cutoff: 100.0 }),
-    ) else {
-        return;
-    };
+    let full = Prepared::new(&a, &modes, &fit, &tr, &options, Solver::Full).step("the full path's set-up")?;
+    let modal = Prepared::new(&a, &modes, &fit, &tr, &options, Solver::Modal { cutoff: 100.0 })
+        .step("the reduced path's set-up")?;
     let cutoff = acceleration_cutoff(&modes);
     for (name, v) in [("resonance", v12), ("away", 0.8 * v12)] {
-        let (Ok(rf), Ok(rm)) = (full.run(v, None), modal.run(v, None)) else {
-            continue;
+        let id = format!("passage.modal_vs_full_{name}");
+        let (rf, rm) = match (full.run(v, None), modal.run(v, None)) {
+            (Ok(f), Ok(m)) => (f, m),
+            (Err(e), _) | (_, Err(e)) => {
+                out.push(failed(
+                    &id,
+                    "the reduced path against the full one",
+                    &format!("a passage failed: {}", e.0),
+                ));
+                continue;
+            }
         };
         out.push(reduced_against_full(
-            &format!("passage.modal_vs_full_{name}"),
+            &id,
             &format!(
                 "max |a| at {} in the band up to {cutoff:.0} Hz, multibody train at {v:.2} m/s ({}), smooth track: reduced path ({}) against the full path ({} DOFs)",
                 options.points[0].name,
@@ -962,46 +996,53 @@ fn bridge(out: &mut Vec<Check>, settings: Settings) {
     // The EN 1991-2 check's passages: an HSLM-A train (400 m, 50 axles) as moving forces at
     // f1·D/2 on both paths, as `analysis eurocode` runs them (another vehicle on the prepared
     // model, its own number of steps).
-    if let Ok(hslm) = train::build(&TrainSpec::Library("hslm_a7".into()))
-        && let (Some((fv, fs)), Some((mv, ms))) = (
-            full.other_level(&hslm, VehicleModel::Force),
-            modal.other_level(&hslm, VehicleModel::Force),
-        )
-    {
+    recorded(out, &[HSLM_MODAL], |out| {
+        let hslm = train::build(&TrainSpec::Library("hslm_a7".into())).step("building HSLM-A7")?;
+        let (fv, fs) = full
+            .other_level(&hslm, VehicleModel::Force)
+            .step("HSLM-A7's moving forces on the full path")?;
+        let (mv, ms) = modal
+            .other_level(&hslm, VehicleModel::Force)
+            .step("HSLM-A7's moving forces on the reduced path")?;
         let v = f1 * crate::train::library::HSLM_A[6].1 / 2.0;
         let length = hslm.axles.iter().fold(0.0f64, |m, x| m.max(x.position));
         let steps = full.steps_for(v, length);
-        if let (Ok(rf), Ok(rm)) = (
-            full.run_with(&fv, &fs, &[], v, steps, None),
-            modal.run_with(&mv, &ms, &[], v, steps, None),
-        ) {
-            out.push(reduced_against_full(
-                "passage.hslm_modal_vs_full",
-                &format!(
-                    "max |a| at {} in the band up to {cutoff:.0} Hz, HSLM-A7 ({} axles, {length:.1} m) as moving forces at \
+        let rf = full
+            .run_with(&fv, &fs, &[], v, steps, None)
+            .step("the full path's passage")?;
+        let rm = modal
+            .run_with(&mv, &ms, &[], v, steps, None)
+            .step("the reduced path's passage")?;
+        out.push(reduced_against_full(
+            HSLM_MODAL,
+            &format!(
+                "max |a| at {} in the band up to {cutoff:.0} Hz, HSLM-A7 ({} axles, {length:.1} m) as moving forces at \
                      f1·D/2 = {v:.2} m/s, {steps} steps: reduced path ({}) against the full path ({} DOFs)",
-                    options.points[0].name,
-                    hslm.axles.len(),
-                    modal.solver_name(),
-                    a.counts.dofs
-                ),
-                FULL_PATH,
+                options.points[0].name,
+                hslm.axles.len(),
+                modal.solver_name(),
+                a.counts.dofs
+            ),
+            FULL_PATH,
             (&rm, &rf),
-                "the issue's requirement for the reduced path (2 %), here on a train twice the paper's and at resonance, \
+            "the issue's requirement for the reduced path (2 %), here on a train twice the paper's and at resonance, \
                  where the build-up over 13 coaches amplifies any error in the modal damping or frequency",
-            ));
-        }
-    }
+        ));
+        Ok(())
+    });
     // Fig. 9: the load passing one sleeper bay at midspan, moving forces against the multibody
     // train, at 80 m/s with unevenness.
     let profile = case.unevenness.as_ref().map(Profile::new);
     let v = 80.0;
-    if let (Ok(mb), Some((fv, fs))) = (
-        modal.run(v, profile.as_ref()),
-        modal.other_level(&tr, VehicleModel::Force),
-    ) && let Ok(mf) = modal.run_vehicle(&fv, &fs, &[], v, None)
-        && let Some((lb, la)) = tr.layout_lengths()
-    {
+    recorded(out, &FIG9, |out| {
+        let mb = modal.run(v, profile.as_ref()).step("the multibody passage")?;
+        let (fv, fs) = modal
+            .other_level(&tr, VehicleModel::Force)
+            .step("the train's moving forces")?;
+        let mf = modal
+            .run_vehicle(&fv, &fs, &[], v, None)
+            .step("the moving-force passage")?;
+        let (lb, la) = tr.layout_lengths().step("the train's bogie and axle distances")?;
         let offsets: Vec<f64> = modal.vehicle.axles.iter().map(|x| x.offset).collect();
         let s = case.track.sleeper.spacing;
         let dt = modal.dt;
@@ -1043,9 +1084,9 @@ fn bridge(out: &mut Vec<Check>, settings: Settings) {
                 .position(|x| (x.centre - c).abs() < 1e-9 * c)
                 .map_or(0.0, |i| b.rms[i])
         };
-        for (name, f) in [("bogie", v / lb), ("axle", v / la)] {
+        for (id, (name, f)) in FIG9.into_iter().zip([("bogie", v / lb), ("axle", v / la)]) {
             out.push(check(
-                &format!("passage.fig9_{name}_passing"),
+                id,
                 &format!(
                     "one-third octave band at f = v/{:.1} m = {f:.1} Hz of the load passing a sleeper bay (averaged over the {} bays of the deck), multibody train with unevenness, {v} m/s",
                     if name == "bogie" { lb } else { la },
@@ -1069,7 +1110,7 @@ fn bridge(out: &mut Vec<Check>, settings: Settings) {
             .collect();
         let mean_db = above.iter().sum::<f64>() / above.len().max(1) as f64;
         out.push(check(
-            "passage.fig9_differ_above",
+            FIG9[2],
             &format!(
                 "mean |level difference| between the multibody and the moving-force load over the {} bands from 63 Hz up (the same averaged load)",
                 above.len()
@@ -1086,7 +1127,8 @@ fn bridge(out: &mut Vec<Check>, settings: Settings) {
             c.error = (3.0 - mean_db).max(0.0);
             c.passed = mean_db >= 3.0;
         }
-    }
+        Ok(())
+    });
     // The sweep's peak near V_1,2.
     let step = 0.5;
     let speeds: Vec<f64> = (-8..=8)
@@ -1094,76 +1136,79 @@ fn bridge(out: &mut Vec<Check>, settings: Settings) {
         .collect();
     // Moving forces: the wheelsets' mass on the deck would lower the loaded bridge's frequency
     // (by about 1.6 % on the small test case's coarse deck), which Eq. 19 leaves out.
-    let Some((fv, fs)) = modal.other_level(&tr, VehicleModel::Force) else {
-        return;
-    };
-    let results: Vec<_> = {
-        use rayon::prelude::*;
-        speeds
-            .par_iter()
-            .filter_map(|&v| modal.run_vehicle(&fv, &fs, &[], v, None).ok())
-            .collect()
-    };
-    // The reference: modal superposition of the modes up to the acceleration band's upper
-    // frequency, each an exact single degree of freedom under its own generalised force, over
-    // the same speeds. Eq. 19's V_1,2 is the first-order estimate of the peak: the spectrum of
-    // one crossing slopes across the resonance, and the higher modes add to the acceleration.
-    let cutoff = acceleration_cutoff(&modes);
-    let mode_peak = options.points.first().map(|point| {
-        let band: Vec<(Vec<f64>, f64, f64, f64)> = (0..modes.omega.len())
-            .filter(|&j| modes.frequencies[j] <= cutoff)
-            .filter_map(|j| mode_at(&a, &modes, &fit, j, point).map(|(phi, w, z, dof)| (phi.clone(), w, z, phi[dof])))
-            .collect();
-        let curve: Vec<(f64, f64)> = {
+    recorded(out, &[SWEEP], |out| {
+        let (fv, fs) = modal
+            .other_level(&tr, VehicleModel::Force)
+            .step("the train's moving forces")?;
+        let results: Vec<_> = {
             use rayon::prelude::*;
             speeds
                 .par_iter()
-                .map(|&v| {
-                    let samples = modal.steps_for(v, modal.train_length) + 1;
-                    let acc = modal_acceleration(&modal, v, samples, &band);
-                    (v, acc.iter().fold(0.0f64, |m, x| m.max(x.abs())))
-                })
-                .collect()
+                .map(|&v| modal.run_vehicle(&fv, &fs, &[], v, None))
+                .collect::<Result<Vec<_>, _>>()
+                .step("a passage of the sweep")?
         };
-        (curve, band.len())
-    });
-    if results.len() == speeds.len()
-        && let Some((mode_peak, band_modes)) = mode_peak
-    {
-        let reference_best = mode_peak
-            .iter()
-            .max_by(|x, y| x.1.total_cmp(&y.1))
-            .map_or(f64::NAN, |x| x.0);
-        let best = results
-            .iter()
-            .max_by(|x, y| {
-                x.peaks[0]
-                    .acceleration_filtered
-                    .total_cmp(&y.peaks[0].acceleration_filtered)
-            })
-            .map_or(0.0, |r| r.speed);
-        let mut plot = Plot::new(
-            format!(
-                "Sweep: peak deck acceleration at {} against speed",
-                options.points[0].name
-            ),
-            "train speed (m/s)",
-            "max |a| (m/s², low-passed)",
-        );
-        plot.series.push(Series::line(
-            "hst, moving forces, reduced path",
-            results.iter().map(|r| r.speed).collect(),
-            results.iter().map(|r| r.peaks[0].acceleration_filtered).collect(),
-        ));
-        plot.series.push(Series {
-            label: format!("modal superposition of the {band_modes} modes up to {cutoff:.0} Hz, each exact"),
-            x: mode_peak.iter().map(|x| x.0).collect(),
-            y: mode_peak.iter().map(|x| x.1).collect(),
-            style: Style::Dashed,
-        });
-        plot.vlines.push((v12, format!("V_1,2 = f1·d/2 = {v12:.2} m/s")));
-        out.push(check(
-            "passage.sweep_peak_speed",
+        // The reference: modal superposition of the modes up to the acceleration band's upper
+        // frequency, each an exact single degree of freedom under its own generalised force, over
+        // the same speeds. Eq. 19's V_1,2 is the first-order estimate of the peak: the spectrum of
+        // one crossing slopes across the resonance, and the higher modes add to the acceleration.
+        let cutoff = acceleration_cutoff(&modes);
+        let point = options.points.first().step("finding the case's output point")?;
+        let (mode_peak, band_modes) = {
+            let band: Vec<(Vec<f64>, f64, f64, f64)> = (0..modes.omega.len())
+                .filter(|&j| modes.frequencies[j] <= cutoff)
+                .filter_map(|j| {
+                    mode_at(&a, &modes, &fit, j, point).map(|(phi, w, z, dof)| (phi.clone(), w, z, phi[dof]))
+                })
+                .collect();
+            let curve: Vec<(f64, f64)> = {
+                use rayon::prelude::*;
+                speeds
+                    .par_iter()
+                    .map(|&v| {
+                        let samples = modal.steps_for(v, modal.train_length) + 1;
+                        let acc = modal_acceleration(&modal, v, samples, &band);
+                        (v, acc.iter().fold(0.0f64, |m, x| m.max(x.abs())))
+                    })
+                    .collect()
+            };
+            (curve, band.len())
+        };
+        {
+            let reference_best = mode_peak
+                .iter()
+                .max_by(|x, y| x.1.total_cmp(&y.1))
+                .map_or(f64::NAN, |x| x.0);
+            let best = results
+                .iter()
+                .max_by(|x, y| {
+                    x.peaks[0]
+                        .acceleration_filtered
+                        .total_cmp(&y.peaks[0].acceleration_filtered)
+                })
+                .map_or(0.0, |r| r.speed);
+            let mut plot = Plot::new(
+                format!(
+                    "Sweep: peak deck acceleration at {} against speed",
+                    options.points[0].name
+                ),
+                "train speed (m/s)",
+                "max |a| (m/s², low-passed)",
+            );
+            plot.series.push(Series::line(
+                "hst, moving forces, reduced path",
+                results.iter().map(|r| r.speed).collect(),
+                results.iter().map(|r| r.peaks[0].acceleration_filtered).collect(),
+            ));
+            plot.series.push(Series {
+                label: format!("modal superposition of the {band_modes} modes up to {cutoff:.0} Hz, each exact"),
+                x: mode_peak.iter().map(|x| x.0).collect(),
+                y: mode_peak.iter().map(|x| x.1).collect(),
+                style: Style::Dashed,
+            });
+            plot.vlines.push((v12, format!("V_1,2 = f1·d/2 = {v12:.2} m/s")));
+            out.push(check(
+            SWEEP,
             &format!(
                 "speed of the largest max |a| at {} of a sweep every {step} m/s from {:.1} to {:.1} m/s (moving forces of the paper's train, reduced path); \
                  V_1,2 = f1 d / 2 (paper Eq. 19, f1 = {f1:.3} Hz, d = 18.7 m) is {v12:.2} m/s, {:+.2} % from the peak",
@@ -1186,5 +1231,8 @@ fn bridge(out: &mut Vec<Check>, settings: Settings) {
             "one speed step: both are read on the same grid, and near the peak neighbouring speeds differ by less than \
              the higher modes add to the band-limited acceleration",
         ).with_plot(plot));
-    }
+        }
+        Ok(())
+    });
+    Ok(())
 }

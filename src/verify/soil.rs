@@ -22,7 +22,7 @@ use crate::fem::newmark::NewmarkParams;
 use crate::fem::sparse::{SparseNewmark, assemble_sparse};
 
 use super::rigid_footing::rigid_rectangle_vertical_extrapolated;
-use super::{Check, Measure, Settings, check, timed};
+use super::{Check, Measure, NotRun, Settings, Step, check, group, timed};
 
 /// The paper's soil, density assumed 1900 kg/m³.
 const MEDIUM: Medium = crate::bem::kernels::PAPER_SOIL;
@@ -158,9 +158,9 @@ pub fn checks(settings: Settings) -> Vec<Check> {
     ));
     });
 
-    timed(&mut out, |out| {
+    group(&mut out, &["soil.coupled_block"], |out| {
         // A stiff FE block on the BEM soil against the BEM's rigid footprint.
-        let (coupled, alone) = block_static();
+        let (coupled, alone) = block_static()?;
         out.push(check(
         "soil.coupled_block",
         "static vertical stiffness of a stiff 2 m × 2 m × 1 m FE block standing on the BEM soil (step load, late time), 1 m elements",
@@ -173,22 +173,27 @@ pub fn checks(settings: Settings) -> Vec<Check> {
         "the block (E = 3e13 Pa) is 10⁴ times stiffer than the soil under it: its own compression is below 1e-4; \
          the rest is the late-time average",
     ));
+        Ok(())
     });
 
-    timed(&mut out, |out| {
-        // The same block, heavy, in free vertical vibration on the soil after a short blow.
-        let density = 1e5;
-        let steps = if settings.quick { 800 } else { 1600 };
-        if let Some((x, dt, m)) = block_on_soil(density, steps, &|step| if step <= 2 { -1e6 } else { 0.0 }) {
-            let decay = crate::signal::identify::free_decay(&x, dt, 3);
-            let impedance = Impedance::rigid_square();
-            let start = decay
-                .as_ref()
-                .map_or(100.0, |d| 2.0 * std::f64::consts::PI * d.frequency);
-            let (omega, zeta) = impedance.sdof(m, start);
-            let a0 = omega * 1.0 / MEDIUM.cs;
-            let peaks = decay.as_ref().map_or(0, |d| d.peaks_used);
-            out.push(check(
+    group(
+        &mut out,
+        &["soil.coupled_block_frequency", "soil.coupled_block_damping"],
+        |out| {
+            // The same block, heavy, in free vertical vibration on the soil after a short blow.
+            let density = 1e5;
+            let steps = if settings.quick { 800 } else { 1600 };
+            let (x, dt, m) = block_on_soil(density, steps, &|step| if step <= 2 { -1e6 } else { 0.0 })?;
+            {
+                let decay = crate::signal::identify::free_decay(&x, dt, 3);
+                let impedance = Impedance::rigid_square();
+                let start = decay
+                    .as_ref()
+                    .map_or(100.0, |d| 2.0 * std::f64::consts::PI * d.frequency);
+                let (omega, zeta) = impedance.sdof(m, start);
+                let a0 = omega * 1.0 / MEDIUM.cs;
+                let peaks = decay.as_ref().map_or(0, |d| d.peaks_used);
+                out.push(check(
             "soil.coupled_block_frequency",
             &format!(
                 "vertical natural frequency of a 400 t rigid block (2 m × 2 m) on the BEM soil, free decay of the coupled \
@@ -203,7 +208,7 @@ pub fn checks(settings: Settings) -> Vec<Check> {
             "the SDOF reading of a frequency-dependent impedance is exact to O(ζ²) ≈ 1 % of the damping's effect; the \
              free-decay fit",
         ));
-            out.push(check(
+                out.push(check(
             "soil.coupled_block_damping",
             "radiation damping ratio of the same block, free decay of the coupled march",
             "ζ = Im S(ω)/(2mω²), the BEM alone's impedance (the coupling's time alignment: read at t_n its force lags by \
@@ -215,8 +220,10 @@ pub fn checks(settings: Settings) -> Vec<Check> {
             0.03,
             "O(ζ²) of the SDOF reading at ζ ≈ 0.09 and the log-decrement fit over a decaying record",
         ));
-        }
-    });
+            }
+            Ok(())
+        },
+    );
 
     out
 }
@@ -229,7 +236,7 @@ fn fmt4(v: f64) -> String {
 /// given density on the soil of 1 m elements and 1 m of free surface, marched under the top
 /// load `load(step)` (N, vertical, spread over the top nodes) for `steps` steps at β = 0.5.
 /// Returns the mean vertical displacement of the base nodes per step, the step and the mass.
-fn block_on_soil(density: f64, steps: usize, load: &dyn Fn(usize) -> f64) -> Option<(Vec<f64>, f64, f64)> {
+fn block_on_soil(density: f64, steps: usize, load: &dyn Fn(usize) -> f64) -> Result<(Vec<f64>, f64, f64), NotRun> {
     let h = 1.0;
     let extent = 1.0;
     let beta = 0.5;
@@ -253,7 +260,7 @@ fn block_on_soil(density: f64, steps: usize, load: &dyn Fn(usize) -> f64) -> Opt
             .collect(),
         fixed: false,
     };
-    let sys = assemble_sparse(&model).ok()?;
+    let sys = assemble_sparse(&model).step("the block's assembly")?;
     let soil = Soil {
         cs: MEDIUM.cs,
         cp: MEDIUM.cp,
@@ -264,7 +271,8 @@ fn block_on_soil(density: f64, steps: usize, load: &dyn Fn(usize) -> f64) -> Opt
         element_size: h,
         extent,
     };
-    let mut coupling = couple_foundations(std::slice::from_ref(&foundation), &sys.dofs, &soil, dt).ok()?;
+    let mut coupling =
+        couple_foundations(std::slice::from_ref(&foundation), &sys.dofs, &soil, dt).step("coupling the soil")?;
     let dofs = sys.dofs.len();
     let zero = Col::<f64>::zeros(dofs);
     let mut nm = SparseNewmark::with_interface(
@@ -278,7 +286,7 @@ fn block_on_soil(density: f64, steps: usize, load: &dyn Fn(usize) -> f64) -> Opt
         &zero,
         Some(coupling.stiffness.clone()),
     )
-    .ok()?;
+    .step("the coupled Newmark integrator")?;
     let top: Vec<usize> = (0..=n)
         .flat_map(|j| (0..=n).map(move |i| (i, j)))
         .filter_map(|(i, j)| sys.dofs.index((grid.node(i, j, 2), 2)).ok().flatten())
@@ -301,23 +309,21 @@ fn block_on_soil(density: f64, steps: usize, load: &dyn Fn(usize) -> f64) -> Opt
         coupling.advance(&nm.u);
         settlement.push(base.iter().map(|&d| nm.u[d]).sum::<f64>() / base.len() as f64);
     }
-    Some((settlement, coupling.dt, density * 4.0))
+    Ok((settlement, coupling.dt, density * 4.0))
 }
 
 /// The static stiffness F/w̄ of the stiff block on the soil (late time of a load ramped over 10
 /// steps) and F/w of the BEM's rigid footprint on the same mesh.
-fn block_static() -> (f64, f64) {
+fn block_static() -> Result<(f64, f64), NotRun> {
     let load = -1e6;
     let dt = 0.5 / MEDIUM.cp;
     let diameter = 2.0 * 2.0 * std::f64::consts::SQRT_2;
     let steps = 10 + 5 * (diameter / (MEDIUM.cs * dt)).ceil() as usize;
-    let Some((settlement, _, _)) = block_on_soil(2500.0, steps, &|step| load * (step as f64 / 10.0).min(1.0)) else {
-        return (f64::NAN, 1.0);
-    };
+    let (settlement, _, _) = block_on_soil(2500.0, steps, &|step| load * (step as f64 / 10.0).min(1.0))?;
     let tail = &settlement[steps - steps / 10..];
     let w = tail.iter().sum::<f64>() / tail.len() as f64;
     let (alone, _) = rigid_square(1.0, 1.0, 0.5);
-    (load / w, alone)
+    Ok((load / w, alone))
 }
 
 /// The vertical impedance of the rigid footprint [−1, 1]² on the BEM alone (1 m elements, 1 m of

@@ -338,11 +338,12 @@ fn all(out: &mut Vec<Check>) {
             ((k * k + (c * w).powi(2)) / ((k - m * w * w).powi(2) + (c * w).powi(2))).sqrt()
         };
         let freqs = [0.3, 0.8, 0.9, 1.2, 2.0, 5.0, 20.0];
-        let t = dynamics::transmissibility(&mb, 0, 0, &freqs).unwrap_or_default();
-        let err = t
-            .iter()
-            .map(|x| (x.body - sdof(x.frequency)).abs() / sdof(x.frequency))
-            .fold(0.0, f64::max);
+        // An empty transmissibility would pass: a failed one is NaN, which fails.
+        let err = dynamics::transmissibility(&mb, 0, 0, &freqs).map_or(f64::NAN, |t| {
+            t.iter()
+                .map(|x| (x.body - sdof(x.frequency)).abs() / sdof(x.frequency))
+                .fold(0.0, f64::max)
+        });
         out.push(check(
             "train.transmissibility_sdof",
             "body transmissibility of a car on a rigid primary at 0.3-20 Hz",
