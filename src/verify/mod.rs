@@ -528,13 +528,30 @@ pub fn run_timed(settings: Settings, only: Option<&str>) -> Run {
 /// check ([`pinned_ids`]) the family did not produce is added as failed ([`MISSING`]), and so is
 /// an id it produced twice, so `hst verify` fails when a check vanishes.
 pub fn run_reporting(settings: Settings, only: Option<&str>, done: &mut dyn FnMut(&str, &[Check])) -> Run {
+    run_families(
+        FAMILIES,
+        settings,
+        only,
+        &|family| pinned_ids(settings, Some(family)),
+        done,
+    )
+}
+
+/// [`run_reporting`] over `families`, each checked against its ids in `pinned`.
+fn run_families(
+    families: &[Family],
+    settings: Settings,
+    only: Option<&str>,
+    pinned: &dyn Fn(&str) -> Vec<&'static str>,
+    done: &mut dyn FnMut(&str, &[Check]),
+) -> Run {
     let mut checks = Vec::new();
     let mut family_seconds = Vec::new();
-    for fam in FAMILIES.iter().filter(|f| only.is_none_or(|o| o == f.name)) {
+    for fam in families.iter().filter(|f| only.is_none_or(|o| o == f.name)) {
         let start = Instant::now();
         let first = checks.len();
         checks.extend((fam.run)(settings));
-        let failures = pinning_failures(&pinned_ids(settings, Some(fam.name)), &checks[first..]);
+        let failures = pinning_failures(&pinned(fam.name), &checks[first..]);
         checks.extend(failures);
         family_seconds.push((fam.name, start.elapsed().as_secs_f64()));
         done(fam.name, &checks[first..]);
@@ -842,6 +859,35 @@ mod tests {
         // Nothing to add when every pinned check is there once (an unpinned one is the test's
         // business: `tests/verification.rs`).
         assert!(pinning_failures(&["fem.a", "fem.d"], &[passing("fem.d"), passing("fem.a")]).is_empty());
+    }
+
+    /// A family whose second check vanished and whose first is there twice.
+    fn one_check_twice(_: Settings) -> Vec<Check> {
+        vec![passing("fem.a"), passing("fem.a")]
+    }
+
+    #[test]
+    fn a_run_without_a_pinned_check_fails() {
+        let families = [Family {
+            name: "fem",
+            doc: "",
+            run: one_check_twice,
+        }];
+        let mut seen = Vec::new();
+        let run = run_families(
+            &families,
+            Settings { quick: true },
+            None,
+            &|_| vec!["fem.a", "fem.b"],
+            &mut |family, checks| seen.push((family.to_string(), checks.len())),
+        );
+        assert_eq!(ids(&run.checks), ["fem.a", "fem.a", "fem.b", "fem.a"]);
+        // `hst verify` exits 1 unless every check passed.
+        assert_eq!(run.passed(), 2);
+        assert_eq!(seen, [("fem".to_string(), 4)]);
+        assert_eq!(run.checks[2].not_run.as_deref(), Some(MISSING));
+        let md = report_markdown(&run);
+        assert!(md.contains(&format!("- `fem.b`: not computed: {MISSING}\n")), "{md}");
     }
 
     #[test]
