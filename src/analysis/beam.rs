@@ -706,6 +706,7 @@ fn eurocode_output(
             factor: 4.0 / 3.0,
             run: Box::new(rerun),
         }],
+        error_seconds: 0.0,
     };
     write_report(&report, &speeds, &results, out)
 }

@@ -85,6 +85,8 @@ pub(crate) struct Report<'a> {
     pub seconds: f64,
     /// The refinements the governing values are re-run with, for their error estimates.
     pub refinements: Vec<Refinement<'a>>,
+    /// Seconds spent preparing the refinements (their runs are timed in `write_report`).
+    pub error_seconds: f64,
 }
 
 /// The mass per length of the simply supported beam whose first mode has the deck's first mode's
@@ -286,6 +288,7 @@ pub(super) fn eurocode_analysis(
     // The error estimates: the governing cases again at dt/2 and, on the reduced path, with the
     // modal cutoff raised by half.
     log("eurocode: the error estimates' structure paths (dt/2, and a higher modal cutoff)");
+    let error_started = std::time::Instant::now();
     let half = PassageOptions {
         dt: check.dt / 2.0,
         ..options.clone()
@@ -358,6 +361,7 @@ pub(super) fn eurocode_analysis(
         ),
         seconds,
         refinements,
+        error_seconds: error_started.elapsed().as_secs_f64(),
     };
     write_report(&report, &speeds, &results, out)
 }
@@ -400,6 +404,7 @@ pub(crate) fn write_report(
     // Refined runs already made: (refinement, train, speed index, peaks at every point).
     #[allow(clippy::type_complexity)]
     let mut cache: Vec<(String, usize, usize, Vec<(f64, f64)>)> = Vec::new();
+    let mut error_seconds = report.error_seconds;
     for (pi, point) in points.iter().enumerate() {
         let env = envelope_of(results, speeds.len(), |r, k| r.peaks[k][pi].0);
         let env_u = envelope_of(results, speeds.len(), |r, k| r.peaks[k][pi].1);
@@ -422,7 +427,9 @@ pub(crate) fn write_report(
                 let refined = match cache.iter().find(|c| c.0 == r.name && c.1 == t && c.2 == k) {
                     Some(c) => c.3.clone(),
                     None => {
+                        let started = std::time::Instant::now();
                         let p = (r.run)(t, speeds[k])?;
+                        error_seconds += started.elapsed().as_secs_f64();
                         cache.push((r.name.clone(), t, k, p.clone()));
                         p
                     }
@@ -615,7 +622,7 @@ pub(crate) fn write_report(
     out.file(format!("{label}.md"), text.clone());
     let _ = writeln!(
         out.text,
-        "{label}: EN 1991-2 check, {} trains × {} speeds in {:.1} s; see {label}.md",
+        "{label}: EN 1991-2 check, {} trains × {} speeds in {:.1} s, the error estimate in {error_seconds:.1} s; see {label}.md",
         results.len(),
         speeds.len(),
         report.seconds
@@ -630,7 +637,8 @@ pub(crate) fn write_report(
         label.clone(),
         serde_json::json!({
             "kind": "eurocode", "f1": f1, "counted_frequency": counted, "damping": report.damping_text,
-            "speeds": speeds.len(), "seconds": report.seconds, "points": summary_points,
+            "speeds": speeds.len(), "seconds": report.seconds, "error_estimate_seconds": error_seconds,
+            "points": summary_points,
         }),
     );
     Ok(())

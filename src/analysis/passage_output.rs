@@ -566,6 +566,8 @@ struct Curve {
     /// The largest band-limited acceleration's numerical error at the first point, m/s², and its
     /// parts (what was refined, the difference times its factor); `None` where not estimated.
     error: Option<(f64, Vec<(String, f64)>)>,
+    /// Seconds the error estimate took (its prepared paths and passages).
+    error_seconds: f64,
 }
 
 impl Curve {
@@ -616,6 +618,7 @@ fn sweep_curve(
         prepare_seconds,
         sweep_seconds: started.elapsed().as_secs_f64(),
         error: None,
+        error_seconds: 0.0,
     })
 }
 
@@ -639,6 +642,7 @@ fn curve_error<'a>(
         "sweep: the error estimate at {} m/s (dt/2 and a higher modal cutoff)",
         speeds[k]
     ));
+    let started = std::time::Instant::now();
     let mut refinements = vec![(
         format!(
             "dt/2 = {} (Richardson, order 2)",
@@ -667,6 +671,7 @@ fn curve_error<'a>(
         parts.push((name, factor * (a0[k] - r.peaks[0].acceleration_filtered).abs()));
     }
     curve.error = Some((parts.iter().map(|p| p.1).sum(), parts));
+    curve.error_seconds = started.elapsed().as_secs_f64();
     Ok(())
 }
 
@@ -791,7 +796,8 @@ fn report_curve(
             Some((_, parts)) => {
                 let _ = writeln!(
                     out.text,
-                    "    numerical error of the largest, by re-running its passage: {}",
+                    "    numerical error of the largest, by re-running its passage ({:.1} s): {}",
+                    curve.error_seconds,
                     parts
                         .iter()
                         .map(|(name, e)| format!("{name}: {e:.2e} m/s²"))
@@ -949,7 +955,7 @@ pub(super) fn sweep_analysis(
                 "acceleration_band_hz": curve.cutoff,
                 "max_az_band_m_s2": a0,
                 "largest_error_m_s2": curve.error.as_ref().map(|e| json!({"error": e.0, "parts": e.1})),
-                "seconds": {"prepare": curve.prepare_seconds, "passages": curve.sweep_seconds},
+                "seconds": {"prepare": curve.prepare_seconds, "passages": curve.sweep_seconds, "error_estimate": curve.error_seconds},
             }),
         ));
     }

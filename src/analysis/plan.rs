@@ -429,9 +429,9 @@ pub fn plan_deck(case: &mut Case, spans: &Spans, limits: &Limits) -> Plan {
         return plan;
     }
     // Calibrated on one measurement: the paper's bridge (15 638 DOFs, estimated 29 102) peaked
-    // at 1.09 GB for its modes and an HSLM-A4 sweep on the modal path (`/usr/bin/time -v`,
-    // BENCHMARKS.md): 37 kB an estimated DOF.
-    let model_memory = dofs * 8.0 * 4700.0;
+    // at 1.40 GB for its modes and an HSLM-A4 sweep on the modal path with its error estimate
+    // (three prepared paths; `/usr/bin/time -v`, BENCHMARKS.md): 48 kB an estimated DOF.
+    let model_memory = dofs * 8.0 * 6000.0;
     let element = case.bridge.mesh.element_size.min(case.track.sleeper.spacing);
     let length = case.bridge.span + 2.0 * case.track.approach;
     let train = case.train.clone();
