@@ -189,7 +189,13 @@ pub fn run_case_with(
                         a.counts.dofs
                     ));
                     let r = receptance::run(a, &reference, &fit, *load, *pulse, *duration, *dt, points, None)?;
+                    // The numerical error: the same record at dt/2 (Richardson, order 2).
+                    log("receptance: the error estimate at dt/2");
+                    let started = std::time::Instant::now();
+                    let half = receptance::run(a, &reference, &fit, *load, *pulse, *duration, dt / 2.0, points, None)?;
+                    let error = receptance_error(&r, &half, *dt, started.elapsed().as_secs_f64());
                     receptance_output(label, "fixed base", &r, &mut out);
+                    receptance_error_output(label, &error, &mut out);
                     fixed = Some(r);
                 }
                 if *soil != SoilSetting::Off {
@@ -651,6 +657,54 @@ fn receptance_output(label: &str, what: &str, r: &receptance::Receptance, out: &
         m.insert("not_identified".into(), json!(note));
     }
     out.summary.insert(label.to_string(), entry);
+}
+
+/// The numerical error of a receptance's results, from the same record at dt/2: 4/3 of each
+/// difference (Richardson for the average-acceleration scheme, of order 2).
+#[derive(Clone, Debug, serde::Serialize)]
+struct ReceptanceError {
+    refined_dt_s: f64,
+    peak_frequency_hz: f64,
+    decay_frequency_hz: Option<f64>,
+    decay_zeta: Option<f64>,
+    peak_abs_uz_m: f64,
+    seconds: f64,
+}
+
+fn receptance_error(r: &receptance::Receptance, half: &receptance::Receptance, dt: f64, seconds: f64) -> ReceptanceError {
+    let e = |a: f64, b: f64| 4.0 / 3.0 * (a - b).abs();
+    let peak = |r: &receptance::Receptance| {
+        r.histories
+            .first()
+            .map_or(f64::NAN, |(_, h)| h.iter().fold(0.0f64, |m, v| m.max(v.abs())))
+    };
+    let (a, b) = (&r.identified, &half.identified);
+    ReceptanceError {
+        refined_dt_s: dt / 2.0,
+        peak_frequency_hz: e(a.peak_frequency, b.peak_frequency),
+        decay_frequency_hz: a.decay_frequency.zip(b.decay_frequency).map(|(x, y)| e(x, y)),
+        decay_zeta: a.decay_zeta.zip(b.decay_zeta).map(|(x, y)| e(x, y)),
+        peak_abs_uz_m: e(peak(r), peak(half)),
+        seconds,
+    }
+}
+
+fn receptance_error_output(label: &str, e: &ReceptanceError, out: &mut RunOutput) {
+    let opt = |v: Option<f64>, scale: f64, unit: &str| v.map_or("-".to_string(), |v| format!("± {:.1e}{unit}", v * scale));
+    let _ = writeln!(
+        out.text,
+        "  numerical error (the record again at dt/2 = {} s, Richardson, {:.1} s): free decay f1 {}, ζ {}, \
+         spectrum peak ± {:.1e} Hz, peak |u_z| ± {:.1e} m",
+        e.refined_dt_s,
+        e.seconds,
+        opt(e.decay_frequency_hz, 1.0, " Hz"),
+        opt(e.decay_zeta, 100.0, " points"),
+        e.peak_frequency_hz,
+        e.peak_abs_uz_m
+    );
+    if let Some(entry) = out.summary.get_mut(label).and_then(|v| v.as_object_mut()) {
+        entry.insert("numerical_error".into(), json!(e));
+    }
 }
 
 /// The receptance on the soil (the model rebuilt with free footing bases), with the fixed-base

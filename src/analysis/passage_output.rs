@@ -187,6 +187,8 @@ pub(super) fn passage_analysis(
         prepared.start - a.bridge.overhang
     );
     let mut summary = Vec::new();
+    // The governing speed: the largest band-limited acceleration at the first point.
+    let mut governing: Option<(f64, f64)> = None;
     for &v in speeds {
         log(&format!("passage: {v} m/s, {} steps", prepared.steps(v)));
         let smooth = prepared.run(v, None)?;
@@ -195,6 +197,11 @@ pub(super) fn passage_analysis(
             None => None,
         };
         let main = total.as_ref().unwrap_or(&smooth);
+        if let Some(first) = main.peaks.first()
+            && governing.is_none_or(|g| first.acceleration_filtered > g.1)
+        {
+            governing = Some((v, first.acceleration_filtered));
+        }
         let tag = format!("{label}-{}", speed_tag(v));
         let h = &main.history;
         let dt = prepared.dt;
@@ -516,18 +523,82 @@ pub(super) fn passage_analysis(
             "lost_contact_steps": h.lost_steps,
         }));
     }
-    out.summary.insert(
-        label.to_string(),
-        json!({
-            "kind": "passage",
-            "train": train.name,
-            "model": format!("{:?}", options.model),
-            "solver": prepared.solver_name(),
-            "acceleration_band_hz": prepared.cutoff,
-            "speeds": summary,
-        }),
-    );
+    // The numerical error of the governing passage (fixed base): it runs again at dt/2 and, on
+    // the modal path, with the modal cutoff raised by half.
+    let mut governing_error = None;
+    if let Some((v, value)) = governing {
+        let make = |o: &PassageOptions| Prepared::new(a, modes, fit, &train, o, Solver::of(o));
+        let (error, parts, seconds) = governing_error_of(v, value, profile.as_ref(), options, &make, log)?;
+        let _ = writeln!(
+            out.text,
+            "  numerical error at the governing speed {v} m/s, {}: max |a| {value:.3} ± {error:.3} m/s² in band, by \
+             re-running it ({seconds:.1} s): {}",
+            prepared.points[0].name,
+            parts
+                .iter()
+                .map(|(name, e)| format!("{name}: {e:.2e} m/s²"))
+                .collect::<Vec<_>>()
+                .join("; ")
+        );
+        governing_error = Some(json!({"speed_m_s": v, "point": prepared.points[0].name, "max_az_band_m_s2": value,
+            "error": error, "parts": parts, "seconds": seconds}));
+    }
+    let mut entry = json!({
+        "kind": "passage",
+        "train": train.name,
+        "model": format!("{:?}", options.model),
+        "solver": prepared.solver_name(),
+        "acceleration_band_hz": prepared.cutoff,
+        "speeds": summary,
+    });
+    if let (Some(g), Some(m)) = (governing_error, entry.as_object_mut()) {
+        m.insert("governing_error".into(), g);
+    }
+    out.summary.insert(label.to_string(), entry);
     Ok(())
+}
+
+/// The error of one passage's band-limited peak at the first point (`value`, at speed `v`): the
+/// passage again at dt/2 (4/3 of the difference, Richardson for order 2) and, on the modal path,
+/// with the modal cutoff raised by half (the difference). Returns the error, its parts and the
+/// seconds it took.
+#[allow(clippy::type_complexity)]
+fn governing_error_of<'a>(
+    v: f64,
+    value: f64,
+    profile: Option<&Profile>,
+    options: &PassageOptions,
+    make: &dyn Fn(&PassageOptions) -> Result<Prepared<'a>, AnalysisError>,
+    log: &mut dyn FnMut(&str),
+) -> Result<(f64, Vec<(String, f64)>, f64), AnalysisError> {
+    log(&format!("the error estimate at {v} m/s (dt/2 and a higher modal cutoff)"));
+    let started = std::time::Instant::now();
+    let mut refinements = vec![(
+        format!("dt/2 = {} (Richardson, order 2)", super::plan::seconds_text(options.dt / 2.0)),
+        4.0 / 3.0,
+        PassageOptions {
+            dt: options.dt / 2.0,
+            ..options.clone()
+        },
+    )];
+    if options.solver == SolverChoice::Modal {
+        refinements.push((
+            format!("modal cutoff {} Hz", 1.5 * options.modal_cutoff),
+            1.0,
+            PassageOptions {
+                modal_cutoff: 1.5 * options.modal_cutoff,
+                ..options.clone()
+            },
+        ));
+    }
+    let mut parts = Vec::new();
+    for (name, factor, refined) in refinements {
+        let p = make(&refined)?;
+        let r = p.run(v, profile)?;
+        let refined_value = r.peaks.first().map_or(f64::NAN, |p| p.acceleration_filtered);
+        parts.push((name, factor * (value - refined_value).abs()));
+    }
+    Ok((parts.iter().map(|p| p.1).sum(), parts, started.elapsed().as_secs_f64()))
 }
 
 /// Local maxima of `y` above `floor`, as indices.
@@ -622,10 +693,9 @@ fn sweep_curve(
     })
 }
 
-/// The numerical error of a curve's largest band-limited acceleration at the first point: its
-/// passage again at dt/2 (Richardson for a scheme of order 2: 4/3 of the difference) and, on the
-/// modal path, with the modal cutoff raised by half (the difference). Only the governing passage
-/// runs again, on two more prepared paths.
+/// The numerical error of a curve's largest band-limited acceleration at the first point
+/// ([`governing_error_of`] of its passage). Only the governing passage runs again, on two more
+/// prepared paths.
 fn curve_error<'a>(
     curve: &mut Curve,
     speeds: &[f64],
@@ -638,40 +708,9 @@ fn curve_error<'a>(
     let Some(k) = (0..a0.len()).max_by(|&x, &y| a0[x].total_cmp(&a0[y])) else {
         return Ok(());
     };
-    log(&format!(
-        "sweep: the error estimate at {} m/s (dt/2 and a higher modal cutoff)",
-        speeds[k]
-    ));
-    let started = std::time::Instant::now();
-    let mut refinements = vec![(
-        format!(
-            "dt/2 = {} (Richardson, order 2)",
-            super::plan::seconds_text(options.dt / 2.0)
-        ),
-        4.0 / 3.0,
-        PassageOptions {
-            dt: options.dt / 2.0,
-            ..options.clone()
-        },
-    )];
-    if options.solver == SolverChoice::Modal {
-        refinements.push((
-            format!("modal cutoff {} Hz", 1.5 * options.modal_cutoff),
-            1.0,
-            PassageOptions {
-                modal_cutoff: 1.5 * options.modal_cutoff,
-                ..options.clone()
-            },
-        ));
-    }
-    let mut parts = Vec::new();
-    for (name, factor, refined) in refinements {
-        let p = make(&refined)?;
-        let r = p.run(speeds[k], profile)?;
-        parts.push((name, factor * (a0[k] - r.peaks[0].acceleration_filtered).abs()));
-    }
-    curve.error = Some((parts.iter().map(|p| p.1).sum(), parts));
-    curve.error_seconds = started.elapsed().as_secs_f64();
+    let (error, parts, seconds) = governing_error_of(speeds[k], a0[k], profile, options, make, log)?;
+    curve.error = Some((error, parts));
+    curve.error_seconds = seconds;
     Ok(())
 }
 
