@@ -2,7 +2,7 @@
 //! Kelvin solution they must sum to, and the time marching against Lamb's problem for a patch
 //! step load (Kausel's closed form, `verify::lamb`, convolved over the same interpolated load).
 
-use super::{Check, Measure, NotRun, Settings, Step, check, group, timed};
+use super::{Check, Measure, NotRun, Settings, Step, check, group, nan_max, timed};
 use crate::bem::element::{AdaptiveRule, SurfaceMesh, gauss_legendre, surface_mesh, surface_point};
 use crate::bem::kernels::{
     Medium, PAPER_SOIL, distance, g_kernel, h_kernel, kelvin_displacement, kelvin_traction, nonzero_lags,
@@ -17,7 +17,7 @@ type Mat3 = [[f64; 3]; 3];
 
 /// Largest |entry| of a 3 × 3 kernel.
 pub(crate) fn max_abs(m: &Mat3) -> f64 {
-    m.iter().flatten().fold(0.0, |acc: f64, v| acc.max(v.abs()))
+    m.iter().flatten().fold(0.0, |acc, v| nan_max(acc, v.abs()))
 }
 
 /// Largest |entry difference| of two 3 × 3 kernels.
@@ -25,7 +25,7 @@ pub(crate) fn max_diff(a: &Mat3, b: &Mat3) -> f64 {
     let mut d: f64 = 0.0;
     for i in 0..3 {
         for k in 0..3 {
-            d = d.max((a[i][k] - b[i][k]).abs());
+            d = nan_max(d, (a[i][k] - b[i][k]).abs());
         }
     }
     d
@@ -107,8 +107,8 @@ fn lag_sums(out: &mut Vec<Check>) {
         }
         let kg = kelvin_displacement(medium, *r_vec);
         let kh = kelvin_traction(medium, *r_vec, *normal);
-        worst_g = worst_g.max(max_diff(&sum_g, &kg) / max_abs(&kg));
-        worst_h = worst_h.max(max_diff(&sum_h, &kh) / max_abs(&kh));
+        worst_g = nan_max(worst_g, max_diff(&sum_g, &kg) / max_abs(&kg));
+        worst_h = nan_max(worst_h, max_diff(&sum_h, &kh) / max_abs(&kh));
     }
     let what = |kernel: &str| {
         format!(

@@ -3,7 +3,7 @@
 //! residual vibration of one load (Frýba's closed form, `verify::reference`).
 
 use super::reference::SimplySupportedBeam;
-use super::{Check, Measure, NotRun, Settings, Step, check, group, timed};
+use super::{Check, Measure, NotRun, Settings, Step, check, group, nan_max, timed};
 use crate::eurocode::beam::BeamBridge;
 use crate::eurocode::simplified::{Method, der, lir};
 use crate::eurocode::{DeckType, additional_damping, counted_frequency, table_6_6};
@@ -22,8 +22,10 @@ pub fn checks(settings: Settings) -> Vec<Check> {
     }
     group(&mut out, &[ENVELOPE], |out| envelope_at_resonance(out, settings));
     timed(&mut out, amplification);
-    timed(&mut out, |out| continuous_frequencies(out, settings));
-    timed(&mut out, continuous_static_deflection);
+    group(&mut out, &[CONTINUOUS_FREQUENCIES], |out| {
+        continuous_frequencies(out, settings)
+    });
+    group(&mut out, &[CONTINUOUS_DEFLECTION], continuous_static_deflection);
     group(&mut out, &[FE_MODES], |out| fe_modes_against_sine_modes(out, settings));
     group(&mut out, &[CONTINUOUS_MODAL], |out| {
         continuous_modal_against_fe(out, settings)
@@ -58,30 +60,35 @@ fn fifteen_metre_ei() -> f64 {
 /// second mode is symmetric, each span clamped at the middle support and pinned at its end, with
 /// λL = 3.92660231 (tan λL = tanh λL; Blevins, *Formulas for natural frequency and mode shape*,
 /// 1979, Table 8-1) and f = (λL)²/(2πL²)·√(EI/m).
-fn continuous_frequencies(out: &mut Vec<Check>, settings: Settings) {
+fn continuous_frequencies(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
     use crate::eurocode::fe_beam::FeBeam;
     let (l, m, ei) = (15.0, 15e3, fifteen_metre_ei());
     let n = if settings.quick { 20 } else { 40 };
     let root = 3.926_602_312_047_919f64;
     let f_ss = std::f64::consts::PI / (2.0 * l * l) * (ei / m).sqrt();
     let f_cp = root * root / (std::f64::consts::TAU * l * l) * (ei / m).sqrt();
-    let fe = |spans: &[f64]| {
-        FeBeam::new(spans, m, ei, n)
+    let fe = |spans: &[f64]| -> Result<Vec<f64>, NotRun> {
+        let what = format!("the modes of the FE beam over {} spans", spans.len());
+        let f = FeBeam::new(spans, m, ei, n)
             .and_then(|b| b.modes(2))
-            .map(|x| x.frequencies())
-            .unwrap_or_default()
+            .step(&what)?
+            .frequencies();
+        if f.len() < 2 {
+            return Err(NotRun(format!("{what} gave {} of 2 frequencies", f.len())));
+        }
+        Ok(f)
     };
-    let (two, three) = (fe(&[l, l]), fe(&[l, l, l]));
-    let computed = [two.first(), two.get(1), three.first()];
+    let (two, three) = (fe(&[l, l])?, fe(&[l, l, l])?);
+    let computed = [two[0], two[1], three[0]];
     let expected = [f_ss, f_cp, f_ss];
     let worst = computed
         .iter()
         .zip(&expected)
-        .map(|(c, e)| c.map_or(f64::INFINITY, |c| (c - e).abs() / e))
-        .fold(0.0f64, f64::max);
-    let shown = |x: Option<&f64>| x.map_or("-".to_string(), |x| format!("{x:.5}"));
+        .map(|(c, e)| (c - e).abs() / e)
+        .fold(0.0, nan_max);
+    let shown = |x: f64| format!("{x:.5}");
     out.push(check(
-        "eurocode.continuous_frequencies",
+        CONTINUOUS_FREQUENCIES,
         &format!(
             "largest relative error of the first two frequencies of a beam continuous over two 15 m spans and the first \
              over three (15 t/m, EI {ei:.4e} N·m², {n} Euler-Bernoulli elements a span): {} and {} Hz over two spans, {} \
@@ -102,20 +109,24 @@ fn continuous_frequencies(out: &mut Vec<Check>, settings: Settings) {
         "cubic Hermite elements converge as h⁴: at 20 elements the simply supported beam's second frequency is 7e-6 off \
          (fem.ss_beam_frequency_2), and these modes have at most that wavenumber",
     ));
+    Ok(())
 }
+
+const CONTINUOUS_FREQUENCIES: &str = "eurocode.continuous_frequencies";
+const CONTINUOUS_DEFLECTION: &str = "eurocode.continuous_static_deflection";
 
 /// The static deflection under a load at the middle of one of two equal spans: 23PL³/(1536EI)
 /// (AISC *Steel Construction Manual*, Beam Diagrams and Formulas, case 30; Roark's *Formulas for
 /// stress and strain*, Table 8.2), from the FE beam's influence line of the point.
-fn continuous_static_deflection(out: &mut Vec<Check>) {
+fn continuous_static_deflection(out: &mut Vec<Check>) -> Result<(), NotRun> {
     use crate::eurocode::fe_beam::FeBeam;
     let (l, m, ei) = (15.0f64, 15e3, fifteen_metre_ei());
     let expected = 23.0 * l.powi(3) / (1536.0 * ei);
     let computed = FeBeam::new(&[l, l], m, ei, 20)
         .and_then(|b| b.influence_line(l / 2.0).map(|u| -b.deflection(l / 2.0, &u)))
-        .unwrap_or(f64::NAN);
+        .step("the FE beam's influence line")?;
     out.push(check(
-        "eurocode.continuous_static_deflection",
+        CONTINUOUS_DEFLECTION,
         "deflection at the load under a unit load at the middle of the first of two continuous 15 m spans, from the FE \
          beam's influence line (20 elements a span)",
         "23 P L³/(1536 EI) (AISC Manual, Beam Diagrams and Formulas, case 30; Roark, Table 8.2)",
@@ -127,6 +138,7 @@ fn continuous_static_deflection(out: &mut Vec<Check>) {
         "cubic Hermite elements are exact for a prismatic beam under nodal loads (the exact deflection is cubic between \
          them): only rounding remains",
     ));
+    Ok(())
 }
 
 const FE_MODES: &str = "eurocode.fe_modes_vs_sine_modes";
@@ -157,14 +169,14 @@ fn fe_modes_against_sine_modes(out: &mut Vec<Check>, settings: Settings) -> Resu
             b.passage_modal(&modes, &[zeta; 3], &axles, speed, &[l / 2.0], dt, 1.0)
         })
         .step("the FE beam's modal passage")?;
-    let peak = |v: &[f64]| v.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    let peak = |v: &[f64]| v.iter().fold(0.0, |a, x| nan_max(a, x.abs()));
     let worst = [
         (peak(&r[0].acceleration), peak(&reference.acceleration)),
         (peak(&r[0].deflection), peak(&reference.deflection)),
     ]
     .iter()
     .map(|(c, e)| (c - e).abs() / e)
-    .fold(0.0f64, f64::max);
+    .fold(0.0, nan_max);
     out.push(check(
         id,
         &format!(
@@ -215,7 +227,7 @@ fn continuous_modal_against_fe(out: &mut Vec<Check>, settings: Settings) -> Resu
     let run = |solver| beam.passage(solver, damping, &axles, speed, &[l / 2.0], dt, 1.0);
     let modal = run(SolverChoice::Modal).step("the modal passage")?;
     let fe = run(SolverChoice::Full).step("the FE passage")?;
-    let peak = |v: &[f64]| v.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    let peak = |v: &[f64]| v.iter().fold(0.0, |a, x| nan_max(a, x.abs()));
     let mut plot = Plot::new(
         format!("HSLM-A1 at {speed:.1} m/s (f1·D) over two continuous 15 m spans: acceleration at the first midspan"),
         "time (s)",
@@ -273,7 +285,7 @@ fn amplification(out: &mut Vec<Check>) {
         let v = alpha * 2.0 * f1 * span;
         let p = beam.peaks(&[(0.0, 1e5)], v, span / 2.0, s.modes, s.dt / 4.0, 1.0);
         let exact = super::reference::dynamic_amplification(alpha, 0.0, 60);
-        worst = worst.max((p.amplification() - exact).abs() / exact);
+        worst = nan_max(worst, (p.amplification() - exact).abs() / exact);
         values.push(format!("α {alpha}: {:.4} ({exact:.4})", p.amplification()));
     }
     out.push(check(
@@ -461,7 +473,7 @@ fn hslm_modal_against_fe(out: &mut Vec<Check>, settings: Settings, number: usize
     }
     let a_modal = lowpass_zero_phase(&modal.acceleration, dt, cutoff, 4);
     let a_fe = lowpass_zero_phase(&fe.iter().map(|h| h.2).collect::<Vec<f64>>(), dt, cutoff, 4);
-    let peak = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let peak = |v: &[f64]| v.iter().fold(0.0, |m, x| nan_max(m, x.abs()));
     let mut plot = Plot::new(
         format!("HSLM-A{number} at {speed:.0} m/s (f1·D) on a 15 m span: midspan acceleration"),
         "time (s)",
@@ -531,7 +543,7 @@ fn damping(out: &mut Vec<Check>) {
             .iter()
             .zip(by_hand)
             .map(|(&l, z)| (100.0 * table_6_6(deck, l) - z).abs())
-            .fold(0.0f64, f64::max);
+            .fold(0.0, nan_max);
         out.push(check(
             &format!("eurocode.table_6_6_{name}"),
             &format!(
@@ -560,7 +572,7 @@ fn damping(out: &mut Vec<Check>) {
     let worst = by_hand
         .iter()
         .map(|&(l, dz)| (100.0 * additional_damping(l) - dz).abs())
-        .fold(0.0f64, f64::max);
+        .fold(0.0, nan_max);
     out.push(check(
         "eurocode.additional_damping",
         "largest difference of the additional damping Δζ (%) for moving-force models at L = 5, 10, 15, 20, 29, 30, 45 m",
@@ -599,18 +611,18 @@ fn simplified_single_load(out: &mut Vec<Check>) {
                     let t = t_exit + 2.0 / f1 * k as f64 / samples as f64;
                     beam.moving_force(p, v, span / 2.0, t).2.abs()
                 })
-                .fold(0.0f64, f64::max)
+                .fold(0.0, nan_max)
         })
         .collect();
     let one = [(0.0, p)];
     for (name, method) in [("der", der as Method), ("lir", lir)] {
         let values: Vec<f64> = speeds.iter().map(|&v| method(&one, span, mass, f1, 0.0, v)).collect();
-        let scale = exact.iter().fold(0.0f64, |m, x| m.max(*x));
+        let scale = exact.iter().fold(0.0, |m, x| nan_max(m, *x));
         let worst = values
             .iter()
             .zip(&exact)
             .map(|(a, b)| (a - b).abs() / scale)
-            .fold(0.0f64, f64::max);
+            .fold(0.0, nan_max);
         let mut plot = Plot::new(
             format!(
                 "{}: one undamped load crossing a 15 m span (f1 = 6 Hz)",

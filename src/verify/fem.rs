@@ -7,7 +7,7 @@ use faer::linalg::solvers::{DenseSolveCore, Solve};
 use faer::{Col, Mat, Par};
 
 use super::reference::{self, SimplySupportedBeam, WinklerBeam};
-use super::{Check, Measure, NotRun, Settings, Step, check, group, timed};
+use super::{Check, Measure, NotRun, Settings, Step, check, group, max_abs_nan, nan_max, nan_min};
 use crate::fem::assembly::{System, assemble};
 use crate::fem::damping::Rayleigh;
 use crate::fem::mesh::{Solid, add_box};
@@ -41,10 +41,19 @@ fn simply_supported(n: usize, span: f64, ei: f64, mass: f64) -> (Model, Vec<usiz
     crate::eurocode::fe_beam::beam_model(&[span], ei, mass, n)
 }
 
-fn frequencies(sys: &System, count: usize) -> Vec<f64> {
-    dense_modes(sys.k.as_ref(), sys.m.as_ref(), count)
-        .map(|m| m.frequencies())
-        .unwrap_or_default()
+/// The lowest `count` frequencies by the dense solver; a [`NotRun`] if it fails or gives fewer
+/// (an empty list would make a largest error over it 0).
+fn frequencies(sys: &System, count: usize) -> Result<Vec<f64>, NotRun> {
+    let f = dense_modes(sys.k.as_ref(), sys.m.as_ref(), count)
+        .step("the dense modes")?
+        .frequencies();
+    if f.len() < count {
+        return Err(NotRun(format!(
+            "the dense modes gave {} of {count} frequencies",
+            f.len()
+        )));
+    }
+    Ok(f)
 }
 
 /// History of a row of forces (distance behind the first, force N downwards) crossing a simply
@@ -118,20 +127,21 @@ pub(crate) fn convergence_plot(
     plot
 }
 
-/// max |a − b| / max |b| over a history.
+/// max |a − b| / max |b| over a history; NaN if a value is NaN ([`nan_max`]).
 fn history_error(computed: &[f64], reference: &[f64]) -> f64 {
-    let scale = reference.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let scale = max_abs_nan(reference);
     computed
         .iter()
         .zip(reference)
-        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()))
+        .fold(0.0, |m, (a, b)| nan_max(m, (a - b).abs()))
         / scale
 }
 
 pub fn checks(settings: Settings) -> Vec<Check> {
     let mut out = Vec::new();
-    timed(&mut out, beam_frequencies);
-    timed(&mut out, |out| solid_checks(out, settings));
+    group(&mut out, BEAM_FREQUENCIES, beam_frequencies);
+    group(&mut out, &[SOLID_BEAM], |out| solid_beam(out, settings));
+    group(&mut out, &[PATCH_TEST], patch_test);
     group(&mut out, &moving_force_ids(), |out| moving_force(out, settings));
     group(&mut out, &row_of_forces_ids(), |out| row_of_forces(out, settings));
     group(&mut out, RAYLEIGH, rayleigh);
@@ -143,7 +153,16 @@ pub fn checks(settings: Settings) -> Vec<Check> {
     out
 }
 
-fn beam_frequencies(out: &mut Vec<Check>) {
+const BEAM_FREQUENCIES: &[&str] = &[
+    "fem.ss_beam_frequency_1",
+    "fem.ss_beam_frequency_2",
+    "fem.ss_beam_frequency_3",
+    "fem.ss_beam_frequency_4",
+    "fem.ss_beam_frequency_5",
+    "fem.ss_beam_convergence_order",
+];
+
+fn beam_frequencies(out: &mut Vec<Check>) -> Result<(), NotRun> {
     let exact = SimplySupportedBeam {
         span: SPAN,
         ei: EI,
@@ -153,14 +172,14 @@ fn beam_frequencies(out: &mut Vec<Check>) {
     };
     // Five modes at 32 elements; the consistent-mass Hermite beam errs by about (nπh/L)⁴/720.
     let (model, _) = simply_supported(32, SPAN, EI, MASS);
-    let f = assemble(&model).map(|s| frequencies(&s, 5)).unwrap_or_default();
+    let f = frequencies(&assemble(&model).step("the assembly")?, 5)?;
     for n in 1..=5 {
         let estimate = (n as f64 * std::f64::consts::PI / 32.0).powi(4) / 720.0;
         out.push(check(
             &format!("fem.ss_beam_frequency_{n}"),
             &format!("frequency of mode {n} of a simply supported beam of 32 Euler-Bernoulli elements"),
             "f_n = n²π/(2L²)·√(EI/m) (references.md §3)",
-            f.get(n - 1).copied().unwrap_or(f64::NAN),
+            f[n - 1],
             exact.frequency(n),
             "Hz",
             Measure::Relative,
@@ -169,12 +188,12 @@ fn beam_frequencies(out: &mut Vec<Check>) {
         ));
     }
     // Observed order of convergence of mode 3 from 4, 8, 16 elements.
-    let err = |n: usize| {
+    let err = |n: usize| -> Result<f64, NotRun> {
         let (model, _) = simply_supported(n, SPAN, EI, MASS);
-        let f = assemble(&model).map(|s| frequencies(&s, 3)).unwrap_or_default();
-        (f.get(2).copied().unwrap_or(f64::NAN) - exact.frequency(3)).abs() / exact.frequency(3)
+        let f = frequencies(&assemble(&model).step(&format!("the assembly of {n} elements"))?, 3)?;
+        Ok((f[2] - exact.frequency(3)).abs() / exact.frequency(3))
     };
-    let (e4, e8, e16) = (err(4), err(8), err(16));
+    let (e4, e8, e16) = (err(4)?, err(8)?, err(16)?);
     let order = ((e8 / e16).log2() + (e4 / e8).log2()) / 2.0;
     let plot = convergence_plot(
         "Simply supported beam, mode 3: frequency error against the mesh",
@@ -198,6 +217,7 @@ fn beam_frequencies(out: &mut Vec<Check>) {
         0.3,
         "the asymptotic rate is approached from the coarse side; ±0.3 accepts pre-asymptotic meshes",
     ).with_plot(plot));
+    Ok(())
 }
 
 /// A box of hexahedra `nx × ny × nz` over [0, lx] × [0, ly] × [0, lz], alone in a model.
@@ -225,7 +245,10 @@ fn solid_box(
     (model, move |i, j, k| grid.node(i, j, k))
 }
 
-fn solid_checks(out: &mut Vec<Check>, settings: Settings) {
+const SOLID_BEAM: &str = "fem.solid_beam_frequency";
+const PATCH_TEST: &str = "fem.solid_patch_test";
+
+fn solid_beam(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
     // Simply supported beam of solids: L = 10 m, 0.5 × 1 m section, ν = 0, supports on the
     // end faces' mid-height lines (u_z = 0), one end also held along x and the centreline across.
     let (len, b, h) = (10.0, 0.5, 1.0);
@@ -243,28 +266,26 @@ fn solid_checks(out: &mut Vec<Check>, settings: Settings) {
             model.fix(id(i, 0, k), 1);
         }
     }
-    let f1 = assemble(&model)
-        .ok()
-        .and_then(|s| lowest_modes(s.k.as_ref(), s.m.as_ref(), 6, SubspaceSettings::default()).ok());
+    let sys = assemble(&model).step("the assembly")?;
+    let (modes, _) =
+        lowest_modes(sys.k.as_ref(), sys.m.as_ref(), 6, SubspaceSettings::default()).step("the subspace iteration")?;
     // The lowest vertical bending mode: the one whose shape is mostly u_z (lateral bending
     // has the lower stiffness b < h and comes first).
-    let bending = f1.and_then(|(modes, _)| {
-        let sys = assemble(&model).ok()?;
-        (0..modes.omega.len())
-            .find(|&j| {
-                let (mut z, mut y) = (0.0, 0.0);
-                for i in 0..sys.dofs.len() {
-                    let v = modes.shapes[(i, j)].powi(2);
-                    match sys.dofs.owner(i).1 {
-                        2 => z += v,
-                        1 => y += v,
-                        _ => {}
-                    }
+    let bending = (0..modes.omega.len())
+        .find(|&j| {
+            let (mut z, mut y) = (0.0, 0.0);
+            for i in 0..sys.dofs.len() {
+                let v = modes.shapes[(i, j)].powi(2);
+                match sys.dofs.owner(i).1 {
+                    2 => z += v,
+                    1 => y += v,
+                    _ => {}
                 }
-                z > 2.0 * y
-            })
-            .map(|j| modes.omega[j] / TWO_PI)
-    });
+            }
+            z > 2.0 * y
+        })
+        .map(|j| modes.omega[j] / TWO_PI)
+        .step("finding a vertical bending mode among the lowest 6")?;
     let i = b * h.powi(3) / 12.0;
     let f_eb = reference::SimplySupportedBeam {
         span: len,
@@ -282,14 +303,17 @@ fn solid_checks(out: &mut Vec<Check>, settings: Settings) {
         "fem.solid_beam_frequency",
         &format!("first vertical bending frequency of a simply supported beam of {nx}×{ny}×{nz} incompatible-mode hexahedra (L/h = 10)"),
         "Euler-Bernoulli f1 with Timoshenko's shear and rotary-inertia correction 1/√(1 + (π r/L)²(1 + E/κG)), κ = 5/6",
-        bending.unwrap_or(f64::NAN),
+        bending,
         f_t,
         "Hz",
         Measure::Relative,
         0.01,
         "the issue's 1 % at this stated mesh: the element bends exactly, the rest is the mesh along the span and the correction's own approximation",
     ));
+    Ok(())
+}
 
+fn patch_test(out: &mut Vec<Check>) -> Result<(), NotRun> {
     // Patch test: a 2×2×2 patch of the unit cube with the centre node moved; boundary nodes
     // follow a linear field, interior free; the interior must follow it exactly.
     let (mut model, id) = solid_box(2, 2, 2, [1.0, 1.0, 1.0], 2.0e11, 0.3, 7800.0);
@@ -320,29 +344,26 @@ fn solid_checks(out: &mut Vec<Check>, settings: Settings) {
             loads.push(((n, c), penalty * uc));
         }
     }
-    let err = assemble(&model)
-        .ok()
-        .map(|sys| {
-            let mut f = Col::<f64>::zeros(sys.dofs.len());
-            for (d, v) in &loads {
-                if let Ok(Some(i)) = sys.dofs.index(*d) {
-                    f[i] += v;
-                }
-            }
-            let x = sys.k.as_ref().partial_piv_lu().solve(&f);
-            let u = field(model.nodes[centre].x);
-            let e = (0..3)
-                .map(|c| {
-                    sys.dofs
-                        .index((centre, c))
-                        .ok()
-                        .flatten()
-                        .map_or(f64::NAN, |i| (x[i] - u[c]).abs())
-                })
-                .fold(0.0, f64::max);
-            e / 1e-3
-        })
-        .unwrap_or(f64::NAN);
+    let sys = assemble(&model).step("the assembly")?;
+    let mut f = Col::<f64>::zeros(sys.dofs.len());
+    for (d, v) in &loads {
+        if let Ok(Some(i)) = sys.dofs.index(*d) {
+            f[i] += v;
+        }
+    }
+    let x = sys.k.as_ref().partial_piv_lu().solve(&f);
+    let u = field(model.nodes[centre].x);
+    let mut e = 0.0;
+    for (c, uc) in u.iter().enumerate() {
+        let i = sys
+            .dofs
+            .index((centre, c))
+            .ok()
+            .flatten()
+            .step("finding the centre node's degrees of freedom")?;
+        e = nan_max(e, (x[i] - uc).abs());
+    }
+    let err = e / 1e-3;
     out.push(check(
         "fem.solid_patch_test",
         "patch test: a distorted 8-element patch under a linear displacement field reproduces it at the free interior node",
@@ -354,6 +375,7 @@ fn solid_checks(out: &mut Vec<Check>, settings: Settings) {
         1e-8,
         "error relative to the field's scale; the 1e20 penalty springs leave 1e-9-level residues",
     ));
+    Ok(())
 }
 
 /// The speeds (α = c / 2 f1 L) and damping ratios of the Frýba histories.
@@ -494,9 +516,9 @@ fn moving_force(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> 
             zeta: vec![],
             modes: 60,
         };
-        let daf = hist.iter().fold(0.0f64, |m, h| m.max(h.1)) / exact.static_midspan(1.0);
+        let daf = hist.iter().fold(0.0, |m, h| nan_max(m, h.1)) / exact.static_midspan(1.0);
         let daf_ref = reference::dynamic_amplification(alpha, 0.0, 60);
-        worst = worst.max((daf - daf_ref).abs() / daf_ref);
+        worst = nan_max(worst, (daf - daf_ref).abs() / daf_ref);
     }
     out.push(check(
         "fem.dynamic_amplification",
@@ -537,7 +559,7 @@ fn row_of_forces(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun>
         let t_end = (9.0 * d + SPAN) / c + 0.5;
         Ok(passage(n, &loads, c, Some(r), t_end, (1.0 / f1) / 100.0)?
             .iter()
-            .fold(0.0f64, |m, h| m.max(h.2.abs())))
+            .fold(0.0, |m, h| nan_max(m, h.2.abs())))
     };
     for i in 1..=3usize {
         let v = reference::resonance_speed(f1, d, i);
@@ -568,12 +590,12 @@ fn row_of_forces(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun>
             passage(n, &[(0.0, 100e3)], c, None, t_on + 2.0 / f1, (1.0 / f1) / 200.0)?
                 .iter()
                 .filter(|h| h.0 > t_on)
-                .fold(0.0f64, |m, h| m.max(h.1.abs())),
+                .fold(0.0, |m, h| nan_max(m, h.1.abs())),
         )
     };
     let v2 = reference::cancellation_speed(f1, SPAN, 2);
     let at = free_amplitude(v2)?;
-    let around = free_amplitude(0.8 * v2)?.min(free_amplitude(1.25 * v2)?);
+    let around = nan_min(free_amplitude(0.8 * v2)?, free_amplitude(1.25 * v2)?);
     out.push(check(
         "fem.cancellation_speed",
         &format!("free-vibration amplitude after one force at v = 2 f1 L / 3 ({v2:.1} m/s), relative to the smaller one at 0.8 v and 1.25 v"),
@@ -639,7 +661,7 @@ fn rayleigh(out: &mut Vec<Check>) -> Result<(), NotRun> {
     zetas.sort_by(|x, y| x.0.total_cmp(&y.0));
     let mut worst = 0.0f64;
     for &(w, z) in zetas.iter().take(6) {
-        worst = worst.max((z - reference::rayleigh_zeta(a0, a1, w)).abs());
+        worst = nan_max(worst, (z - reference::rayleigh_zeta(a0, a1, w)).abs());
     }
     // A backward-stable eigensolver moves each eigenvalue by about ε‖A‖; ζ = −Re λ/|λ| of the
     // lowest mode moves by that over |λ_1|. Ten times that is the tolerance.
@@ -782,7 +804,7 @@ fn newmark(out: &mut Vec<Check>) -> Result<(), NotRun> {
         let mut worst = 0.0f64;
         for _ in 0..(t_end / dt).round() as usize {
             nm.step(&zero);
-            worst = worst.max((line.displacement(SPAN / 2.0, &nm.u) - exact_mid(nm.time)).abs());
+            worst = nan_max(worst, (line.displacement(SPAN / 2.0, &nm.u) - exact_mid(nm.time)).abs());
         }
         worst / (mid1 + mid3).abs()
     };
@@ -831,7 +853,7 @@ fn newmark(out: &mut Vec<Check>) -> Result<(), NotRun> {
         let mut worst = 0.0f64;
         for _ in 0..2000 {
             nm.step(&zero);
-            worst = worst.max((energy(&nm.u, &nm.v) - e0).abs() / e0);
+            worst = nan_max(worst, (energy(&nm.u, &nm.v) - e0).abs() / e0);
         }
         worst
     })
@@ -911,7 +933,7 @@ fn winkler(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
     for k in -40..=40 {
         let xi = k as f64 * 0.1;
         let w = -line.displacement(x_load + xi, &nm.u);
-        worst = worst.max((w - wb.moving(p, v, xi)).abs() / peak);
+        worst = nan_max(worst, (w - wb.moving(p, v, xi)).abs() / peak);
     }
     out.push(check(
         WINKLER,
@@ -933,15 +955,18 @@ fn partial_eigen(out: &mut Vec<Check>) -> Result<(), NotRun> {
     // The lowest modes of a 200-element beam by subspace iteration against the dense solver.
     let (model, _) = simply_supported(200, SPAN, EI, MASS);
     let sys = assemble(&model).step("assembly")?;
-    let dense = frequencies(&sys, 10);
-    let partial = lowest_modes(sys.k.as_ref(), sys.m.as_ref(), 10, SubspaceSettings::default()).ok();
-    let (worst, iterations) = partial.map_or((f64::NAN, 0), |(m, it)| {
-        let f = m.frequencies();
-        (
-            f.iter().zip(&dense).map(|(a, b)| (a - b).abs() / b).fold(0.0, f64::max),
-            it,
-        )
-    });
+    let dense = frequencies(&sys, 10)?;
+    let (m, iterations) =
+        lowest_modes(sys.k.as_ref(), sys.m.as_ref(), 10, SubspaceSettings::default()).step("the subspace iteration")?;
+    let f = m.frequencies();
+    if f.len() != dense.len() {
+        return Err(NotRun(format!(
+            "the subspace iteration gave {} frequencies, the dense solver {}",
+            f.len(),
+            dense.len()
+        )));
+    }
+    let worst = f.iter().zip(&dense).map(|(a, b)| (a - b).abs() / b).fold(0.0, nan_max);
     out.push(check(
         SUBSPACE,
         &format!("10 lowest frequencies of a 200-element beam (400 DOFs) by shift-invert subspace iteration ({iterations} iterations)"),
@@ -1014,8 +1039,8 @@ fn moving_mass(out: &mut Vec<Check>) -> Result<(), NotRun> {
         a.step_with_masses(&f2, &masses, &mut z);
         b.step(&f2);
         let (wa, wb) = (line.displacement(SPAN / 2.0, &a.u), line.displacement(SPAN / 2.0, &b.u));
-        worst = worst.max((wa - wb).abs());
-        scale = scale.max(wb.abs());
+        worst = nan_max(worst, (wa - wb).abs());
+        scale = nan_max(scale, wb.abs());
     }
     out.push(check(
         MOVING_MASS,
@@ -1072,7 +1097,7 @@ fn inverse_norm_1(factor: &SparseFactor) -> f64 {
 fn norm_1(a: &SparseMatrix) -> f64 {
     (0..a.ncols())
         .map(|j| a.val_of_col(j).iter().map(|v| v.abs()).sum::<f64>())
-        .fold(0.0, f64::max)
+        .fold(0.0, nan_max)
 }
 
 const SPARSE: &[&str] = &["fem.sparse_modes_match_dense", "fem.sparse_newmark_matches_dense"];
@@ -1094,7 +1119,7 @@ fn sparse_path(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
         (iterations, solves) = (*it_r, *it_c);
         worst_f = (0..count)
             .map(|j| (c.omega[j] - r.omega[j]).abs() / r.omega[j])
-            .fold(0.0, f64::max);
+            .fold(0.0, nan_max);
         // MAC against M: (φᵀ M ψ)² / (φᵀ M φ · ψᵀ M ψ).
         let mut mr = vec![0.0; n];
         worst_mac = 0.0;
@@ -1105,7 +1130,7 @@ fn sparse_path(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
             let mut mc = vec![0.0; n];
             sparse_mul(&sparse.m, &phi, &mut mc);
             let mac = dot(&phi, &mr).powi(2) / (dot(&phi, &mc) * dot(&psi, &mr));
-            worst_mac = worst_mac.max(1.0 - mac);
+            worst_mac = nan_max(worst_mac, 1.0 - mac);
         }
     }
     out.push(check(
@@ -1179,8 +1204,8 @@ fn sparse_path(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
                 a.step(&f);
                 b.step(&f);
                 for i in 0..n {
-                    worst = worst.max((b.u[i] - a.u[i]).abs());
-                    scale = scale.max(a.u[i].abs());
+                    worst = nan_max(worst, (b.u[i] - a.u[i]).abs());
+                    scale = nan_max(scale, a.u[i].abs());
                 }
             }
             // Round-off: each step's two solves of K̂ differ by up to ε κ(K̂) (backward stable,
@@ -1207,4 +1232,35 @@ fn sparse_path(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
         &format!("N ε κ₁(K̂) = {steps} · ε · {:.2e}: the solves' round-off (κ₁ by Hager's estimate) added over the steps", bound / (steps as f64 * f64::EPSILON)),
     ));
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A history that came out NaN is an error of NaN, and its check fails (`f64::max` gave 0
+    /// for an all-NaN history, and the largest finite difference for a partly NaN one).
+    #[test]
+    fn a_check_from_a_nan_history_fails() {
+        let reference = [0.0, 1.0, -2.0];
+        assert_eq!(history_error(&[0.0, 1.5, -2.0], &reference), 0.25);
+        for computed in [[f64::NAN; 3], [0.0, 1.0, f64::NAN]] {
+            let e = history_error(&computed, &reference);
+            assert!(e.is_nan(), "{e}");
+            assert!(!check("fem.a", "", "", e, 0.0, "", Measure::Absolute, 1e-3, "").passed);
+        }
+        assert!(history_error(&[0.0, 1.0, -2.0], &[0.0, f64::NAN, 1.0]).is_nan());
+    }
+
+    /// A solver that gives fewer frequencies than asked is a step that failed, not an empty list
+    /// whose largest error is 0.
+    #[test]
+    fn too_few_frequencies_is_a_failed_step() {
+        let (model, _) = simply_supported(2, SPAN, EI, MASS);
+        let sys = assemble(&model).unwrap();
+        let dofs = sys.dofs.len();
+        assert_eq!(frequencies(&sys, 2).map(|f| f.len()), Ok(2));
+        let e = frequencies(&sys, dofs + 5);
+        assert!(e.is_err(), "{e:?}");
+    }
 }

@@ -47,7 +47,7 @@ use std::f64::consts::PI;
 
 use rustfft::num_complex::Complex64;
 
-use super::{Check, Measure, Settings, check, timed};
+use super::{Check, Measure, Settings, check, nan_max, timed};
 use crate::output::svg::{Plot, Series, Style};
 
 /// κ = C_s²/C_p² = (1 − 2ν)/(2(1 − ν)).
@@ -634,7 +634,7 @@ fn all(out: &mut Vec<Check>) {
         .map(|i| 0.5 + 1.5 * i as f64 / 400.0)
         .filter(|tau| (tau - quarter.tau_r).abs() > 1e-3)
         .map(|tau| (pekeris_factor(tau) - quarter.displacement_factor(tau)).abs())
-        .fold(0.0, f64::max);
+        .fold(0.0, nan_max);
     let taus: Vec<f64> = (1..400)
         .map(|i| 0.5 + 1.5 * i as f64 / 400.0)
         .filter(|tau| (tau - quarter.tau_r).abs() > 1e-3)
@@ -764,7 +764,7 @@ mod tests {
             let tol = 1e-13 * (1.0 + k.abs()) / gap.min(1.0);
             assert!((k - p).abs() <= tol, "τ = {tau}: {k} vs {p}");
             if gap > 1e-3 {
-                max_diff = max_diff.max((k - p).abs());
+                max_diff = nan_max(max_diff, (k - p).abs());
             }
         }
         eprintln!("max |Kausel − Pekeris| (|τ − τ_R| > 1e-3): {max_diff:e}");
@@ -839,7 +839,7 @@ mod tests {
                     (c - qd).abs() <= tol,
                     "ν = {nu}, τ = {tau}: closed {c} vs quadrature {qd}"
                 );
-                max_diff = max_diff.max((c - qd).abs());
+                max_diff = nan_max(max_diff, (c - qd).abs());
             }
             report.push((nu, max_diff));
         }

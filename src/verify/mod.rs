@@ -213,7 +213,26 @@ pub struct Settings {
     pub quick: bool,
 }
 
-/// Builds a check from a computed and a reference value.
+/// The larger of `a` and `b`, NaN if either is NaN: the maximum to reduce an error or a compared
+/// value with (`fold(0.0, nan_max)`, `worst = nan_max(worst, e)`). `f64::max` returns the other
+/// operand when one is NaN, so the largest error over a result that came out NaN would be finite
+/// and could pass. Without a NaN it is `a.max(b)`, bit for bit.
+pub fn nan_max(a: f64, b: f64) -> f64 {
+    if a.is_nan() || b.is_nan() { f64::NAN } else { a.max(b) }
+}
+
+/// The smaller of `a` and `b`, NaN if either is NaN (the [`nan_max`] of a minimum).
+pub fn nan_min(a: f64, b: f64) -> f64 {
+    if a.is_nan() || b.is_nan() { f64::NAN } else { a.min(b) }
+}
+
+/// The largest |x| of `xs` ([`nan_max`]): 0 for none, NaN if one is NaN.
+pub fn max_abs_nan<'a>(xs: impl IntoIterator<Item = &'a f64>) -> f64 {
+    xs.into_iter().fold(0.0, |m, x| nan_max(m, x.abs()))
+}
+
+/// Builds a check from a computed and a reference value. It fails if its error or its computed
+/// value is NaN.
 #[allow(clippy::too_many_arguments)]
 pub fn check(
     id: &str,
@@ -249,7 +268,7 @@ pub fn check(
         tolerance,
         tolerance_reason: tolerance_reason.to_string(),
         // NaN never passes.
-        passed: passed && !error.is_nan(),
+        passed: passed && !error.is_nan() && !computed.is_nan(),
         seconds: 0.0,
         topic: topic_of(id),
         figure: None,
@@ -320,6 +339,13 @@ impl Reason for crate::train::TrainError {
 impl Reason for crate::interaction::passage::PassageError {
     fn reason(&self) -> String {
         format!("{self:?}")
+    }
+}
+
+impl Reason for Vec<crate::dsl::diagnostic::Diagnostic> {
+    fn reason(&self) -> String {
+        let messages: Vec<&str> = self.iter().map(|d| d.message.as_str()).collect();
+        messages.join("; ")
     }
 }
 
@@ -799,6 +825,37 @@ mod tests {
 
     fn ids(checks: &[Check]) -> Vec<&str> {
         checks.iter().map(|c| c.id.as_str()).collect()
+    }
+
+    #[test]
+    fn a_nan_among_finite_values_gives_nan() {
+        let xs = [1.0, -3.0, f64::NAN, 2.0];
+        assert!(nan_max(1.0, f64::NAN).is_nan() && nan_max(f64::NAN, 1.0).is_nan());
+        assert!(xs.iter().copied().fold(0.0, nan_max).is_nan());
+        assert!(max_abs_nan(&xs).is_nan());
+        // What `f64::max` gave: the NaN swallowed.
+        assert_eq!(xs.iter().copied().fold(0.0, f64::max), 2.0);
+        // Without a NaN, the same bits as `f64::max`.
+        let finite = [1.0, -3.0, 2.5, -0.0, 0.0];
+        assert_eq!(finite.iter().copied().fold(0.0, nan_max).to_bits(), 2.5f64.to_bits());
+        assert_eq!(max_abs_nan(&finite).to_bits(), 3.0f64.to_bits());
+        assert_eq!(max_abs_nan(&[]), 0.0);
+        for (a, b) in [(0.0, -0.0), (-0.0, 0.0), (1.0, 1.0), (-2.0, -1.0), (f64::INFINITY, 1.0)] {
+            assert_eq!(nan_max(a, b).to_bits(), a.max(b).to_bits(), "{a} {b}");
+            assert_eq!(nan_min(a, b).to_bits(), a.min(b).to_bits(), "{a} {b}");
+        }
+        assert!(nan_min(1.0, f64::NAN).is_nan() && nan_min(f64::NAN, 1.0).is_nan());
+        assert_eq!(1f64.min(f64::NAN), 1.0);
+    }
+
+    #[test]
+    fn a_nan_computed_value_fails_its_check() {
+        // An error that is not NaN (a tolerance of infinity) does not save a NaN computed value.
+        let c = check("fem.a", "", "", f64::NAN, 1.0, "", Measure::Relative, f64::INFINITY, "");
+        assert!(!c.passed);
+        let c = check("fem.a", "", "", 1.0, f64::NAN, "", Measure::Absolute, 1.0, "");
+        assert!(!c.passed);
+        assert!(!check("fem.a", "", "", f64::NAN, 0.0, "", Measure::Exact, 0.0, "").passed);
     }
 
     #[test]

@@ -8,7 +8,7 @@
 use std::f64::consts::PI;
 
 use super::reference::SimplySupportedBeam;
-use super::{Check, Measure, NotRun, Settings, Step, check, failed, group, recorded};
+use super::{Check, Measure, NotRun, Settings, Step, check, failed, group, max_abs_nan, nan_max, recorded};
 use crate::analysis::footings::FootingResponse;
 use crate::analysis::modal::{Assembled, DampingFit, ModalSolution, assemble_case, damping_fit, solve_until_deck_mode};
 use crate::analysis::passage::{Prepared, SoilModel, Solver, acceleration_cutoff, case_options, transmitted_load};
@@ -90,7 +90,7 @@ fn whole_rails(model: &Model, dofs: &crate::fem::model::Dofs, rails: &[Vec<usize
 }
 
 fn max_abs(x: &[f64]) -> f64 {
-    x.iter().fold(0.0f64, |m, v| m.max(v.abs()))
+    x.iter().fold(0.0, |m, v| nan_max(m, v.abs()))
 }
 
 /// max |a − b| / max |b|.
@@ -98,7 +98,7 @@ fn history_error(computed: &[f64], reference: &[f64]) -> f64 {
     computed
         .iter()
         .zip(reference)
-        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()))
+        .fold(0.0, |m, (a, b)| nan_max(m, (a - b).abs()))
         / max_abs(reference)
 }
 
@@ -132,7 +132,7 @@ fn soil_ids() -> Vec<String> {
 /// and the deck's response to a passage against the fixed base.
 fn soil(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
     let id = SOIL_AT_REST;
-    let (case, mut options) = bridge_case(settings);
+    let (case, mut options) = bridge_case(settings)?;
     let block = case.soil.as_ref().step("finding the case's soil")?;
     let (_, modes, fit) = crate::analysis::passage::modal_setup(&case).step("the fixed-base modes")?;
     let parts = Parts {
@@ -189,9 +189,9 @@ fn starts_at_rest(
     let mut drift = 0.0f64;
     let mut scale = 0.0f64;
     for o in &h.outputs {
-        scale = scale.max(o[0][0].abs());
+        scale = nan_max(scale, o[0][0].abs());
         for k in 0..n {
-            drift = drift.max((o[0][k] - o[0][0]).abs());
+            drift = nan_max(drift, (o[0][k] - o[0][0]).abs());
         }
     }
     out.push(check(
@@ -312,7 +312,7 @@ fn beam_equivalent_ids() -> Vec<String> {
 /// slab's transverse bending under the rails, the higher modes' static share). The beam's value
 /// is still reported beside.
 fn beam_equivalent(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
-    let (case, mut options) = bridge_case(settings);
+    let (case, mut options) = bridge_case(settings)?;
     options.free_vibration = 0.5;
     options.model = VehicleModel::Force;
     let id = mode_acceleration_id;
@@ -361,10 +361,10 @@ fn beam_equivalent(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRu
         };
         let u = &r.history.outputs[0][0];
         let u0 = u[0];
-        let computed = u.iter().fold(0.0f64, |m, x| m.max((x - u0).abs()));
+        let computed = u.iter().fold(0.0, |m, x| nan_max(m, (x - u0).abs()));
         let reference = mode_acceleration(&p, v, r.history.time.len(), &influence, &phi, phi[dof], omega, zeta);
         let r0 = reference.first().copied().unwrap_or(0.0);
-        let expected = reference.iter().fold(0.0f64, |m, x| m.max((x - r0).abs()));
+        let expected = reference.iter().fold(0.0, |m, x| nan_max(m, (x - r0).abs()));
         // The first axle enters the span at t₀ = (x_bearing − start)/v.
         let t0 = (x_bearing - p.start) / v;
         let fryba = r
@@ -378,7 +378,7 @@ fn beam_equivalent(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRu
                     0.0
                 }
             })
-            .fold(0.0f64, f64::max);
+            .fold(0.0, nan_max);
         let label = match name {
             "resonance" => "V_1,2",
             "away" => "0.8 V_1,2",
@@ -726,9 +726,9 @@ fn rigid_track(out: &mut Vec<Check>) -> Result<(), NotRun> {
                 .zip(&tr.axles)
                 .map(|(f, a)| {
                     f.iter()
-                        .fold(0.0f64, |m, x| m.max((x - a.static_load).abs() / a.static_load))
+                        .fold(0.0, |m, x| nan_max(m, (x - a.static_load).abs() / a.static_load))
                 })
-                .fold(0.0, f64::max);
+                .fold(0.0, nan_max);
             out.push(check(
             &id,
             &format!(
@@ -866,12 +866,7 @@ fn energy(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
         };
         let h: History = passage::run(&full, &rl, &vehicle, &stepper, &setup).step("the passage")?;
         let e = h.energy.step("the passage's energy record")?;
-        let scale = e
-            .structure
-            .abs()
-            .max(e.vehicle.abs())
-            .max(e.contact.abs())
-            .max(e.moving.abs());
+        let scale = max_abs_nan(&[e.structure, e.vehicle, e.contact, e.moving]);
         Ok(((e.structure + e.vehicle + e.contact - e.moving).abs() / scale, e))
     };
     let dt = 1e-3;
@@ -893,17 +888,19 @@ fn energy(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
     Ok(())
 }
 
-/// The case of the paper with its passage options; in quick mode the small test case's mesh.
-fn bridge_case(settings: Settings) -> (Case, PassageOptions) {
-    let mut case = super::bridge::paper_case();
-    if settings.quick {
-        let text = include_str!("../../tests/cases/small-bridge.hst");
-        if let Ok(c) = crate::case::load(text) {
-            case = c.case;
-        }
-    }
-    let options = case_options(&case, false).expect("the case has a passage");
-    (case, options)
+/// The case of the paper with its passage options; in quick mode the small test case's mesh
+/// (`tests/cases/small-bridge.hst`). A case that does not load, or has no passage, is a
+/// [`NotRun`]: the checks fail with the reason rather than run quietly on another model.
+fn bridge_case(settings: Settings) -> Result<(Case, PassageOptions), NotRun> {
+    let case = if settings.quick {
+        crate::case::load(include_str!("../../tests/cases/small-bridge.hst"))
+            .step("loading tests/cases/small-bridge.hst")?
+            .case
+    } else {
+        super::bridge::paper_case()
+    };
+    let options = case_options(&case, false).step("finding the case's passage")?;
+    Ok((case, options))
 }
 
 /// The reference of the reduced path on the fixed base.
@@ -951,7 +948,7 @@ const SWEEP: &str = "passage.sweep_peak_speed";
 /// On the paper's track-bridge: the modal path against the full one at and away from resonance,
 /// the moving-force and multibody loads at the passing frequencies, the sweep's peak.
 fn bridge(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
-    let (case, mut options) = bridge_case(settings);
+    let (case, mut options) = bridge_case(settings)?;
     options.free_vibration = 0.5;
     let a = assemble_case(&case, Parts::default()).step("the model's assembly")?;
     let modes = solve_until_deck_mode(&a, 12, case.bridge.damping.modes[1], 96).step("the modes")?;
@@ -1005,7 +1002,7 @@ fn bridge(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
             .other_level(&hslm, VehicleModel::Force)
             .step("HSLM-A7's moving forces on the reduced path")?;
         let v = f1 * crate::train::library::HSLM_A[6].1 / 2.0;
-        let length = hslm.axles.iter().fold(0.0f64, |m, x| m.max(x.position));
+        let length = hslm.axles.iter().fold(0.0, |m, x| nan_max(m, x.position));
         let steps = full.steps_for(v, length);
         let rf = full
             .run_with(&fv, &fs, &[], v, steps, None)
@@ -1124,7 +1121,7 @@ fn bridge(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
             "one-sided: the two must differ by at least 3 dB on average above 63 Hz, against the ±2 dB agreement at the passing frequencies; the error is the shortfall below 3 dB",
         ));
         if let Some(c) = out.last_mut() {
-            c.error = (3.0 - mean_db).max(0.0);
+            c.error = nan_max(3.0 - mean_db, 0.0);
             c.passed = mean_db >= 3.0;
         }
         Ok(())
@@ -1168,7 +1165,7 @@ fn bridge(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
                     .map(|&v| {
                         let samples = modal.steps_for(v, modal.train_length) + 1;
                         let acc = modal_acceleration(&modal, v, samples, &band);
-                        (v, acc.iter().fold(0.0f64, |m, x| m.max(x.abs())))
+                        (v, acc.iter().fold(0.0, |m, x| nan_max(m, x.abs())))
                     })
                     .collect()
             };
@@ -1235,4 +1232,35 @@ fn bridge(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
         Ok(())
     });
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_check_from_a_nan_history_fails() {
+        let reference = [0.0, 1.0, -2.0];
+        assert_eq!(history_error(&[0.0, 1.5, -2.0], &reference), 0.25);
+        for computed in [[f64::NAN; 3], [0.0, 1.0, f64::NAN]] {
+            let e = history_error(&computed, &reference);
+            assert!(e.is_nan(), "{e}");
+            assert!(!check("passage.a", "", "", e, 0.0, "", Measure::Absolute, 1e-3, "").passed);
+        }
+        assert!(max_abs(&[1.0, f64::NAN]).is_nan());
+    }
+
+    /// The quick setting runs on the small test case, the full one on the paper's (no quiet
+    /// switch of model: a case that does not load fails the checks).
+    #[test]
+    fn the_bridge_case_is_the_one_of_its_setting() {
+        let (quick, _) = bridge_case(Settings { quick: true }).unwrap();
+        let small = crate::case::load(include_str!("../../tests/cases/small-bridge.hst"))
+            .unwrap()
+            .case;
+        assert_eq!(format!("{quick:?}"), format!("{small:?}"));
+        let (full, _) = bridge_case(Settings { quick: false }).unwrap();
+        assert_eq!(format!("{full:?}"), format!("{:?}", super::super::bridge::paper_case()));
+        assert_ne!(format!("{quick:?}"), format!("{full:?}"));
+    }
 }

@@ -19,6 +19,7 @@
 //! (Frýba's convention). For the simply supported beam t = 0 when the (first) load enters the span at
 //! x = 0; loads travel in +x at constant speed c > 0.
 
+use super::nan_max;
 use std::f64::consts::PI;
 
 // ---------------------------------------------------------------------------------------------
@@ -310,14 +311,14 @@ pub fn dynamic_amplification(alpha: f64, zeta: f64, modes: usize) -> f64 {
         times.push(t_on + t_free * i as f64 / n_free as f64);
     }
     let values: Vec<f64> = times.iter().map(|&t| w(t)).collect();
-    let best = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let best = values.iter().copied().fold(f64::NEG_INFINITY, nan_max);
     let margin = 0.05 * best.abs().max(1e-300);
     let mut result = best;
     let t_end = *times.last().unwrap();
     for i in 1..values.len() - 1 {
         if values[i] >= values[i - 1] && values[i] >= values[i + 1] && values[i] >= best - margin {
             let (_, v) = golden_max(&w, times[i - 1], times[i + 1], 1e-14 * t_end);
-            result = result.max(v);
+            result = nan_max(result, v);
         }
     }
     result / beam.static_midspan(1.0)
@@ -829,10 +830,10 @@ mod tests {
                 t = step as f64 * dt;
                 if step % 500 == 0 {
                     let (qd, vd) = m.on_span_duhamel(t);
-                    worst = worst.max((qd - q).abs() / scale).max((vd - v).abs() / (scale * om));
+                    worst = nan_max(nan_max(worst, (qd - q).abs() / scale), (vd - v).abs() / (scale * om));
                     if closed_ok {
                         let (qc, vc) = m.on_span_closed(t);
-                        worst = worst.max((qc - q).abs() / scale).max((vc - v).abs() / (scale * om));
+                        worst = nan_max(nan_max(worst, (qc - q).abs() / scale), (vc - v).abs() / (scale * om));
                         assert!((qc - qd).abs() / scale < 1e-12, "closed vs Duhamel q at {t}");
                         assert!((vc - vd).abs() / (scale * om) < 1e-12, "closed vs Duhamel v");
                     }
@@ -894,8 +895,8 @@ mod tests {
                     let (_, v, a) = b.moving_force(p, c, x, t);
                     let (wp, vp, _) = b.moving_force(p, c, x, t + h);
                     let (wm, vm, _) = b.moving_force(p, c, x, t - h);
-                    worst_v = worst_v.max(((wp - wm) / (2.0 * h) - v).abs() / (ws * w1));
-                    worst_a = worst_a.max(((vp - vm) / (2.0 * h) - a).abs() / (ws * w1 * w1));
+                    worst_v = nan_max(worst_v, ((wp - wm) / (2.0 * h) - v).abs() / (ws * w1));
+                    worst_a = nan_max(worst_a, ((vp - vm) / (2.0 * h) - a).abs() / (ws * w1 * w1));
                 }
             }
         }
@@ -989,7 +990,7 @@ mod tests {
         let n = 400_000;
         let dense = (0..=n)
             .map(|i| b.moving_force(1.0, c, 0.5, t_end * i as f64 / n as f64).0)
-            .fold(f64::NEG_INFINITY, f64::max)
+            .fold(f64::NEG_INFINITY, nan_max)
             / b.static_midspan(1.0);
         let daf = dynamic_amplification(alpha, 0.0, 3);
         assert!(daf >= dense - 1e-12 && daf - dense < 1e-7, "{daf} vs dense {dense}");
@@ -1251,7 +1252,7 @@ mod tests {
                     let xi = u / beta;
                     let q = t.moving(p, v, xi);
                     let cf = t.moving_undamped(p, v, xi).unwrap();
-                    worst_cf = worst_cf.max((q - cf).abs() / w0);
+                    worst_cf = nan_max(worst_cf, (q - cf).abs() / w0);
                 }
             }
         }
@@ -1267,7 +1268,7 @@ mod tests {
                 for &u in &[0.0, 0.5, -0.5, 2.0, -3.0, 7.0, -12.0] {
                     let q = t.moving(p, v, u / beta) / w0;
                     let r = winkler_residues(alpha, gamma, u);
-                    worst_res = worst_res.max((q - r).abs());
+                    worst_res = nan_max(worst_res, (q - r).abs());
                 }
             }
         }
@@ -1276,7 +1277,7 @@ mod tests {
         for &alpha in &[0.3, 0.9] {
             for &u in &[0.0, 1.0, -2.0] {
                 let cf = base.moving_undamped(p, alpha * vcr, u / beta).unwrap() / w0;
-                worst_rc = worst_rc.max((winkler_residues(alpha, 0.0, u) - cf).abs());
+                worst_rc = nan_max(worst_rc, (winkler_residues(alpha, 0.0, u) - cf).abs());
             }
         }
         eprintln!(

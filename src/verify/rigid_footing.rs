@@ -172,12 +172,12 @@ pub fn rigid_rectangle_vertical_extrapolated(g: f64, nu: f64, lx: f64, ly: f64) 
     let value = richardson(k[1], k[2], ASSUMED_ORDER);
     let order = observed_order(k);
     if !order.is_finite() {
-        let spread = (k[1] - k[0]).abs().max((k[2] - k[1]).abs());
+        let spread = super::nan_max((k[1] - k[0]).abs(), (k[2] - k[1]).abs());
         return (value, spread);
     }
     let pair_change = (value - richardson(k[0], k[1], ASSUMED_ORDER)).abs();
     let order_change = (value - richardson(k[1], k[2], order)).abs();
-    (value, pair_change.max(order_change))
+    (value, super::nan_max(pair_change, order_change))
 }
 
 /// Half-dimensions ordered (L, B), L ≥ B.

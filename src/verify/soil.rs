@@ -22,7 +22,7 @@ use crate::fem::newmark::NewmarkParams;
 use crate::fem::sparse::{SparseNewmark, assemble_sparse};
 
 use super::rigid_footing::rigid_rectangle_vertical_extrapolated;
-use super::{Check, Measure, NotRun, Settings, Step, check, group, timed};
+use super::{Check, Measure, NotRun, Settings, Step, check, group, nan_max, timed};
 
 /// The paper's soil, density assumed 1900 kg/m³.
 const MEDIUM: Medium = crate::bem::kernels::PAPER_SOIL;
@@ -61,7 +61,7 @@ fn rigid_square(h: f64, extent: f64, beta: f64) -> (f64, Vec<f64>) {
             k[10 + w * crossing..10 + (w + 1) * crossing]
                 .iter()
                 .map(|v| (v - end).abs() / end)
-                .fold(0.0, f64::max)
+                .fold(0.0, nan_max)
         })
         .collect();
     (end, windows)
@@ -138,7 +138,7 @@ pub fn checks(settings: Settings) -> Vec<Check> {
         for &beta in betas {
             let (k, windows) = rigid_square(1.0, 1.0, beta);
             let growth = windows[windows.len() - 1] / windows[0];
-            worst = worst.max(growth);
+            worst = nan_max(worst, growth);
             values.push(format!("β {beta}: K {} decay {:.1e}", fmt4(k / unit), growth));
         }
         out.push(check(

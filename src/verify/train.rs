@@ -4,7 +4,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::{Check, Measure, Settings, check, timed};
+use super::{Check, Measure, NotRun, Settings, Step, check, failed, max_abs_nan, nan_max, timed};
 use crate::case::{BogieType, Car, CarEnd, TrainSpec};
 use crate::train::dynamics::{self, PAPER_HERTZ_STIFFNESS, Support};
 use crate::train::library::{self, HSLM_A};
@@ -49,7 +49,7 @@ fn single_car(bogie: &BogieType) -> Multibody {
 }
 
 fn asymmetry(a: &DMatrix<f64>) -> f64 {
-    (a - a.transpose()).abs().max() / a.abs().max().max(f64::MIN_POSITIVE)
+    max_abs_nan((a - a.transpose()).iter()) / nan_max(max_abs_nan(a.iter()), f64::MIN_POSITIVE)
 }
 
 fn eigenvalues(a: &DMatrix<f64>) -> Vec<f64> {
@@ -74,14 +74,23 @@ fn closest(xs: &[f64], x: f64) -> Option<f64> {
         .min_by(|a, b| (a - x).abs().total_cmp(&(b - x).abs()))
 }
 
-/// Frequencies (Hz) of the modes of one kind, sorted.
-fn frequencies_of(mb: &Multibody, support: Support, kind: dynamics::ModeKind) -> Vec<f64> {
-    dynamics::modes(mb, support)
-        .unwrap_or_default()
+/// Frequencies (Hz) of the modes of one kind, sorted; a [`NotRun`] if the modes failed.
+fn frequencies_of(mb: &Multibody, support: Support, kind: dynamics::ModeKind) -> Result<Vec<f64>, NotRun> {
+    Ok(dynamics::modes(mb, support)
+        .step("the train's modes")?
         .into_iter()
         .filter(|m| m.kind == kind)
         .map(|m| m.frequency)
-        .collect()
+        .collect())
+}
+
+/// The check `make` builds from a computed value, or the [`failed`] check `id` with the reason
+/// the value could not be computed.
+fn or_failed(id: &str, what: &str, computed: Result<f64, NotRun>, make: impl FnOnce(f64) -> Check) -> Check {
+    match computed {
+        Ok(x) => make(x),
+        Err(why) => failed(id, what, &why.0),
+    }
 }
 
 pub fn checks(_settings: Settings) -> Vec<Check> {
@@ -107,7 +116,7 @@ fn all(out: &mut Vec<Check>) {
     ]
     .iter()
     .map(|a| asymmetry(a))
-    .fold(0.0, f64::max);
+    .fold(0.0, nan_max);
     out.push(check(
         "train.matrices_symmetric",
         "M, K, C of the paper's train and of a single car are symmetric",
@@ -119,7 +128,7 @@ fn all(out: &mut Vec<Check>) {
         1e-15,
         "max |A − Aᵀ| / max |A|; the assembly adds symmetric rank-one terms, so only round-off",
     ));
-    let min_mass = eigenvalues(&paper.mass)[0] / paper.mass.abs().max();
+    let min_mass = eigenvalues(&paper.mass)[0] / max_abs_nan(paper.mass.iter());
     out.push(check(
         "train.mass_positive_definite",
         "smallest eigenvalue of M of the paper's train (relative to max |M|) is positive",
@@ -153,19 +162,26 @@ fn all(out: &mut Vec<Check>) {
             (Support::FixedWheels, "fixed_wheels"),
             (Support::ContactSpring(2.0 * PAPER_HERTZ_STIFFNESS), "contact_springs"),
         ] {
-            let modes = dynamics::modes(mb, support).unwrap_or_default();
-            let lowest = modes.first().map_or(0.0, |m| m.frequency);
-            out.push(check(
-                &format!("train.supported_positive_definite_{name}_{label}"),
-                &format!("{name} on a rigid track ({label}): lowest natural frequency is positive ({lowest:.3} Hz)"),
-                "wheels on the rail remove every zero mode",
-                if lowest > 0.1 { 1.0 } else { 0.0 },
-                1.0,
-                "",
-                Measure::Exact,
-                0.0,
-                "a sign: no mode below 0.1 Hz",
-            ));
+            let id = format!("train.supported_positive_definite_{name}_{label}");
+            let lowest = dynamics::modes(mb, support)
+                .step("the train's modes")
+                .and_then(|modes| modes.first().map(|m| m.frequency).step("finding the lowest mode"));
+            let what = format!("{name} on a rigid track ({label}): lowest natural frequency is positive");
+            out.push(or_failed(&id, &what, lowest, |lowest| {
+                check(
+                    &id,
+                    &format!(
+                        "{name} on a rigid track ({label}): lowest natural frequency is positive ({lowest:.3} Hz)"
+                    ),
+                    "wheels on the rail remove every zero mode",
+                    if lowest > 0.1 { 1.0 } else { 0.0 },
+                    1.0,
+                    "",
+                    Measure::Exact,
+                    0.0,
+                    "a sign: no mode below 0.1 Hz",
+                )
+            }));
         }
     }
 
@@ -178,7 +194,7 @@ fn all(out: &mut Vec<Check>) {
         // Remove the body's share: in this single car, the attachment point 0 carries only its
         // own secondary spring, as in Eq. 8.
         let eq8 = multibody::paper_bogie_stiffness(bogie.k1, bogie.k2, bogie.wheelbase / 2.0);
-        let err = (&block - &eq8).abs().max() / eq8.abs().max();
+        let err = max_abs_nan((&block - &eq8).iter()) / max_abs_nan(eq8.iter());
         out.push(check(
             "train.bogie_stiffness_eq8",
             "stiffness of one bogie (x_bc, x_b, φ_b, two wheelsets) equals paper Eq. 8",
@@ -255,50 +271,60 @@ fn all(out: &mut Vec<Check>) {
         let body_pitch = frequencies_of(&car, Support::FixedWheels, dynamics::ModeKind::BodyPitch);
         let bogie_bounce = frequencies_of(&car, Support::FixedWheels, dynamics::ModeKind::BogieBounce);
         let bogie_pitches = frequencies_of(&car, Support::FixedWheels, dynamics::ModeKind::BogiePitch);
+        let mode = |f: &Result<Vec<f64>, NotRun>, pick: &dyn Fn(&[f64]) -> Option<f64>, name: &str| {
+            f.clone()
+                .and_then(|f| pick(&f).step(&format!("finding the {name} mode")))
+        };
+        let first = |f: &[f64]| f.first().copied();
+        let near = |x: f64| move |f: &[f64]| closest(f, x);
         let cases = [
             (
                 "body_bounce",
-                body_bounce.first().copied(),
+                mode(&body_bounce, &first, "body bounce"),
                 f(b1),
                 "M_c on 2k2 over 2M_b on 4k1: lower root",
             ),
             (
                 "body_pitch",
-                body_pitch.first().copied(),
+                mode(&body_pitch, &first, "body pitch"),
                 f(p1),
                 "J_c on 2k2 l_c² over bogies in antiphase: lower root",
             ),
             (
                 "bogie_bounce_in_phase",
-                closest(&bogie_bounce, f(b2)),
+                mode(&bogie_bounce, &near(f(b2)), "bogie bounce"),
                 f(b2),
                 "the same system: upper root",
             ),
             (
                 "bogie_bounce_antiphase",
-                closest(&bogie_bounce, f(p2)),
+                mode(&bogie_bounce, &near(f(p2)), "bogie bounce"),
                 f(p2),
                 "the pitch system: upper root",
             ),
             (
                 "bogie_pitch",
-                bogie_pitches.first().copied(),
+                mode(&bogie_pitches, &first, "bogie pitch"),
                 bogie_pitch,
                 "√(2 k1 l_w² / J_b): decoupled, the secondary acts at the bogie centre",
             ),
         ];
         for (name, computed, expected, how) in cases {
-            out.push(check(
-                &format!("train.single_car_{name}"),
-                &format!("{name} frequency of one Table 1 passenger car on two bogies, wheels held"),
-                &format!("closed form, two-level car: {how}"),
-                computed.unwrap_or(f64::NAN),
-                expected,
-                "Hz",
-                Measure::Relative,
-                1e-9,
-                "symmetric car: bounce and pitch decouple exactly into 2-DOF systems; eigen solver round-off",
-            ));
+            let id = format!("train.single_car_{name}");
+            let what = format!("{name} frequency of one Table 1 passenger car on two bogies, wheels held");
+            out.push(or_failed(&id, &what, computed, |computed| {
+                check(
+                    &id,
+                    &what,
+                    &format!("closed form, two-level car: {how}"),
+                    computed,
+                    expected,
+                    "Hz",
+                    Measure::Relative,
+                    1e-9,
+                    "symmetric car: bounce and pitch decouple exactly into 2-DOF systems; eigen solver round-off",
+                )
+            }));
         }
         // Wheelset hop on the Hertz springs: √((2k_H + k1)/M_w), the bogie nearly still.
         let hop = frequencies_of(
@@ -307,17 +333,21 @@ fn all(out: &mut Vec<Check>) {
             dynamics::ModeKind::Wheelset,
         );
         let estimate = ((2.0 * PAPER_HERTZ_STIFFNESS + k1) / bogie.wheelset_mass).sqrt() / TWO_PI;
-        out.push(check(
-            "train.single_car_wheelset_hop",
-            "lowest wheelset-hop frequency of one car on contact springs 2k_H = 2.8e9 N/m per axle",
-            "√((2k_H + k1)/M_w), a wheelset between the rail and a still bogie",
-            hop.first().copied().unwrap_or(f64::NAN),
-            estimate,
-            "Hz",
-            Measure::Relative,
-            5e-3,
-            "the bogie moves by about k1/2k_H = 5e-4 of the wheel: the estimate is good to that order",
-        ));
+        let id = "train.single_car_wheelset_hop";
+        let what = "lowest wheelset-hop frequency of one car on contact springs 2k_H = 2.8e9 N/m per axle";
+        out.push(or_failed(id, what, mode(&hop, &first, "wheelset hop"), |hop| {
+            check(
+                id,
+                what,
+                "√((2k_H + k1)/M_w), a wheelset between the rail and a still bogie",
+                hop,
+                estimate,
+                "Hz",
+                Measure::Relative,
+                5e-3,
+                "the bogie moves by about k1/2k_H = 5e-4 of the wheel: the estimate is good to that order",
+            )
+        }));
     }
 
     // --- Transmissibility against the single-DOF closed form.
@@ -338,15 +368,27 @@ fn all(out: &mut Vec<Check>) {
             ((k * k + (c * w).powi(2)) / ((k - m * w * w).powi(2) + (c * w).powi(2))).sqrt()
         };
         let freqs = [0.3, 0.8, 0.9, 1.2, 2.0, 5.0, 20.0];
-        // An empty transmissibility would pass: a failed one is NaN, which fails.
-        let err = dynamics::transmissibility(&mb, 0, 0, &freqs).map_or(f64::NAN, |t| {
-            t.iter()
-                .map(|x| (x.body - sdof(x.frequency)).abs() / sdof(x.frequency))
-                .fold(0.0, f64::max)
-        });
-        out.push(check(
-            "train.transmissibility_sdof",
-            "body transmissibility of a car on a rigid primary at 0.3-20 Hz",
+        // A failed or short transmissibility fails with its reason (an empty one would give 0); a
+        // NaN value gives NaN ([`nan_max`]), which fails.
+        let id = "train.transmissibility_sdof";
+        let what = "body transmissibility of a car on a rigid primary at 0.3-20 Hz";
+        let err = dynamics::transmissibility(&mb, 0, 0, &freqs)
+            .step("the transmissibility")
+            .and_then(|t| {
+                if t.len() != freqs.len() {
+                    return Err(NotRun(format!(
+                        "the transmissibility has {} of {} frequencies",
+                        t.len(),
+                        freqs.len()
+                    )));
+                }
+                Ok(t.iter()
+                    .map(|x| (x.body - sdof(x.frequency)).abs() / sdof(x.frequency))
+                    .fold(0.0, nan_max))
+            });
+        out.push(or_failed(id, what, err, |err| check(
+            id,
+            what,
             "single-DOF base excitation, √((k² + (cω)²)/((k − mω²)² + (cω)²)), k = 2k2, c = 2c2, m = M_c",
             err,
             0.0,
@@ -354,7 +396,7 @@ fn all(out: &mut Vec<Check>) {
             Measure::Absolute,
             1e-6,
             "max relative difference; the primary's flexibility (k2/k1 ≈ 1e-7) and the bogie pitch coupling are negligible",
-        ));
+        )));
         let fn_ = (k / m).sqrt() / TWO_PI;
         let iso = dynamics::isolation_frequency(
             |f| dynamics::transmissibility(&mb, 0, 0, &[f]).and_then(|v| v.first().map(|x| x.body)),
@@ -393,8 +435,8 @@ fn all(out: &mut Vec<Check>) {
                 q[xb + 3] = u(bog.centre + half);
             }
             let force = &paper.stiffness * &q;
-            let scale = paper.stiffness.abs().max() * q.abs().max();
-            worst = worst.max(force.abs().max() / scale);
+            let scale = max_abs_nan(paper.stiffness.iter()) * max_abs_nan(q.iter());
+            worst = nan_max(worst, max_abs_nan(force.iter()) / scale);
         }
         out.push(check(
             "train.articulation_rigid_motion",
@@ -408,7 +450,7 @@ fn all(out: &mut Vec<Check>) {
             "max |K q| / (max |K| max |q|), round-off",
         ));
         let lb = paper.l_matrix() * paper.body_map();
-        let err = (lb - DMatrix::identity(nb, nb)).abs().max();
+        let err = max_abs_nan((lb - DMatrix::identity(nb, nb)).iter());
         out.push(check(
             "train.articulation_l_matrix",
             "the paper's L (attachment points from car coordinates, Eq. 12) inverts the body map B",
@@ -427,9 +469,10 @@ fn all(out: &mut Vec<Check>) {
         let mut mismatch: f64 = 0.0;
         for (i, car) in paper.layout.cars.iter().enumerate() {
             let (x, phi, l) = (c[2 * i], c[2 * i + 1], car.half_bogie_distance);
-            mismatch = mismatch
-                .max((x - l * phi - z[car.front_bogie]).abs())
-                .max((x + l * phi - z[car.rear_bogie]).abs());
+            mismatch = nan_max(
+                nan_max(mismatch, (x - l * phi - z[car.front_bogie]).abs()),
+                (x + l * phi - z[car.rear_bogie]).abs(),
+            );
         }
         out.push(check(
             "train.articulation_shared_points",
@@ -454,7 +497,7 @@ fn all(out: &mut Vec<Check>) {
             .iter()
             .zip(x.iter().rev())
             .map(|(a, b)| (a + b - expected_length).abs())
-            .fold(0.0, f64::max);
+            .fold(0.0, nan_max);
         // Spacings the rule allows: power car 3, 11, 3 m; power car to end coach 3.525 m; a bogie's
         // d; end-coach axle to the first articulated bogie D − 1.7625 − 1.5d; between
         // articulated bogies D − d.
@@ -511,7 +554,7 @@ fn all(out: &mut Vec<Check>) {
         let t = tr::build(&TrainSpec::Library("paper_hst".into())).expect("builds");
         let s: Vec<f64> = t.axles.iter().map(|a| a.position).collect();
         let expected = [0.0, 3.0, 14.0, 17.0, 21.215, 24.215];
-        let err = s.iter().zip(expected).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max)
+        let err = s.iter().zip(expected).map(|(a, b)| (a - b).abs()).fold(0.0, nan_max)
             + (s.last().copied().unwrap_or(f64::NAN) - 195.03).abs();
         out.push(check(
             "train.paper_hst_layout",

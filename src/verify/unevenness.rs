@@ -14,7 +14,7 @@ use std::f64::consts::{PI, SQRT_2, TAU};
 use rustfft::FftPlanner;
 use rustfft::num_complex::Complex64;
 
-use super::{Check, Measure, Settings, check, timed};
+use super::{Check, Measure, Settings, check, nan_max, timed};
 use crate::case::{Amplitudes, Psd, Unevenness};
 use crate::excitation::unevenness::Profile;
 use crate::output::svg::{Plot, Series, Style};
@@ -217,7 +217,7 @@ fn ks_statistic(sample: &[f64], cdf: impl Fn(f64) -> f64) -> f64 {
             let f = cdf(z);
             ((i + 1) as f64 / n - f).max(f - i as f64 / n)
         })
-        .fold(0.0, f64::max)
+        .fold(0.0, nan_max)
 }
 
 /// CDF of √2 cos φ, φ uniform (a single random-phase cosine of unit variance): the arcsine law
@@ -242,6 +242,9 @@ fn arcsine_normal_distance() -> f64 {
     for i in -4000..=4000 {
         let x = i as f64 * step;
         let d = diff(x);
+        if d.is_nan() {
+            return f64::NAN;
+        }
         if d > best {
             (best_x, best) = (x, d);
         }
@@ -256,7 +259,7 @@ fn arcsine_normal_distance() -> f64 {
             a = c;
         }
     }
-    best.max(diff(0.5 * (a + b)))
+    nan_max(best, diff(0.5 * (a + b)))
 }
 
 // ---------------------------------------------------------------------------------------------
