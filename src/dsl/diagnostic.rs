@@ -7,9 +7,16 @@
 
 use std::fmt;
 
-use miette::{GraphicalReportHandler, GraphicalTheme, LabeledSpan, NamedSource, SourceSpan};
+use miette::{GraphicalReportHandler, GraphicalTheme, LabeledSpan, SourceSpan};
 
 use super::ast::Span;
+use super::snippet::{Excerpt, LineIndex};
+
+/// Diagnostics printed for one file; the rest are counted.
+pub const MAX_SHOWN: usize = 50;
+/// A message, label or help longer than this many characters is cut (they quote the user's
+/// words, which may be of any length).
+const MAX_TEXT_CHARS: usize = 400;
 
 /// The kinds of error, each with a stable code printed as `hst::<code>`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -48,6 +55,10 @@ pub enum Kind {
     UnknownLibraryItem,
     /// A word that is not one of the values a key accepts (`model = multibdy`).
     UnknownWord,
+    /// Blocks, lists or parentheses nested deeper than [`crate::dsl::parse::MAX_DEPTH`].
+    TooDeep,
+    /// The file is not UTF-8 text.
+    Encoding,
 }
 
 impl Kind {
@@ -71,6 +82,8 @@ impl Kind {
             Kind::UnresolvedReference => "unresolved_reference",
             Kind::UnknownLibraryItem => "unknown_library_item",
             Kind::UnknownWord => "unknown_word",
+            Kind::TooDeep => "too_deep",
+            Kind::Encoding => "encoding",
         }
     }
 }
@@ -143,20 +156,10 @@ impl Diagnostic {
     }
 }
 
-/// 1-based line and column (in characters) of a byte offset.
+/// 1-based line and column (in characters) of a byte offset. A line ends at `\n`, `\r\n` or a
+/// lone `\r`.
 pub fn line_col(source: &str, offset: usize) -> (usize, usize) {
-    let offset = offset.min(source.len());
-    let before = &source[..floor_char_boundary(source, offset)];
-    let line = before.matches('\n').count() + 1;
-    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-    (line, col)
-}
-
-fn floor_char_boundary(s: &str, mut i: usize) -> usize {
-    while i > 0 && !s.is_char_boundary(i) {
-        i -= 1;
-    }
-    i
+    LineIndex::new(source).line_col(source, offset)
 }
 
 /// How to draw a rendered diagnostic.
@@ -170,19 +173,27 @@ pub enum Style {
 
 struct Rendered<'a> {
     diagnostic: &'a Diagnostic,
-    source: NamedSource<String>,
+    source: Excerpt<'a>,
     location: String,
+}
+
+/// `text`, cut to [`MAX_TEXT_CHARS`] characters.
+fn clip_text(text: &str) -> String {
+    match text.char_indices().nth(MAX_TEXT_CHARS) {
+        Some((i, _)) => format!("{}…", &text[..i]),
+        None => text.to_string(),
+    }
 }
 
 impl fmt::Debug for Rendered<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.diagnostic.message)
+        f.write_str(&clip_text(&self.diagnostic.message))
     }
 }
 
 impl fmt::Display for Rendered<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}: {}", self.location, self.diagnostic.message)
+        write!(f, "{}: {}", self.location, clip_text(&self.diagnostic.message))
     }
 }
 
@@ -197,7 +208,7 @@ impl miette::Diagnostic for Rendered<'_> {
         self.diagnostic
             .help
             .as_ref()
-            .map(|h| Box::new(h.clone()) as Box<dyn fmt::Display>)
+            .map(|h| Box::new(clip_text(h)) as Box<dyn fmt::Display>)
     }
 
     fn source_code(&self) -> Option<&dyn miette::SourceCode> {
@@ -205,19 +216,22 @@ impl miette::Diagnostic for Rendered<'_> {
     }
 
     fn labels(&self) -> Option<Box<dyn Iterator<Item = LabeledSpan> + '_>> {
-        let len = self.source.inner().len();
-        Some(Box::new(self.diagnostic.labels.iter().enumerate().map(
-            move |(i, l)| {
-                let start = l.span.start.min(len);
-                let end = l.span.end.clamp(start, len);
-                let span = SourceSpan::from(start..end);
-                if i == 0 {
-                    LabeledSpan::new_primary_with_span(Some(l.text.clone()), span)
-                } else {
-                    LabeledSpan::new_with_span(Some(l.text.clone()), span)
-                }
-            },
-        )))
+        Some(Box::new(
+            self.diagnostic
+                .labels
+                .iter()
+                .zip(&self.source.labels)
+                .enumerate()
+                .map(|(i, (l, span))| {
+                    let span = SourceSpan::from(span.clone());
+                    let text = Some(clip_text(&l.text));
+                    if i == 0 {
+                        LabeledSpan::new_primary_with_span(text, span)
+                    } else {
+                        LabeledSpan::new_with_span(text, span)
+                    }
+                }),
+        ))
     }
 }
 
@@ -226,15 +240,29 @@ impl miette::Diagnostic for Rendered<'_> {
 /// The first line is `error: FILE:LINE:COLUMN: message`, so that editors and grep find it, then
 /// the miette drawing of the source with the labels and the help.
 pub fn render(diagnostic: &Diagnostic, file: &str, source: &str, style: Style, width: usize) -> String {
-    let (line, col) = line_col(source, diagnostic.offset());
+    render_indexed(diagnostic, file, source, &LineIndex::new(source), style, width)
+}
+
+/// [`render`] with the file's line index, built once for all its diagnostics. The time taken is
+/// that of the lines shown, not of the file.
+fn render_indexed(
+    diagnostic: &Diagnostic,
+    file: &str,
+    source: &str,
+    index: &LineIndex,
+    style: Style,
+    width: usize,
+) -> String {
+    let (line, col) = index.line_col(source, diagnostic.offset());
     let location = if diagnostic.labels.is_empty() {
         file.to_string()
     } else {
         format!("{file}:{line}:{col}")
     };
+    let spans: Vec<Span> = diagnostic.labels.iter().map(|l| l.span.clone()).collect();
     let rendered = Rendered {
         diagnostic,
-        source: NamedSource::new(file, source.to_string()),
+        source: Excerpt::new(file, source, index, &spans),
         location,
     };
     let theme = match style {
@@ -251,22 +279,36 @@ pub fn render(diagnostic: &Diagnostic, file: &str, source: &str, style: Style, w
     format!("error: {out}")
 }
 
-/// Renders every diagnostic of a file, in source order, and a closing count line.
+/// Renders the diagnostics of a file in source order: the first [`MAX_SHOWN`], a line counting
+/// the others, and a closing count line.
 pub fn render_all(diagnostics: &[Diagnostic], file: &str, source: &str, style: Style, width: usize) -> String {
     let mut sorted: Vec<&Diagnostic> = diagnostics.iter().collect();
     sorted.sort_by_key(|d| d.offset());
+    let index = LineIndex::new(source);
     let mut out = String::new();
-    for d in &sorted {
-        out.push_str(&render(d, file, source, style, width));
+    for d in sorted.iter().take(MAX_SHOWN) {
+        out.push_str(&render_indexed(d, file, source, &index, style, width));
         out.push('\n');
     }
     let n = sorted.len();
+    if n > MAX_SHOWN {
+        let more = n - MAX_SHOWN;
+        out.push_str(&format!(
+            "… and {more} more error{}\n\n",
+            if more == 1 { "" } else { "s" }
+        ));
+    }
     out.push_str(&format!("{file}: {n} error{}\n", if n == 1 { "" } else { "s" }));
     out
 }
 
 /// The closest candidate to `word` if it is close enough to be a plausible typo.
 pub fn did_you_mean<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    // No name of the language is this long: a long word is no typo, and comparing it would cost
+    // its length times every candidate's.
+    if word.len() > 64 {
+        return None;
+    }
     let lower = word.to_lowercase();
     candidates
         .into_iter()

@@ -4,4 +4,6 @@ pub mod ast;
 pub mod diagnostic;
 pub mod format;
 pub mod parse;
+pub mod snippet;
+pub mod source;
 pub mod units;

@@ -7,13 +7,27 @@ use pest_derive::Parser;
 
 use super::ast::*;
 use super::diagnostic::{Diagnostic, Kind};
+use super::snippet::LineIndex;
+use super::source::lone_cr_to_lf;
 
 #[derive(Parser)]
 #[grammar = "../grammar/hst.pest"]
 struct HstParser;
 
+/// The deepest nesting of blocks, lists and parenthesised expressions (and unary minus signs in
+/// them) a file may have. The bundled cases nest at most four levels. The grammar is read by
+/// recursive descent, one stack frame or more per level, as are the tree builder, the formatter
+/// and the resolver: a limit checked before parsing keeps each of them far from overflowing a
+/// 2 MiB stack (a test thread's) however the text is nested.
+pub const MAX_DEPTH: usize = 64;
+
 /// Parses a case file into its syntax tree, or the syntax error.
+///
+/// Lines may end with `\n`, `\r\n` or `\r`; spans are byte offsets into `source` either way.
 pub fn parse(source: &str) -> Result<File, Diagnostic> {
+    let text = lone_cr_to_lf(source);
+    let source = text.as_ref();
+    check_depth(source)?;
     let mut pairs = HstParser::parse(Rule::file, source).map_err(|e| syntax_error(source, e))?;
     let file_pair = pairs
         .next()
@@ -32,6 +46,59 @@ pub fn parse(source: &str) -> Result<File, Diagnostic> {
     };
     attach_comments(source, &mut file);
     Ok(file)
+}
+
+/// Fails at the first `{`, `[`, `(` or unary `-` that is more than [`MAX_DEPTH`] levels deep
+/// (outside strings and comments). Runs before the grammar, whose recursion it bounds.
+fn check_depth(source: &str) -> Result<(), Diagnostic> {
+    // Open brackets; inside parentheses, a run of `-` signs nests `neg` factors too.
+    let mut depth = 0usize;
+    let mut parens = 0usize;
+    let mut minus_run = 0usize;
+    let mut too_deep = None;
+    scan_code(source, source.len(), |i, b| {
+        if too_deep.is_some() {
+            return;
+        }
+        match b {
+            b'{' | b'[' | b'(' => {
+                depth += 1;
+                if b == b'(' {
+                    parens += 1;
+                }
+                minus_run = 0;
+            }
+            b'}' | b']' | b')' => {
+                depth = depth.saturating_sub(1);
+                if b == b')' {
+                    parens = parens.saturating_sub(1);
+                }
+                minus_run = 0;
+            }
+            b'-' if parens > 0 => minus_run += 1,
+            b' ' | b'\t' | b'\n' | b'\r' => {}
+            _ => minus_run = 0,
+        }
+        if depth + minus_run > MAX_DEPTH {
+            too_deep = Some(i);
+        }
+    });
+    let Some(at) = too_deep else { return Ok(()) };
+    let what = match source.as_bytes()[at] {
+        b'{' => "block",
+        b'[' => "list",
+        b'(' => "parenthesis",
+        _ => "minus sign",
+    };
+    Err(Diagnostic::new(
+        Kind::TooDeep,
+        format!("nested too deep: this {what} is more than {MAX_DEPTH} levels of blocks, lists and parentheses deep"),
+        at..at + 1,
+        format!("level {}", MAX_DEPTH + 1),
+    )
+    .with_help(format!(
+        "a case needs a few levels; at most {MAX_DEPTH} are read. Check for brackets that are repeated or never closed"
+    )))
 }
 
 fn item_from((kind, span): (ItemKind, Span)) -> Item {
@@ -317,12 +384,27 @@ fn describe_rule(rule: Rule) -> Option<&'static str> {
     })
 }
 
-fn indent_of_line(source: &str, pos: usize) -> usize {
-    let line_start = source[..pos].rfind('\n').map_or(0, |i| i + 1);
-    source[line_start..]
-        .chars()
-        .take_while(|c| *c == ' ' || *c == '\t')
-        .count()
+/// The indentation of each line of a text, computed when first asked for.
+struct Indents<'a> {
+    source: &'a str,
+    lines: LineIndex,
+    known: Vec<Option<usize>>,
+}
+
+impl<'a> Indents<'a> {
+    fn new(source: &'a str) -> Self {
+        let lines = LineIndex::new(source);
+        let known = vec![None; lines.len()];
+        Indents { source, lines, known }
+    }
+
+    /// Spaces and tabs at the start of the line holding `pos`.
+    fn of_line(&mut self, pos: usize) -> usize {
+        let line = self.lines.line_of(pos);
+        let range = self.lines.range(line);
+        let source = self.source;
+        *self.known[line].get_or_insert_with(|| source[range].bytes().take_while(|c| *c == b' ' || *c == b'\t').count())
+    }
 }
 
 /// A `{` that was closed by a `}` indented less than its own line: the `}` was probably meant
@@ -330,12 +412,13 @@ fn indent_of_line(source: &str, pos: usize) -> usize {
 fn suspicious_brace(source: &str, pos: usize) -> Option<usize> {
     let mut stack: Vec<usize> = Vec::new();
     let mut suspect = None;
+    let mut indents = Indents::new(source);
     scan_code(source, pos, |i, b| match b {
         b'{' => stack.push(i),
         b'}' => {
             if let Some(open) = stack.pop()
                 && suspect.is_none()
-                && indent_of_line(source, i) < indent_of_line(source, open)
+                && indents.of_line(i) < indents.of_line(open)
             {
                 suspect = Some(open);
             }
@@ -597,9 +680,8 @@ fn scan_comments(source: &str) -> Vec<Comment> {
     out
 }
 
-fn same_line(source: &str, a: usize, b: usize) -> bool {
-    let (lo, hi) = if a <= b { (a, b) } else { (b, a) };
-    !source[lo..hi.min(source.len())].contains('\n')
+fn same_line(lines: &LineIndex, a: usize, b: usize) -> bool {
+    lines.line_of(a) == lines.line_of(b)
 }
 
 fn has_blank_line(text: &str) -> bool {
@@ -618,12 +700,20 @@ fn attach_comments(source: &str, file: &mut File) {
     let comments = scan_comments(source);
     let mut it = comments.into_iter().peekable();
     let mut end = Vec::new();
-    attach_in(source, &mut file.items, &mut end, None, 0, source.len(), &mut it);
+    let lines = LineIndex::new(source);
+    let ctx = Attach { source, lines: &lines };
+    attach_in(&ctx, &mut file.items, &mut end, None, 0, source.len(), &mut it);
     file.end_comments = end;
 }
 
+/// The text comments are attached in, and its lines.
+struct Attach<'a> {
+    source: &'a str,
+    lines: &'a LineIndex,
+}
+
 fn attach_in(
-    source: &str,
+    ctx: &Attach,
     items: &mut [Item],
     end_comments: &mut Vec<String>,
     mut open_comment: Option<&mut Option<String>>,
@@ -631,6 +721,8 @@ fn attach_in(
     container_end: usize,
     comments: &mut std::iter::Peekable<std::vec::IntoIter<Comment>>,
 ) {
+    let source = ctx.source;
+    let lines = ctx.lines;
     let mut prev_end = container_start;
     let mut pending: Vec<String> = Vec::new();
     let mut pending_start: Option<usize> = None;
@@ -643,7 +735,7 @@ fn attach_in(
             if let Some(slot) = open_comment.as_deref_mut()
                 && slot.is_none()
                 && pending.is_empty()
-                && same_line(source, container_start, c.start)
+                && same_line(lines, container_start, c.start)
             {
                 *slot = Some(c.text);
                 prev_end = c.start;
@@ -662,7 +754,7 @@ fn attach_in(
             let inner_start = b.open_span.end;
             let inner_end = item.span.end.saturating_sub(1);
             attach_in(
-                source,
+                ctx,
                 &mut b.items,
                 &mut b.end_comments,
                 Some(&mut b.open_comment),
@@ -683,7 +775,7 @@ fn attach_in(
         }
         if let Some(c) = comments.peek()
             && c.start < container_end
-            && same_line(source, item.span.end, c.start)
+            && same_line(lines, item.span.end, c.start)
             && let Some(c) = comments.next()
         {
             item.trailing_comment = Some(c.text);
@@ -699,7 +791,7 @@ fn attach_in(
             if let Some(slot) = open_comment.as_deref_mut()
                 && items.is_empty()
                 && slot.is_none()
-                && same_line(source, container_start, c.start)
+                && same_line(lines, container_start, c.start)
             {
                 *slot = Some(c.text);
                 continue;
