@@ -46,15 +46,14 @@ fn default_text(ty: Ty, d: Fallback) -> String {
     }
 }
 
-fn check_text(c: Check) -> &'static str {
+fn check_text(c: Check) -> String {
     match c {
-        Check::Any => "",
-        Check::Positive => "> 0",
-        Check::NonNegative => "≥ 0",
-        Check::Poisson => "(−1, 0.5)",
-        Check::DampingRatio => "[0, 1)",
-        Check::AtLeast(1) => "≥ 1",
-        Check::AtLeast(_) => "≥ 0",
+        Check::Any => String::new(),
+        Check::Positive => "> 0".to_string(),
+        Check::NonNegative => "≥ 0".to_string(),
+        Check::Poisson => "(−1, 0.5)".to_string(),
+        Check::DampingRatio => "[0, 1)".to_string(),
+        Check::AtLeast(n) => format!("≥ {n}"),
     }
 }
 
@@ -159,4 +158,22 @@ pub fn language_reference() -> String {
          on the same line as its number. Write `N*s`, not `Ns`.\n",
     );
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The range column states the bound `check` applies (it said `≥ 0` for every bound but 1).
+    #[test]
+    fn whole_number_bounds_are_stated() {
+        assert_eq!(check_text(Check::AtLeast(2)), "≥ 2");
+        assert_eq!(check_text(Check::AtLeast(0)), "≥ 0");
+        let doc = language_reference();
+        let row = doc
+            .lines()
+            .find(|l| l.starts_with("| `elements` | whole number"))
+            .unwrap();
+        assert!(row.contains("| ≥ 2 |"), "{row}");
+    }
 }

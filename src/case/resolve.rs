@@ -153,7 +153,9 @@ fn field_doc_hint(field: &Field) -> String {
         (Some(a), Some(b))
             if a.is_uppercase()
                 && b.is_lowercase()
-                && !["Young", "Poisson", "Rayleigh"].iter().any(|n| doc.starts_with(n)) =>
+                && !["Young", "Poisson", "Rayleigh", "Euler"]
+                    .iter()
+                    .any(|n| doc.starts_with(n)) =>
         {
             format!("{}{}", a.to_lowercase(), &doc[a.len_utf8()..])
         }
@@ -179,6 +181,8 @@ impl<'a> Reader<'a> {
         let mut assigns: BTreeMap<&'a str, &'a Assignment> = BTreeMap::new();
         let mut suggested: Vec<&'static str> = Vec::new();
         let mut blocks: Vec<&'a Block> = Vec::new();
+        // The first block of each kind, for "appears twice" (a map: files may hold many blocks).
+        let mut first_of_kind: BTreeMap<&'a str, &'a Block> = BTreeMap::new();
         let field_keys: Vec<&str> = schema.fields.iter().map(|f| f.key).collect();
         let mut block_kinds: Vec<&str> = schema.blocks.iter().map(|b| b.kind).collect();
         block_kinds.dedup();
@@ -310,7 +314,7 @@ impl<'a> Reader<'a> {
                             _ => {}
                         }
                         if !child.repeat
-                            && let Some(first) = blocks.iter().find(|x| x.kind.name == kind)
+                            && let Some(first) = first_of_kind.get(kind)
                         {
                             ctx.error(
                                 Diagnostic::new(
@@ -325,6 +329,7 @@ impl<'a> Reader<'a> {
                             continue;
                         }
                     }
+                    first_of_kind.entry(kind).or_insert(b);
                     blocks.push(b);
                 }
             }
@@ -469,6 +474,7 @@ impl<'a> Reader<'a> {
                     ctx.record(path, n.to_string(), Source::Given(n.to_string()));
                     n
                 }
+                None if too_large_integer(ctx, field, v) => 0,
                 None => {
                     self.wrong_type(ctx, key, v, "a whole number");
                     0
@@ -824,6 +830,7 @@ impl<'a> Reader<'a> {
                     }
                     out.push(n);
                 }
+                None if too_large_integer(ctx, field, item) => return None,
                 None => {
                     self.wrong_type(ctx, key, item, "a whole number");
                     return None;
@@ -1019,6 +1026,8 @@ impl<'a> Reader<'a> {
     /// The named child blocks of this kind, with their names.
     fn named_blocks(&self, ctx: &mut Ctx, kind: &str) -> Vec<(ast::Ident, Reader<'a>)> {
         let mut out: Vec<(ast::Ident, Reader<'a>)> = Vec::new();
+        // Where each name is in `out`.
+        let mut seen: HashMap<&'a str, usize> = HashMap::new();
         for b in self.blocks.iter().filter(|b| b.kind.name == kind) {
             let Some(name) = &b.name else { continue };
             let schema = match self
@@ -1030,7 +1039,7 @@ impl<'a> Reader<'a> {
                 None => continue,
             };
             if schema.variant.is_none()
-                && let Some((first, _)) = out.iter().find(|(n, _)| n.name == name.name)
+                && let Some((first, _)) = seen.get(name.name.as_str()).map(|&i| &out[i])
             {
                 ctx.error(
                     Diagnostic::new(
@@ -1044,6 +1053,7 @@ impl<'a> Reader<'a> {
                 );
                 continue;
             }
+            seen.entry(name.name.as_str()).or_insert(out.len());
             let path = format!("{}.{}", self.child_path(kind), name.name);
             out.push((
                 name.clone(),
@@ -1140,13 +1150,43 @@ fn single_word(v: &Value) -> Option<String> {
     }
 }
 
+/// The largest whole number a case file may write (its magnitude): 10¹⁵ − 1. Every whole number
+/// up to it is exact in an `f64`, the type the parser reads numbers as.
+const MAX_INTEGER: f64 = 1e15;
+
 fn integer_of(v: &Value) -> Option<i64> {
     match &v.kind {
-        ValueKind::Quantity(q) if q.unit.is_none() && q.number.value.fract() == 0.0 && q.number.value.abs() < 1e15 => {
+        ValueKind::Quantity(q)
+            if q.unit.is_none() && q.number.value.fract() == 0.0 && q.number.value.abs() < MAX_INTEGER =>
+        {
             Some(q.number.value as i64)
         }
         _ => None,
     }
+}
+
+/// Reports a plain whole number too large to be read exactly (`count = 99999999999999999999`);
+/// true if it was one.
+fn too_large_integer(ctx: &mut Ctx, field: &Field, v: &Value) -> bool {
+    let ValueKind::Quantity(q) = &v.kind else { return false };
+    let x = q.number.value;
+    if q.unit.is_some() || x.is_nan() || (x.is_finite() && (x.fract() != 0.0 || x.abs() < MAX_INTEGER)) {
+        return false;
+    }
+    ctx.error(
+        Diagnostic::new(
+            Kind::OutOfRange,
+            format!(
+                "`{}` is too large{}: a whole number in a case file is at most 999999999999999",
+                field.key,
+                if x < 0.0 { " in magnitude" } else { "" }
+            ),
+            v.span.clone(),
+            "too large",
+        )
+        .with_help(field_doc_hint(field)),
+    );
+    true
 }
 
 fn ast_text(q: &Quantity) -> String {
@@ -1234,7 +1274,19 @@ fn convert(ctx: &mut Ctx, q: &Quantity, dim: Dim, key: &str) -> Option<f64> {
                 );
                 return None;
             }
-            Some(n * unit.factor)
+            si_value(ctx, q, n * unit.factor, dim, key)
+        }
+        Err(UnitError::FactorOutOfRange) => {
+            ctx.error(
+                Diagnostic::new(
+                    Kind::OutOfRange,
+                    format!("`{key}`: the unit `{}` is too large or too small for numbers", u.text),
+                    u.span.clone(),
+                    "factor to SI out of range",
+                )
+                .with_help("its prefixes multiply to a factor to SI beyond about 1e-308 to 1e308: write the unit in plain symbols"),
+            );
+            None
         }
         Err(e) => {
             let (offset, len, help) = match &e {
@@ -1256,6 +1308,7 @@ fn convert(ctx: &mut Ctx, q: &Quantity, dim: Dim, key: &str) -> Option<f64> {
                     *len,
                     "units are symbols joined by `*` and `/`, with exponents: `kN*s/m`, `kg/m3`".to_string(),
                 ),
+                UnitError::FactorOutOfRange => (0, u.text.len(), String::new()),
             };
             let start = u.span.start + offset.min(u.text.len());
             let end = (start + len.max(1)).min(u.span.end);
@@ -1265,6 +1318,7 @@ fn convert(ctx: &mut Ctx, q: &Quantity, dim: Dim, key: &str) -> Option<f64> {
                     match &e {
                         UnitError::UnknownSymbol { .. } => format!("unknown unit `{}`", u.text),
                         UnitError::Malformed { message, .. } => format!("malformed unit `{}`: {message}", u.text),
+                        UnitError::FactorOutOfRange => e.to_string(),
                     },
                     start..end.max(start),
                     "not a unit",
@@ -1273,6 +1327,43 @@ fn convert(ctx: &mut Ctx, q: &Quantity, dim: Dim, key: &str) -> Option<f64> {
             );
             None
         }
+    }
+}
+
+/// The SI value of a quantity, reported if the unit's factor made it overflow to infinity or
+/// underflow to zero (`mass = 1e306 t/m` is 1e309 kg/m): the finiteness of the number as written
+/// is checked before, but only the product is what the models compute with.
+fn si_value(ctx: &mut Ctx, q: &Quantity, x: f64, dim: Dim, key: &str) -> Option<f64> {
+    let n = q.number.value;
+    let problem = if !x.is_finite() {
+        "overflows"
+    } else if x == 0.0 && n != 0.0 {
+        "underflows to zero"
+    } else {
+        return Some(x);
+    };
+    ctx.error(
+        Diagnostic::new(
+            Kind::OutOfRange,
+            format!("`{key}` {problem} after conversion to SI{}", si_note(dim)),
+            q.span.clone(),
+            format!("{problem} in SI"),
+        )
+        .with_help(format!(
+            "`{}` in SI{} is beyond the range of numbers (about 1e-308 to 1e308 in magnitude): check the exponent and the unit",
+            ast_text(q),
+            si_note(dim)
+        )),
+    );
+    None
+}
+
+/// ` (kg/m)`: the SI unit of a dimension in parentheses, nothing for a plain number.
+fn si_note(dim: Dim) -> String {
+    if dim == Dim::NONE {
+        String::new()
+    } else {
+        format!(" ({})", dim.si_unit())
     }
 }
 

@@ -442,6 +442,9 @@ pub enum UnitError {
         /// Byte length of the offending text (0 for an empty unit text).
         len: usize,
     },
+    /// A well-formed unit whose factor to SI is beyond the range of `f64` (prefixes multiply:
+    /// `Tm/pm` is 1e24, thirteen of them overflow); the whole text is at fault.
+    FactorOutOfRange,
 }
 
 impl fmt::Display for UnitError {
@@ -456,6 +459,9 @@ impl fmt::Display for UnitError {
                 Ok(())
             }
             UnitError::Malformed { message, .. } => f.write_str(message),
+            UnitError::FactorOutOfRange => {
+                f.write_str("the unit's factor to SI is beyond the range of numbers (about 1e-308 to 1e308)")
+            }
         }
     }
 }
@@ -652,6 +658,65 @@ const ALIASES: &[(&str, &str)] = &[
     ("KG", "kg"),
 ];
 
+/// Units written out by name (lower case, singular), and their symbols.
+const NAMES: &[(&str, &str)] = &[
+    ("metre", "m"),
+    ("meter", "m"),
+    ("gram", "g"),
+    ("gramme", "g"),
+    ("second", "s"),
+    ("newton", "N"),
+    ("pascal", "Pa"),
+    ("hertz", "Hz"),
+    ("radian", "rad"),
+    ("joule", "J"),
+    ("watt", "W"),
+    ("hour", "h"),
+    ("minute", "min"),
+    ("percent", "%"),
+];
+
+/// SI prefixes written out by name, and their symbols.
+const PREFIX_NAMES: &[(&str, &str)] = &[
+    ("tera", "T"),
+    ("giga", "G"),
+    ("mega", "M"),
+    ("kilo", "k"),
+    ("hecto", "h"),
+    ("centi", "c"),
+    ("milli", "m"),
+    ("micro", "u"),
+    ("nano", "n"),
+    ("pico", "p"),
+];
+
+/// The symbol of a unit written out by name, with or without a prefix written out or as a
+/// symbol, singular or plural: `pascal` → `Pa`, `GPascal` → `GPa`, `kilonewtons` → `kN`.
+fn spelt_out(word: &str) -> Option<String> {
+    let lower = word.to_lowercase();
+    let name_symbol = |w: &str| {
+        let singular = w.strip_suffix('s').filter(|s| !s.is_empty());
+        NAMES
+            .iter()
+            .find(|(n, _)| *n == w || Some(*n) == singular)
+            .map(|(_, s)| *s)
+    };
+    if let Some(s) = name_symbol(&lower) {
+        return Some(s.to_string());
+    }
+    // A prefix by name (`kilo…`) or by symbol (`G…`, case as written).
+    let by_name = PREFIX_NAMES
+        .iter()
+        .filter_map(|(n, p)| Some((*p, lower.strip_prefix(n)?.to_string())));
+    let by_symbol = PREFIXES
+        .iter()
+        .filter_map(|(p, _)| Some((*p, word.strip_prefix(p)?.to_lowercase())));
+    by_name.chain(by_symbol).find_map(|(p, rest)| {
+        let candidate = format!("{p}{}", name_symbol(&rest)?);
+        lookup(&candidate).map(|_| candidate)
+    })
+}
+
 /// Value in SI of a symbol: (power of ten, other factor, dimension).
 fn lookup(symbol: &str) -> Option<(i32, f64, Dim)> {
     if let Some(b) = BASES.iter().find(|b| b.symbol == symbol) {
@@ -691,6 +756,9 @@ fn levenshtein(a: &str, b: &str) -> usize {
 fn suggest(symbol: &str) -> Option<String> {
     if let Some(&(_, to)) = ALIASES.iter().find(|(from, _)| *from == symbol) {
         return Some(to.to_string());
+    }
+    if let Some(s) = spelt_out(symbol) {
+        return Some(s);
     }
     // Two known units written without `*`.
     for (i, _) in symbol.char_indices().skip(1) {
@@ -826,6 +894,10 @@ pub fn parse_unit(text: &str) -> Result<Unit, UnitError> {
         pos += 1;
     }
     let factor = acc.other * format!("1e{}", acc.dec).parse::<f64>().unwrap_or(f64::NAN);
+    // Prefixes multiply: `Tm/pm*Tm/pm…` is 1e24 a pair and soon beyond any f64.
+    if !factor.is_finite() || factor == 0.0 {
+        return Err(UnitError::FactorOutOfRange);
+    }
     Ok(Unit { factor, dim: acc.dim })
 }
 
@@ -839,7 +911,7 @@ fn parse_term(text: &str, start: usize, c: char, sign: i32, acc: &mut Acc) -> Re
         {
             return Err(malformed("`%` takes no exponent", end, n.len_utf8()));
         }
-        acc.dec -= 2 * sign;
+        acc.dec = acc.dec.saturating_sub(2 * sign);
         return Ok(end);
     }
     if !c.is_alphabetic() {
@@ -870,7 +942,7 @@ fn parse_term(text: &str, start: usize, c: char, sign: i32, acc: &mut Acc) -> Re
     let too_big = || malformed("dimension exponent too large", start, end - start);
     let term_dim = dim.checked_powi(e as i8).ok_or_else(too_big)?;
     acc.dim = acc.dim.checked_mul(term_dim).ok_or_else(too_big)?;
-    acc.dec += dec * e;
+    acc.dec = acc.dec.saturating_add(dec * e);
     acc.other *= other.powi(e);
     Ok(end)
 }
@@ -1190,6 +1262,13 @@ mod tests {
         unknown("Pas", "Pas", 0, Some("Pa*s"));
         unknown("Paa", "Paa", 0, Some("Pa"));
         unknown("kmin", "kmin", 0, Some("min"));
+        unknown("GPascal", "GPascal", 0, Some("GPa"));
+        unknown("pascal", "pascal", 0, Some("Pa"));
+        unknown("kilonewtons", "kilonewtons", 0, Some("kN"));
+        unknown("kN/meter", "meter", 3, Some("m"));
+        unknown("Newton", "Newton", 0, Some("N"));
+        unknown("megapascal", "megapascal", 0, Some("MPa"));
+        unknown("seconds", "seconds", 0, Some("s"));
         unknown("x", "x", 0, None);
         unknown("m/x", "x", 2, None);
         unknown("foobar", "foobar", 0, None);
@@ -1223,6 +1302,18 @@ mod tests {
         malformed_at("m10", 1, 2);
         malformed_at("s^-12", 1, 4);
         malformed_at("%2", 1, 1);
+        // 1e24 a pair: 13 pairs overflow, and their inverse underflows.
+    }
+
+    #[test]
+    fn a_factor_beyond_f64_is_an_error() {
+        // 1e24 a pair: 13 pairs overflow, and 14 of the inverse underflow to zero.
+        let big = ["Tm/pm"; 13].join("*");
+        assert_eq!(parse_unit(&big), Err(UnitError::FactorOutOfRange));
+        let small = ["pm/Tm"; 14].join("*");
+        assert_eq!(parse_unit(&small), Err(UnitError::FactorOutOfRange));
+        let u = parse_unit(&["Tm/pm"; 12].join("*")).unwrap();
+        assert_eq!((u.factor, u.dim), (1e288, Dim::NONE));
     }
 
     #[test]
