@@ -278,10 +278,21 @@ fn verify(out: &Path, quick: bool, only: Option<&str>, io: &mut Io) -> Exit {
     }
 }
 
+/// The text of a case file. A file that cannot be read is an I/O error (exit 2); one that is not
+/// UTF-8 is invalid input (exit 1), reported at its first bad byte.
 fn read_source(path: &Path, io: &mut Io) -> Result<String, Exit> {
-    std::fs::read_to_string(path).map_err(|e| {
+    let bytes = std::fs::read(path).map_err(|e| {
         let _ = writeln!(io.stderr, "error: cannot read {}: {e}", path.display());
         Exit::Usage
+    })?;
+    crate::dsl::source::decode(bytes).map_err(|e| {
+        let name = path.display().to_string();
+        let _ = write!(
+            io.stderr,
+            "{}",
+            render_all(&[e.diagnostic], &name, &e.lossy, io.style, DIAGNOSTIC_WIDTH)
+        );
+        Exit::Invalid
     })
 }
 
@@ -316,7 +327,9 @@ fn fmt_file(path: &Path, check: bool, io: &mut Io) -> Exit {
             return Exit::Invalid;
         }
     };
-    let formatted = format_file(&file);
+    // The file keeps its line endings (those of its first line, if it mixes them).
+    let ending = crate::dsl::source::LineEnding::of(&source);
+    let formatted = ending.apply(&format_file(&file)).into_owned();
     if formatted == source {
         return Exit::Ok;
     }

@@ -512,3 +512,60 @@ fn verify_unknown_family() {
     assert!(!dir.exists());
     insta::assert_snapshot!("verify_unknown_family", stderr);
 }
+
+/// A file that is not UTF-8 is invalid input (exit 1) reported at its first bad byte, not an I/O
+/// error (exit 2) without a place.
+#[test]
+fn a_file_that_is_not_utf8_is_invalid_input_at_its_byte() {
+    let p = std::env::temp_dir().join(format!("hst-cli-latin1-{}.hst", std::process::id()));
+    std::fs::write(&p, b"case \"x\"\nbeam {\n  span = 15 m  # l\xe9cole\n}\n").unwrap();
+    let path = p.to_str().unwrap();
+    for args in [vec!["check", path], vec!["fmt", "--check", path], vec!["show", path]] {
+        let (code, _, stderr) = hst(&args);
+        assert_eq!(code, 1, "{args:?}: {stderr}");
+        assert!(
+            stderr.contains(&format!("{path}:3:19: the file is not UTF-8")),
+            "{stderr}"
+        );
+        assert!(
+            stderr.contains("hst::encoding") && !stderr.contains("panicked"),
+            "{stderr}"
+        );
+    }
+    // The file is left as it was.
+    assert!(std::fs::read(&p).unwrap().contains(&0xe9));
+    let _ = std::fs::remove_file(&p);
+}
+
+/// `hst fmt` keeps a file's line endings (LF, CR LF or a lone CR): the file it writes is
+/// canonical in that style, checks, and reads as the same case. A CR-only file once came out
+/// invalid (a comment ran to the end of the file).
+#[test]
+fn fmt_keeps_the_line_endings_of_the_file() {
+    let canonical =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/en1991-beam-15m.hst")).unwrap();
+    assert!(canonical.contains('#'), "the case has comments");
+    // Spaces added around `=`, outside comments.
+    let messy: String = canonical
+        .split_inclusive('\n')
+        .map(|l| {
+            if l.starts_with('#') {
+                l.to_string()
+            } else {
+                l.replace(" = ", "   =  ")
+            }
+        })
+        .collect();
+    for (name, eol) in [("lf", "\n"), ("crlf", "\r\n"), ("cr", "\r")] {
+        let p = scratch(&format!("endings-{name}.hst"), &messy.replace('\n', eol));
+        let path = p.to_str().unwrap();
+        assert_eq!(hst(&["fmt", "--check", path]).0, 1, "{name}");
+        let (code, stdout, stderr) = hst(&["fmt", path]);
+        assert_eq!(code, 0, "{name}: {stdout}{stderr}");
+        let written = std::fs::read_to_string(&p).unwrap();
+        assert_eq!(written, canonical.replace('\n', eol), "{name}");
+        assert_eq!(hst(&["fmt", "--check", path]).0, 0, "{name}");
+        let (code, stdout, stderr) = hst(&["check", path]);
+        assert_eq!(code, 0, "{name}: {stdout}{stderr}");
+    }
+}

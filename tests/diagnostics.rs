@@ -24,11 +24,15 @@ fn errors_dir() -> PathBuf {
 /// The file's text, its name as shown in messages, and the diagnostics in source order.
 fn load_errors(name: &str) -> (String, String, Vec<Diagnostic>) {
     let path = errors_dir().join(format!("{name}.hst"));
-    let source = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+    let bytes = std::fs::read(&path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
     let shown = format!("tests/errors/{name}.hst");
-    let mut diags = match hst::case::load_any(&source) {
-        Ok(_) => panic!("{shown} loaded without error, but it should fail"),
-        Err(d) => d,
+    // As the command line reads a file: a file that is not UTF-8 is shown in its lossy text.
+    let (source, mut diags) = match hst::dsl::source::decode(bytes) {
+        Ok(source) => match hst::case::load_any(&source) {
+            Ok(_) => panic!("{shown} loaded without error, but it should fail"),
+            Err(d) => (source, d),
+        },
+        Err(e) => (e.lossy, vec![e.diagnostic]),
     };
     diags.sort_by_key(Diagnostic::offset);
     (source, shown, diags)
@@ -182,6 +186,22 @@ cases! {
     train_model_needs_vehicles => [Conflict];
     train_unknown_library_typo => [UnknownLibraryItem];
 
+    // What once broke the front end (issue 18).
+    /// 65 levels of parentheses: stopped before the recursive-descent grammar.
+    too_deep_parentheses => [TooDeep];
+    /// Not UTF-8: an input error at the byte, shown in the lossy text.
+    encoding_latin1_comment => [Encoding];
+    /// Finite as written, infinite in SI: checked after the unit.
+    out_of_range_overflow_after_unit => [OutOfRange];
+    out_of_range_unit_factor => [OutOfRange];
+    out_of_range_huge_whole_number => [OutOfRange];
+    /// `GPascal` → `GPa`; the file's lines end with CR LF.
+    unknown_unit_spelt_out => [UnknownUnit];
+    /// A line of 300 characters is shown clipped around the key.
+    unknown_key_on_a_long_line => [UnknownKey];
+    /// Lines ending with a lone CR are counted as lines.
+    unknown_key_cr_line_endings => [UnknownKey];
+
     // All errors of a file in one pass, in source order.
     several_errors => [UnknownUnit, OutOfRange, UnresolvedReference, OutOfRange, UnknownKey, MissingBlock];
 }
@@ -206,6 +226,8 @@ const ALL_KINDS: &[Kind] = &[
     Kind::UnresolvedReference,
     Kind::UnknownLibraryItem,
     Kind::UnknownWord,
+    Kind::TooDeep,
+    Kind::Encoding,
 ];
 
 fn _exhaustive(kind: Kind) {
@@ -226,7 +248,9 @@ fn _exhaustive(kind: Kind) {
         | Kind::Conflict
         | Kind::UnresolvedReference
         | Kind::UnknownLibraryItem
-        | Kind::UnknownWord => {}
+        | Kind::UnknownWord
+        | Kind::TooDeep
+        | Kind::Encoding => {}
     }
 }
 
@@ -262,4 +286,158 @@ fn every_error_file_is_tested() {
     );
     let absent: Vec<&&str> = listed.iter().filter(|n| !files.contains(**n)).collect();
     assert!(absent.is_empty(), "tests without a file in tests/errors/: {absent:?}");
+}
+
+// Inputs that broke the front end (issue 18): an error past column 65 536, deep nesting, many
+// errors, long lines, the three line endings. Each is loaded and rendered as `hst check` does.
+
+/// Stack of the threads below: 2 MiB, the default of a test thread and a quarter of the command
+/// line's main thread.
+const SMALL_STACK: usize = 2 << 20;
+
+/// Loads and renders `source` on a thread with [`SMALL_STACK`]; the diagnostics and the text.
+fn load_and_render(source: String) -> (Vec<Diagnostic>, String) {
+    std::thread::Builder::new()
+        .stack_size(SMALL_STACK)
+        .spawn(move || {
+            let diags = hst::case::load_any(&source).err().unwrap_or_default();
+            let text = render_all(&diags, "t.hst", &source, Style::Plain, WIDTH);
+            (diags, text)
+        })
+        .expect("a thread starts")
+        .join()
+        .expect("no panic, no stack overflow")
+}
+
+/// The longest line of a rendered text, in characters.
+fn widest(text: &str) -> usize {
+    text.lines().map(|l| l.chars().count()).max().unwrap_or(0)
+}
+
+#[test]
+fn an_error_past_column_65536_is_shown_clipped_at_its_column() {
+    let source = format!("beam {{ span = 15 m{}spam = 1 }}\n", " ".repeat(70_000));
+    let (diags, text) = load_and_render(source.clone());
+    let d = diags
+        .iter()
+        .find(|d| d.kind == Kind::UnknownKey)
+        .expect("the unknown key");
+    let (line, col) = hst::dsl::diagnostic::line_col(&source, d.offset());
+    assert_eq!((line, col), (1, 70_019));
+    assert!(text.contains("t.hst:1:70019: unknown key `spam`"), "{text}");
+    assert!(text.contains("…") && text.contains("spam = 1 }"), "{text}");
+    assert!(widest(&text) < 250, "a line of {} characters in\n{text}", widest(&text));
+}
+
+#[test]
+fn deep_nesting_is_a_located_error_not_a_stack_overflow() {
+    for n in [65, 7000, 100_000] {
+        for (what, source) in [
+            ("blocks", format!("beam {}{}\n", "a { ".repeat(n), "}".repeat(n))),
+            (
+                "lists",
+                format!("beam {{ spans = {}1{} }}\n", "[".repeat(n), "]".repeat(n)),
+            ),
+            ("open lists", format!("beam {{ spans = {}\n", "[".repeat(n))),
+            (
+                "parentheses",
+                format!("beam {{ span = {}1{} m }}\n", "(".repeat(n), ")".repeat(n)),
+            ),
+            ("minus signs", format!("beam {{ span = ({}1) m }}\n", "- ".repeat(n))),
+        ] {
+            let (diags, text) = load_and_render(source.clone());
+            let kinds: Vec<Kind> = diags.iter().map(|d| d.kind).collect();
+            assert_eq!(kinds, [Kind::TooDeep], "{n} {what}: {text}");
+            // The error points at the opener of level 65.
+            let at = diags[0].offset();
+            let level = |i: usize| source[..=i].bytes().filter(|b| b"{[(-".contains(b)).count();
+            assert_eq!(level(at), 65, "{n} {what}: at byte {at}");
+            assert!(text.len() < 2000 && widest(&text) < 250, "{n} {what}:\n{text}");
+        }
+    }
+}
+
+#[test]
+fn sixty_four_levels_parse_format_and_resolve() {
+    let n = hst::dsl::parse::MAX_DEPTH;
+    for (what, source) in [
+        (
+            "blocks",
+            format!("beam {}{}\n", "a { ".repeat(n - 1), "}".repeat(n - 1)),
+        ),
+        (
+            "lists",
+            format!("beam {{ spans = {}15 m{} }}\n", "[".repeat(n - 1), "]".repeat(n - 1)),
+        ),
+        (
+            "parentheses",
+            format!("beam {{ span = {}15{} m }}\n", "(".repeat(n - 1), ")".repeat(n - 1)),
+        ),
+        (
+            "minus signs",
+            format!("beam {{ span = ({}15) m }}\n", "- ".repeat(n - 2)),
+        ),
+    ] {
+        let copy = source.clone();
+        let (diags, _) = load_and_render(source);
+        assert!(
+            diags.iter().all(|d| d.kind != Kind::TooDeep && d.kind != Kind::Syntax),
+            "{what}: {diags:?}"
+        );
+        std::thread::Builder::new()
+            .stack_size(SMALL_STACK)
+            .spawn(move || {
+                let file = hst::dsl::parse::parse(&copy).expect("parses");
+                let once = hst::dsl::format::format_file(&file);
+                let again = hst::dsl::parse::parse(&once).expect("the formatted text parses");
+                assert_eq!(hst::dsl::format::format_file(&again), once);
+            })
+            .expect("a thread starts")
+            .join()
+            .unwrap_or_else(|_| panic!("{what}: formatting {n} levels failed"));
+    }
+}
+
+#[test]
+fn many_errors_take_linear_time_and_print_the_first_50() {
+    // 16 000 unknown keys took 10 s (quadratic: each rendering scanned the file from its start);
+    // now well under a second. The bound is generous: it catches quadratic time, not slowness.
+    let source: String = (0..16_000).map(|i| format!("k{i} = 1\n")).collect();
+    let started = std::time::Instant::now();
+    let (diags, text) = load_and_render(source);
+    let seconds = started.elapsed().as_secs_f64();
+    assert!(seconds < 5.0, "{} diagnostics in {seconds:.1} s", diags.len());
+    assert!(diags.len() > 16_000);
+    let shown = text.matches("error: hst::").count();
+    assert_eq!(shown, hst::dsl::diagnostic::MAX_SHOWN);
+    let more = diags.len() - shown;
+    assert!(text.contains(&format!("\n… and {more} more errors\n")), "{text}");
+    assert!(text.ends_with(&format!("t.hst: {} errors\n", diags.len())), "{text}");
+    assert!(text.len() < 50_000, "{} bytes", text.len());
+}
+
+#[test]
+fn duplicate_keys_on_one_line_print_kilobytes() {
+    // 2000 duplicates on one line of 22 kB printed 89 MB: every diagnostic drew the whole line.
+    let source = format!("bridge {{ {}}}\n", "span = 1 m ".repeat(2000));
+    let (diags, text) = load_and_render(source);
+    assert!(diags.iter().filter(|d| d.kind == Kind::DuplicateKey).count() == 1999);
+    assert!(text.len() < 100_000, "{} bytes", text.len());
+    assert!(widest(&text) < 250, "a line of {} characters", widest(&text));
+    // Both values are in view: the first and the repeated one, far along the line.
+    assert!(text.contains("first value") && text.contains("second value"), "{text}");
+}
+
+#[test]
+fn the_three_line_endings_render_alike() {
+    let lf = "case \"x\"\n\nbeam {\n  span = 15 m\n  mass = 1e306 t/m\n  spam = 2\n}\n";
+    let (_, expected) = load_and_render(lf.to_string());
+    assert!(
+        expected.contains("t.hst:5:10:") && expected.contains("t.hst:6:3:"),
+        "{expected}"
+    );
+    for eol in ["\r\n", "\r"] {
+        let (_, text) = load_and_render(lf.replace('\n', eol));
+        assert_eq!(text, expected, "{eol:?}");
+    }
 }

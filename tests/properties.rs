@@ -1,5 +1,6 @@
 //! Laws of the language, checked with proptest:
-//! - formatting then parsing gives the same `Case` (round trip), whatever the layout;
+//! - formatting then parsing gives the same `Case` (round trip), whatever the layout and the line
+//!   endings (LF, CR LF, CR, mixed);
 //! - `fmt` is idempotent, and keeps the syntax tree (up to spans and blank lines);
 //! - the parser, the validator and the diagnostic renderer never panic, on arbitrary text and on
 //!   random mutations of the bundled cases.
@@ -379,6 +380,42 @@ proptest! {
             let from_fmt = load(&fmt(&relaid)).map_err(|d| TestCaseError::fail(format!("{d:?}")))?;
             prop_assert_eq!(&from_fmt, &reference);
             prop_assert_eq!(fmt(&fmt(&relaid)), fmt(&relaid));
+        }
+    }
+
+    /// Lines may end with LF, CR LF or a lone CR, mixed at random: the case is the same, `fmt`
+    /// gives the same canonical text, and that text in the file's own line ending reads back to
+    /// the same case.
+    #[test]
+    fn line_endings_do_not_change_the_case(choices in prop::collection::vec(any::<u8>(), 1..40)) {
+        use hst::dsl::source::LineEnding;
+        for (path, text) in bundled_cases() {
+            let load = |t: &str| case::load_any(t).map(|l| match l {
+                case::Loaded::Deck(r) => format!("{:?}", r.case),
+                case::Loaded::Beam(r) => format!("{:?}", r.case),
+            });
+            let reference = load(&text).map_err(|_| TestCaseError::fail(format!("{} is invalid", path.display())))?;
+            let relaid = perturb(&fmt(&text), &choices);
+            let endings = ["\n", "\r\n", "\r"];
+            let mut mixed = String::new();
+            for (i, line) in relaid.split_inclusive('\n').enumerate() {
+                match line.strip_suffix('\n') {
+                    Some(l) => {
+                        mixed.push_str(l);
+                        mixed.push_str(endings[usize::from(choices[i % choices.len()]) % 3]);
+                    }
+                    None => mixed.push_str(line),
+                }
+            }
+            let from_mixed = load(&mixed).map_err(|d| TestCaseError::fail(format!("{d:?}\n{mixed:?}")))?;
+            prop_assert_eq!(&from_mixed, &reference, "{}", path.display());
+            prop_assert_eq!(fmt(&mixed), fmt(&relaid), "{}", path.display());
+            let ending = LineEnding::of(&mixed);
+            let written = ending.apply(&fmt(&mixed)).into_owned();
+            prop_assert_eq!(LineEnding::of(&written), ending);
+            prop_assert_eq!(written.matches(ending.as_str()).count(), fmt(&mixed).matches('\n').count());
+            prop_assert_eq!(load(&written).map_err(|d| TestCaseError::fail(format!("{d:?}")))?, reference);
+            prop_assert_eq!(fmt(&written), fmt(&relaid));
         }
     }
 
