@@ -754,6 +754,11 @@ fn levenshtein(a: &str, b: &str) -> usize {
 /// mistake (`KN` → `kN`, `gpa` → `GPa`), or the closest symbol within a small edit distance
 /// (0 edits for one letter, 1 for two or three letters, 2 for longer symbols).
 fn suggest(symbol: &str) -> Option<String> {
+    // No unit is written with this many letters (`kilonewtons` has 11): a longer word is no
+    // slip, and the searches below cost its length times the symbols'.
+    if symbol.len() > 32 {
+        return None;
+    }
     if let Some(&(_, to)) = ALIASES.iter().find(|(from, _)| *from == symbol) {
         return Some(to.to_string());
     }
