@@ -671,7 +671,12 @@ struct ReceptanceError {
     seconds: f64,
 }
 
-fn receptance_error(r: &receptance::Receptance, half: &receptance::Receptance, dt: f64, seconds: f64) -> ReceptanceError {
+fn receptance_error(
+    r: &receptance::Receptance,
+    half: &receptance::Receptance,
+    dt: f64,
+    seconds: f64,
+) -> ReceptanceError {
     let e = |a: f64, b: f64| 4.0 / 3.0 * (a - b).abs();
     let peak = |r: &receptance::Receptance| {
         r.histories
@@ -690,7 +695,8 @@ fn receptance_error(r: &receptance::Receptance, half: &receptance::Receptance, d
 }
 
 fn receptance_error_output(label: &str, e: &ReceptanceError, out: &mut RunOutput) {
-    let opt = |v: Option<f64>, scale: f64, unit: &str| v.map_or("-".to_string(), |v| format!("± {:.1e}{unit}", v * scale));
+    let opt =
+        |v: Option<f64>, scale: f64, unit: &str| v.map_or("-".to_string(), |v| format!("± {:.1e}{unit}", v * scale));
     let _ = writeln!(
         out.text,
         "  numerical error (the record again at dt/2 = {} s, Richardson, {:.1} s): free decay f1 {}, ζ {}, \

@@ -540,8 +540,10 @@ pub(super) fn passage_analysis(
                 .collect::<Vec<_>>()
                 .join("; ")
         );
-        governing_error = Some(json!({"speed_m_s": v, "point": prepared.points[0].name, "max_az_band_m_s2": value,
-            "error": error, "parts": parts, "seconds": seconds}));
+        governing_error = Some(
+            json!({"speed_m_s": v, "point": prepared.points[0].name, "max_az_band_m_s2": value,
+            "error": error, "parts": parts, "seconds": seconds}),
+        );
     }
     let mut entry = json!({
         "kind": "passage",
@@ -571,10 +573,15 @@ fn governing_error_of<'a>(
     make: &dyn Fn(&PassageOptions) -> Result<Prepared<'a>, AnalysisError>,
     log: &mut dyn FnMut(&str),
 ) -> Result<(f64, Vec<(String, f64)>, f64), AnalysisError> {
-    log(&format!("the error estimate at {v} m/s (dt/2 and a higher modal cutoff)"));
+    log(&format!(
+        "the error estimate at {v} m/s (dt/2 and a higher modal cutoff)"
+    ));
     let started = std::time::Instant::now();
     let mut refinements = vec![(
-        format!("dt/2 = {} (Richardson, order 2)", super::plan::seconds_text(options.dt / 2.0)),
+        format!(
+            "dt/2 = {} (Richardson, order 2)",
+            super::plan::seconds_text(options.dt / 2.0)
+        ),
         4.0 / 3.0,
         PassageOptions {
             dt: options.dt / 2.0,

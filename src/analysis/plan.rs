@@ -40,7 +40,7 @@
 
 use std::fmt::Write as _;
 
-use crate::case::{Analysis, BeamCase, Case, EurocodeCheck, PassageOptions, SolverChoice, Spans, sweep_speeds};
+use crate::case::{Analysis, BeamCase, Case, EurocodeCheck, SolverChoice, Spans, sweep_speeds};
 use crate::dsl::ast::Span;
 use crate::dsl::diagnostic::{Diagnostic, Kind};
 use crate::eurocode::counted_frequency;
@@ -95,6 +95,28 @@ impl Refusal {
             label: label.to_string(),
             help,
         }
+    }
+
+    /// `dt` written coarser than `admissible` for `reason`.
+    fn coarse_step(index: usize, dt: f64, admissible: f64, reason: &str) -> Self {
+        Self::resolution(
+            Place::Analysis(index),
+            "dt",
+            format!("dt = {} is too coarse: {reason}", seconds_text(dt)),
+            "too coarse",
+            format!("write `dt = {}` or less", seconds_text(round_down(admissible))),
+        )
+    }
+
+    /// `modal_cutoff` below the band `band` (Hz), `what` naming it.
+    fn cutoff_below(index: usize, cutoff: f64, band: f64, what: &str) -> Self {
+        Self::resolution(
+            Place::Analysis(index),
+            "modal_cutoff",
+            format!("modal_cutoff = {cutoff} Hz is below {what}: counted modes would be missing"),
+            "below the band",
+            format!("write `modal_cutoff = {:.0} Hz` or more", band.ceil()),
+        )
     }
 
     fn budget(place: Place, key: Option<&'static str>, message: String, label: &str, help: String) -> Self {
@@ -255,7 +277,7 @@ pub fn seconds_text(s: f64) -> String {
         format!("{s:e} s")
     } else if s >= 1.0 {
         format!("{} s", trim(s))
-    } else if s >= 1e-3 {
+    } else if s >= 1e-4 {
         format!("{} ms", trim(s * 1e3))
     } else {
         format!("{} µs", trim(s * 1e6))
@@ -499,13 +521,8 @@ pub fn plan_deck(case: &mut Case, spans: &Spans, limits: &Limits) -> Plan {
                         format!("the band up to at least {LOWEST_BAND} Hz needs {STEPS_PER_PERIOD:.0} steps a period")
                     };
                     if dt_given {
-                        plan.refusals.push(Refusal::resolution(
-                            Place::Analysis(index),
-                            "dt",
-                            format!("dt = {} is too coarse: {reason}", seconds_text(*dt)),
-                            "too coarse",
-                            format!("write `dt = {}` or less", seconds_text(round_down(admissible))),
-                        ));
+                        plan.refusals
+                            .push(Refusal::coarse_step(index, *dt, admissible, &reason));
                     } else {
                         let new = round_down(admissible);
                         // A whole number of steps in the pulse if it can be.
@@ -568,35 +585,12 @@ pub fn plan_deck(case: &mut Case, spans: &Spans, limits: &Limits) -> Plan {
                     memory: model_memory,
                     element_word: "rail element or sleeper bay",
                 };
-                if let Some(options) = passage_options(analysis)
-                    && options.solver == SolverChoice::Modal
-                    && options.modal_cutoff < LOWEST_BAND
+                if let Some(cutoff) = modal_cutoff_of(analysis)
+                    && cutoff < LOWEST_BAND
                 {
-                    plan.refusals.push(Refusal::resolution(
-                        Place::Analysis(index),
-                        "modal_cutoff",
-                        format!(
-                            "modal_cutoff = {} Hz is below the band the acceleration is counted in (at least {LOWEST_BAND} Hz)",
-                            options.modal_cutoff
-                        ),
-                        "below the band",
-                        format!("write `modal_cutoff = {LOWEST_BAND} Hz` or more (100 Hz by default)"),
-                    ));
-                }
-                if let Analysis::Eurocode(c) = analysis
-                    && c.solver == SolverChoice::Modal
-                    && c.modal_cutoff < LOWEST_BAND
-                {
-                    plan.refusals.push(Refusal::resolution(
-                        Place::Analysis(index),
-                        "modal_cutoff",
-                        format!(
-                            "modal_cutoff = {} Hz is below the band the acceleration is counted in (at least {LOWEST_BAND} Hz)",
-                            c.modal_cutoff
-                        ),
-                        "below the band",
-                        format!("write `modal_cutoff = {LOWEST_BAND} Hz` or more (100 Hz by default)"),
-                    ));
+                    let what = format!("the band the acceleration is counted in (at least {LOWEST_BAND} Hz)");
+                    plan.refusals
+                        .push(Refusal::cutoff_below(index, cutoff, LOWEST_BAND, &what));
                 }
                 if let Some(dt) = resolve_stepping(&mut s, &model, &mut plan, limits) {
                     set_dt(analysis, dt);
@@ -630,29 +624,16 @@ pub fn plan_deck_band(case: &mut Case, spans: &Spans, band: f64) -> Plan {
         if let Some(cutoff) = cutoff
             && cutoff < band
         {
-            plan.refusals.push(Refusal::resolution(
-                Place::Analysis(index),
-                "modal_cutoff",
-                format!(
-                    "modal_cutoff = {cutoff} Hz is below this bridge's band max(30 Hz, 1.5 f1, f3) = {band:.1} Hz: \
-                     counted modes would be missing"
-                ),
-                "below the band",
-                format!("write `modal_cutoff = {:.0} Hz` or more", band.ceil()),
-            ));
+            let what = format!("this bridge's band max(30 Hz, 1.5 f1, f3) = {band:.1} Hz");
+            plan.refusals.push(Refusal::cutoff_below(index, cutoff, band, &what));
         }
         if *dt > admissible * (1.0 + 1e-9) {
             let reason = format!(
                 "this bridge's band max(30 Hz, 1.5 f1, f3) = {band:.1} Hz needs {STEPS_PER_PERIOD:.0} steps a period"
             );
             if given {
-                plan.refusals.push(Refusal::resolution(
-                    Place::Analysis(index),
-                    "dt",
-                    format!("dt = {} is too coarse: {reason}", seconds_text(*dt)),
-                    "too coarse",
-                    format!("write `dt = {}` or less", seconds_text(round_down(admissible))),
-                ));
+                plan.refusals
+                    .push(Refusal::coarse_step(index, *dt, admissible, &reason));
             } else {
                 let new = round_down(admissible);
                 plan.defaults
@@ -664,11 +645,14 @@ pub fn plan_deck_band(case: &mut Case, spans: &Spans, band: f64) -> Plan {
     plan
 }
 
-fn passage_options(a: &Analysis) -> Option<&PassageOptions> {
-    match a {
-        Analysis::Passage { options, .. } | Analysis::Sweep { options, .. } => Some(options),
-        _ => None,
-    }
+/// The modal cutoff of an analysis on the deck's reduced path (Hz), None on the full path.
+fn modal_cutoff_of(a: &Analysis) -> Option<f64> {
+    let (solver, cutoff) = match a {
+        Analysis::Passage { options, .. } | Analysis::Sweep { options, .. } => (options.solver, options.modal_cutoff),
+        Analysis::Eurocode(c) => (c.solver, c.modal_cutoff),
+        _ => return None,
+    };
+    (solver == SolverChoice::Modal).then_some(cutoff)
 }
 
 fn set_dt(a: &mut Analysis, dt: f64) {
@@ -955,6 +939,43 @@ fn mesh_driver(case: &Case) -> &'static str {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The deck's own band, known at `run`: a band of 60 Hz needs dt ≤ 1/1200 s. The small
+    /// bridge's receptance writes `dt = 1 ms`: refused at its line; its passage and sweep take
+    /// the default 1 ms: replaced by 0.5 ms, and said so. A modal cutoff below the band is refused.
+    #[test]
+    fn the_decks_own_band_refines_defaults_and_refuses_written_steps() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/cases/small-bridge.hst");
+        let text = std::fs::read_to_string(path).unwrap();
+        let r = crate::case::load(&text).unwrap();
+        let mut case = r.case.clone();
+        let plan = plan_deck_band(&mut case, &r.spans, 60.0);
+        assert_eq!(plan.refusals.len(), 1, "{plan:?}");
+        let refusal = &plan.refusals[0];
+        assert_eq!(refusal.key, Some("dt"));
+        let span = refusal.span(&r.spans);
+        assert_eq!(&text[span], "1 ms");
+        assert!(refusal.help.contains("0.5 ms"), "{}", refusal.help);
+        let dts: Vec<f64> = case
+            .analyses
+            .iter()
+            .filter_map(|a| match a {
+                Analysis::Passage { options, .. } | Analysis::Sweep { options, .. } => Some(options.dt),
+                _ => None,
+            })
+            .collect();
+        assert_eq!(dts, [0.5e-3, 0.5e-3]);
+        assert_eq!(plan.defaults.len(), 2, "{:?}", plan.defaults);
+        // The band of 30 Hz leaves everything as it is.
+        let mut same = r.case.clone();
+        let plan = plan_deck_band(&mut same, &r.spans, 30.0);
+        assert!(plan.refusals.is_empty() && plan.defaults.is_empty());
+        assert_eq!(same, r.case);
+        // A cutoff below the band: the sweep's modal path at 100 Hz under a band of 120 Hz.
+        let mut high = r.case.clone();
+        let plan = plan_deck_band(&mut high, &r.spans, 120.0);
+        assert!(plan.refusals.iter().any(|x| x.key == Some("modal_cutoff")), "{plan:?}");
+    }
 
     #[test]
     fn round_down_to_one_two_five() {
