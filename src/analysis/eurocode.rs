@@ -40,8 +40,12 @@ pub(crate) struct TrainPeaks {
 /// One refinement of the resolution for a result's error estimate (issue 18): the governing
 /// train and speed run again with it, and the difference, times `factor`, is its part of the
 /// error. For a step halved in a scheme of order 2 the factor is 4/3 (Richardson: the error of
-/// the coarse value is (a_h − a_{h/2}) · 2²/(2² − 1)); for a raised modal cutoff it is 1 (the
-/// difference is the modes' part).
+/// the coarse value is (a_h − a_{h/2}) · 2²/(2² − 1)); for the modal cutoff it is 1: the
+/// governing case runs with the cutoff lowered by a third (not below the band), and the
+/// difference bounds the truncation's part from above, since the truncation error shrinks as the
+/// cutoff rises (the rails' residual flexibility carries the truncated modes' static part). A
+/// raised cutoff would need the modes solved again: on the paper's bridge that took longer than
+/// the whole sweep.
 pub(crate) struct Refinement<'a> {
     /// "dt/2 = 0.5 ms (Richardson, order 2)".
     pub name: String,
@@ -56,6 +60,13 @@ pub(crate) struct Refinement<'a> {
 pub(crate) struct ErrorEstimate {
     pub error: f64,
     pub parts: Vec<(String, f64)>,
+}
+
+/// The modal cutoff a truncation estimate runs with: two thirds of `cutoff`, not below the band
+/// `band` (Hz); `None` when that leaves no room below the cutoff.
+pub(crate) fn lowered_cutoff(cutoff: f64, band: f64) -> Option<f64> {
+    let lowered = (2.0 * cutoff / 3.0).max(band);
+    (lowered < 0.95 * cutoff).then_some(lowered)
 }
 
 /// The verdict on `value ± error` against `limit`: `None` when the margin is within the error.
@@ -286,7 +297,7 @@ pub(super) fn eurocode_analysis(
         .ok_or_else(|| AnalysisError(format!("the output point {} is not on the model", check.points[0].name)))?;
     let zeta1 = fit.rayleigh().zeta(std::f64::consts::TAU * f1);
     // The error estimates: the governing cases again at dt/2 and, on the reduced path, with the
-    // modal cutoff raised by half.
+    // modal cutoff lowered by a third (`Refinement`).
     log("eurocode: the error estimates' structure paths (dt/2, and a higher modal cutoff)");
     let error_started = std::time::Instant::now();
     let half = PassageOptions {
@@ -297,21 +308,21 @@ pub(super) fn eurocode_analysis(
         SolverChoice::Modal => Solver::Modal { cutoff },
         SolverChoice::Full => Solver::Full,
     };
-    let prepared_half = Prepared::new(a, modes, &fit, &trains[0], &half, solver(check.modal_cutoff))?;
-    let raised = 1.5 * check.modal_cutoff;
-    let prepared_cutoff = match check.solver {
-        SolverChoice::Modal => Some(Prepared::new(
+    let prepared_half = prepared.refined(a, modes, &fit, &trains[0], &half, solver(check.modal_cutoff))?;
+    let lowered = lowered_cutoff(check.modal_cutoff, counted);
+    let prepared_cutoff = match (check.solver, lowered) {
+        (SolverChoice::Modal, Some(lowered)) => Some(prepared.refined(
             a,
             modes,
             &fit,
             &trains[0],
             &PassageOptions {
-                modal_cutoff: raised,
+                modal_cutoff: lowered,
                 ..options.clone()
             },
-            solver(raised),
+            solver(lowered),
         )?),
-        SolverChoice::Full => None,
+        _ => None,
     };
     let rerun = |p: &Prepared, t: usize, v: f64| -> Result<Vec<(f64, f64)>, AnalysisError> {
         let train = &trains[t];
@@ -335,7 +346,10 @@ pub(super) fn eurocode_analysis(
     }];
     if let Some(p) = &prepared_cutoff {
         refinements.push(Refinement {
-            name: format!("modal cutoff {raised} Hz"),
+            name: format!(
+                "modal cutoff {:.1} Hz (lowered: bounds the truncation)",
+                lowered.unwrap_or(0.0)
+            ),
             factor: 1.0,
             run: Box::new(move |t, v| rerun(p, t, v)),
         });

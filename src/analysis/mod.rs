@@ -699,9 +699,9 @@ fn receptance_error_output(label: &str, e: &ReceptanceError, out: &mut RunOutput
         |v: Option<f64>, scale: f64, unit: &str| v.map_or("-".to_string(), |v| format!("± {:.1e}{unit}", v * scale));
     let _ = writeln!(
         out.text,
-        "  numerical error (the record again at dt/2 = {} s, Richardson, {:.1} s): free decay f1 {}, ζ {}, \
+        "  numerical error (the record again at dt/2 = {}, Richardson, {:.1} s): free decay f1 {}, ζ {}, \
          spectrum peak ± {:.1e} Hz, peak |u_z| ± {:.1e} m",
-        e.refined_dt_s,
+        plan::seconds_text(e.refined_dt_s),
         e.seconds,
         opt(e.decay_frequency_hz, 1.0, " Hz"),
         opt(e.decay_zeta, 100.0, " points"),

@@ -84,6 +84,9 @@ pub struct Prepared<'a> {
     /// f1, or on the soil's modal path that of the modes on the soil's static stiffness (None on
     /// the full path on the soil, which has no modes).
     pub first_deck_frequency: Option<f64>,
+    /// The modes of the reduced path on the fixed base (shapes, ω) and the cutoff they were
+    /// taken up to (Hz), for [`Prepared::refined`].
+    basis: Option<(faer::Mat<f64>, Vec<f64>, f64)>,
 }
 
 /// What a passage's structure stands on.
@@ -136,7 +139,22 @@ impl<'a> Prepared<'a> {
         options: &PassageOptions,
         solver: Solver,
     ) -> Result<Prepared<'a>, AnalysisError> {
-        Self::build(a, modes, fit, train, options, solver, None)
+        Self::build(a, modes, fit, train, options, solver, None, None)
+    }
+
+    /// The same structure prepared again with other options (a finer step, a lower modal
+    /// cutoff) for an error estimate, reusing this one's modes on the reduced path instead of
+    /// solving them again (those up to the new cutoff, which must not exceed this one's).
+    pub fn refined(
+        &self,
+        a: &'a Assembled,
+        modes: &ModalSolution,
+        fit: &DampingFit,
+        train: &Train,
+        options: &PassageOptions,
+        solver: Solver,
+    ) -> Result<Prepared<'a>, AnalysisError> {
+        Self::build(a, modes, fit, train, options, solver, None, self.basis.as_ref())
     }
 
     /// Prepares passages on the soil: `a` is the model with free footing bases, `soil` its soil
@@ -159,9 +177,10 @@ impl<'a> Prepared<'a> {
                     .into(),
             ));
         }
-        Self::build(a, modes, fit, train, options, solver, Some(soil))
+        Self::build(a, modes, fit, train, options, solver, Some(soil), None)
     }
 
+    #[allow(clippy::too_many_arguments)]
     fn build(
         a: &'a Assembled,
         modes: &ModalSolution,
@@ -170,6 +189,7 @@ impl<'a> Prepared<'a> {
         options: &PassageOptions,
         solver: Solver,
         soil: Option<SoilModel>,
+        basis: Option<&(faer::Mat<f64>, Vec<f64>, f64)>,
     ) -> Result<Prepared<'a>, AnalysisError> {
         let mut options = options.clone();
         let ground = match &soil {
@@ -217,6 +237,7 @@ impl<'a> Prepared<'a> {
         let rail_dofs = rails.dofs().to_vec();
         let fixed_f1 = modes.deck_mode(1).map(|i| modes.frequencies[i]);
         let mut first_deck_frequency = if soil.is_none() { fixed_f1 } else { None };
+        let mut kept_basis = None;
         let (path, modal) = match solver {
             Solver::Full => {
                 type Side = Box<dyn crate::interaction::structure::Foundation>;
@@ -247,7 +268,17 @@ impl<'a> Prepared<'a> {
                 };
                 let m = match response {
                     None => {
-                        let (shapes, omega) = modes_below(a, modes, cutoff)?;
+                        let (shapes, omega) = match basis {
+                            Some((shapes, omega, top)) if cutoff <= *top => {
+                                let n = omega
+                                    .iter()
+                                    .take_while(|w| **w / std::f64::consts::TAU <= cutoff)
+                                    .count();
+                                (shapes.subcols(0, n).to_owned(), omega[..n].to_vec())
+                            }
+                            _ => modes_below(a, modes, cutoff)?,
+                        };
+                        kept_basis = Some((shapes.clone(), omega.clone(), cutoff));
                         ModalStructure::new(&sys.k, &c, shapes.as_ref(), &omega, options.dt, rail_dofs, outputs)
                     }
                     Some(r) => {
@@ -298,6 +329,7 @@ impl<'a> Prepared<'a> {
             ground,
             first_deck_frequency,
             vehicle,
+            basis: kept_basis,
         })
     }
 

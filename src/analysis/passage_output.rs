@@ -524,11 +524,12 @@ pub(super) fn passage_analysis(
         }));
     }
     // The numerical error of the governing passage (fixed base): it runs again at dt/2 and, on
-    // the modal path, with the modal cutoff raised by half.
+    // the modal path, with the modal cutoff lowered by a third (`eurocode::Refinement`).
     let mut governing_error = None;
     if let Some((v, value)) = governing {
-        let make = |o: &PassageOptions| Prepared::new(a, modes, fit, &train, o, Solver::of(o));
-        let (error, parts, seconds) = governing_error_of(v, value, profile.as_ref(), options, &make, log)?;
+        let make = |o: &PassageOptions| prepared.refined(a, modes, fit, &train, o, Solver::of(o));
+        let (error, parts, seconds) =
+            governing_error_of(v, value, prepared.cutoff, profile.as_ref(), options, &make, log)?;
         let _ = writeln!(
             out.text,
             "  numerical error at the governing speed {v} m/s, {}: max |a| {value:.3} ± {error:.3} m/s² in band, by \
@@ -562,12 +563,13 @@ pub(super) fn passage_analysis(
 
 /// The error of one passage's band-limited peak at the first point (`value`, at speed `v`): the
 /// passage again at dt/2 (4/3 of the difference, Richardson for order 2) and, on the modal path,
-/// with the modal cutoff raised by half (the difference). Returns the error, its parts and the
+/// with the modal cutoff lowered by a third (the difference, a bound: `eurocode::Refinement`). Returns the error, its parts and the
 /// seconds it took.
 #[allow(clippy::type_complexity)]
 fn governing_error_of<'a>(
     v: f64,
     value: f64,
+    band: f64,
     profile: Option<&Profile>,
     options: &PassageOptions,
     make: &dyn Fn(&PassageOptions) -> Result<Prepared<'a>, AnalysisError>,
@@ -588,12 +590,14 @@ fn governing_error_of<'a>(
             ..options.clone()
         },
     )];
-    if options.solver == SolverChoice::Modal {
+    if options.solver == SolverChoice::Modal
+        && let Some(lowered) = super::eurocode::lowered_cutoff(options.modal_cutoff, band)
+    {
         refinements.push((
-            format!("modal cutoff {} Hz", 1.5 * options.modal_cutoff),
+            format!("modal cutoff {lowered:.1} Hz (lowered: bounds the truncation)"),
             1.0,
             PassageOptions {
-                modal_cutoff: 1.5 * options.modal_cutoff,
+                modal_cutoff: lowered,
                 ..options.clone()
             },
         ));
@@ -715,7 +719,7 @@ fn curve_error<'a>(
     let Some(k) = (0..a0.len()).max_by(|&x, &y| a0[x].total_cmp(&a0[y])) else {
         return Ok(());
     };
-    let (error, parts, seconds) = governing_error_of(speeds[k], a0[k], profile, options, make, log)?;
+    let (error, parts, seconds) = governing_error_of(speeds[k], a0[k], curve.cutoff, profile, options, make, log)?;
     curve.error = Some((error, parts));
     curve.error_seconds = seconds;
     Ok(())
@@ -914,7 +918,7 @@ pub(super) fn sweep_analysis(
             fixed_f1,
             log,
         )?;
-        let make = |o: &PassageOptions| Prepared::new(a, modes, fit, &train, o, Solver::of(o));
+        let make = |o: &PassageOptions| prepared.refined(a, modes, fit, &train, o, Solver::of(o));
         curve_error(&mut curve, &speeds, profile.as_ref(), options, &make, log)?;
         curves.push(curve);
     }
