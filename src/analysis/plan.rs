@@ -65,6 +65,16 @@ pub const MAX_ANALYSIS_STEPS: f64 = 2e9;
 /// Nodes of a 3D model at most (about 3 GB of sparse factor at the paper case's fill).
 pub const MAX_NODES: f64 = 2e6;
 
+/// Seconds of one time step on one core, by path, for the time estimates (release build,
+/// BENCHMARKS.md): the bundled beam's check (1.2e7 steps of 3 modes and about 50 axles in 2.2 s
+/// on two cores); an HSLM-A4 sweep on the paper bridge's reduced path (2e6 steps in 20.1 s on two
+/// cores); a passage on its full path (about 4000 steps in 22 s), scaled with the DOFs.
+const BEAM_MODAL_STEP: f64 = 0.4e-6;
+const DECK_MODAL_STEP: f64 = 20e-6;
+const DECK_FULL_STEP: f64 = 5.5e-3;
+/// The paper bridge's estimated DOFs, the full path's reference size.
+const DECK_REFERENCE_DOFS: f64 = 29102.0;
+
 /// Where a refused value is: a key of the `index`-th analysis, or of a block by its path.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Place {
@@ -193,6 +203,10 @@ pub struct Estimate {
     pub memory: f64,
     /// Bytes of one passage's history.
     pub passage_memory: f64,
+    /// Seconds of time stepping on one core (a rough guide: `BEAM_MODAL_STEP` …).
+    pub seconds: f64,
+    /// Whether the analysis also runs on the soil, whose cost the estimate leaves out.
+    pub soil: bool,
 }
 
 /// The plan of a case: refusals, the defaults it set, the estimates.
@@ -221,11 +235,19 @@ impl Plan {
         for e in &self.estimates {
             let _ = writeln!(
                 out,
-                "  {:<20} {:>7} passages, {:>10.3e} steps (longest {:.3e}), memory {}{}",
+                "  {:<20} {:>7} passages, {:>10.3e} steps (longest {:.3e}), {}, memory {}{}",
                 e.label,
                 e.passages,
                 e.steps,
                 e.longest,
+                match (e.seconds > 0.0, e.soil) {
+                    (true, false) => format!("{} on one core", duration_text(e.seconds)),
+                    (true, true) => format!(
+                        "{} on one core on the fixed base (the soil not counted)",
+                        duration_text(e.seconds)
+                    ),
+                    (false, _) => "time not estimated".to_string(),
+                },
                 bytes_text(e.memory),
                 if e.passages > 1 {
                     format!(" (+{} a passage running beside)", bytes_text(e.passage_memory))
@@ -238,6 +260,19 @@ impl Plan {
             let _ = writeln!(out, "  {d}");
         }
         out
+    }
+}
+
+/// "40 s", "12 min", "3.5 h": a rough duration.
+pub fn duration_text(s: f64) -> String {
+    if s < 1.0 {
+        "under 1 s".to_string()
+    } else if s < 120.0 {
+        format!("about {s:.0} s")
+    } else if s < 7200.0 {
+        format!("about {:.0} min", s / 60.0)
+    } else {
+        format!("about {:.1} h", s / 3600.0)
     }
 }
 
@@ -305,6 +340,8 @@ struct Stepping {
     trains: Vec<f64>,
     /// Values recorded per step of one passage (for its memory).
     per_step: usize,
+    /// Whether it runs on the soil too.
+    soil: bool,
 }
 
 /// What the model a case runs on resolves.
@@ -321,6 +358,8 @@ struct Model {
     memory: f64,
     /// The word for the element in messages.
     element_word: &'static str,
+    /// Seconds of one step on one core.
+    step_seconds: f64,
 }
 
 /// Plans a resolved case of either kind, replacing inadmissible defaults in it.
@@ -426,6 +465,12 @@ pub fn plan_beam(case: &mut BeamCase, spans: &Spans, limits: &Limits) -> Plan {
             // The FE path's dense matrices (K, M, C and the factor); the modal path's modes.
             memory: 4.0 * 8.0 * dofs * dofs,
             element_word: "element",
+            // The FE path's dense Newmark step grows with the square of the DOFs (42 for 20
+            // elements, about the modal path's cost there).
+            step_seconds: match s.solver {
+                SolverChoice::Modal => BEAM_MODAL_STEP,
+                SolverChoice::Full => BEAM_MODAL_STEP * (dofs / 42.0).powi(2),
+            },
         };
         if let Some(dt) = resolve_stepping(&mut s, &model, &mut plan, limits) {
             set_dt(analysis, dt);
@@ -490,6 +535,8 @@ pub fn plan_deck(case: &mut Case, spans: &Spans, limits: &Limits) -> Plan {
                     longest: 0.0,
                     memory,
                     passage_memory: 0.0,
+                    seconds: 0.0,
+                    soil: false,
                 });
             }
             Analysis::Receptance {
@@ -497,6 +544,7 @@ pub fn plan_deck(case: &mut Case, spans: &Spans, limits: &Limits) -> Plan {
                 pulse,
                 duration,
                 dt,
+                soil,
                 ..
             } => {
                 let block = spans.analysis(index);
@@ -571,6 +619,8 @@ pub fn plan_deck(case: &mut Case, spans: &Spans, limits: &Limits) -> Plan {
                     longest: steps,
                     memory: model_memory + steps * 8.0 * 8.0,
                     passage_memory: steps * 8.0 * 8.0,
+                    seconds: steps * DECK_FULL_STEP * dofs / DECK_REFERENCE_DOFS,
+                    soil: *soil != crate::case::SoilSetting::Off,
                 });
             }
             _ => {
@@ -584,6 +634,10 @@ pub fn plan_deck(case: &mut Case, spans: &Spans, limits: &Limits) -> Plan {
                     length,
                     memory: model_memory,
                     element_word: "rail element or sleeper bay",
+                    step_seconds: match s.solver {
+                        SolverChoice::Modal => DECK_MODAL_STEP,
+                        SolverChoice::Full => DECK_FULL_STEP * dofs / DECK_REFERENCE_DOFS,
+                    },
                 };
                 if let Some(cutoff) = modal_cutoff_of(analysis)
                     && cutoff < LOWEST_BAND
@@ -699,6 +753,7 @@ fn stepping(
                 solver: options.solver,
                 trains,
                 per_step,
+                soil: options.soil != crate::case::SoilSetting::Off,
             })
         }
         Analysis::Eurocode(c) => {
@@ -753,6 +808,7 @@ fn stepping(
                 solver: check.solver,
                 trains: lengths,
                 per_step,
+                soil: false,
             })
         }
         _ => None,
@@ -831,6 +887,8 @@ fn resolve_stepping(s: &mut Stepping, model: &Model, plan: &mut Plan, limits: &L
         longest,
         memory: model.memory + passage_memory,
         passage_memory,
+        seconds: total * model.step_seconds,
+        soil: s.soil,
     });
     // The value that drives the cost: the free vibration, the slowest speed, the train's length
     // or the step.
