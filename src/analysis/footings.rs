@@ -121,9 +121,8 @@ fn rigid_motions(
 fn fit(r: &Mat<f64>) -> Result<Mat<f64>, AnalysisError> {
     let rtr = r.transpose() * r;
     let lu = rtr.partial_piv_lu();
-    use faer::linalg::solvers::Solve;
     let mut p = r.transpose().to_owned();
-    lu.solve_in_place(p.as_mut());
+    crate::fem::seq::lu_solve_in_place(&lu, p.as_mut());
     if p.col_iter().flat_map(|c| c.iter().copied()).any(|v| !v.is_finite()) {
         return Err(AnalysisError(
             "a footing base cannot fix its rigid motions (too few nodes)".into(),

@@ -39,7 +39,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use faer::Mat;
-use faer::linalg::solvers::{PartialPivLu, Solve};
+use faer::linalg::solvers::PartialPivLu;
 
 use super::element::{AdaptiveRule, SurfaceMesh, integrate_rect};
 use super::kernels::Medium;
@@ -174,7 +174,7 @@ impl Interface {
             let n = self.step + 1;
             let rhs = self.pending.col_as_slice_mut(0);
             history_into(&self.lags, &self.damping, [&self.history_u, &self.history_p], n, 1, rhs);
-            self.lu.solve_in_place(self.pending.as_mut());
+            crate::fem::seq::lu_solve_in_place(&self.lu, self.pending.as_mut());
             let nf = self.footprint.len();
             self.force.fill(0.0);
             for r in 0..nf {
@@ -320,7 +320,7 @@ fn condense(
     }
     let lu = a.partial_piv_lu();
     let mut response = m_f;
-    lu.solve_in_place(response.as_mut());
+    crate::fem::seq::lu_solve_in_place(&lu, response.as_mut());
     // S = −W R X.
     let mut stiffness = Mat::<f64>::zeros(3 * nf, 3 * nf);
     for r in 0..nf {
@@ -448,7 +448,7 @@ impl Interface {
                     x[(d, c)] = rhs[d * r + c];
                 }
             }
-            self.lu.solve_in_place(x.as_mut());
+            crate::fem::seq::lu_solve_in_place(&self.lu, x.as_mut());
             for c in 0..r {
                 for d in 0..dofs {
                     x[(d, c)] -= held[(d, c)];

@@ -82,7 +82,7 @@
 use std::collections::{BTreeMap, HashMap};
 
 use faer::Mat;
-use faer::linalg::solvers::{PartialPivLu, Solve};
+use faer::linalg::solvers::PartialPivLu;
 
 use super::element::{AdaptiveRule, NODE_PARENT, SurfaceMesh, gauss_legendre, integrate_adaptive, surface_point};
 use super::kernels::{Medium, g_kernel, h_kernel, kelvin_traction, nonzero_lags};
@@ -193,7 +193,7 @@ impl Marching {
         self.history_p[slot * dofs..(slot + 1) * dofs].copy_from_slice(p_next);
         let rhs = self.rhs.col_as_slice_mut(0);
         history_into(&self.lags, &self.damping, [&self.history_u, &self.history_p], n, 0, rhs);
-        self.lu.solve_in_place(self.rhs.as_mut());
+        crate::fem::seq::lu_solve_in_place(&self.lu, self.rhs.as_mut());
         let u = &mut self.history_u[slot * dofs..(slot + 1) * dofs];
         for (d, value) in u.iter_mut().enumerate() {
             *value = self.rhs[(d, 0)];

@@ -10,4 +10,5 @@ pub mod model;
 pub mod modes;
 pub mod moving;
 pub mod newmark;
+pub mod seq;
 pub mod sparse;

@@ -10,6 +10,7 @@ use faer::linalg::solvers::Solve;
 use faer::{Mat, MatRef, Side};
 
 use super::model::FemError;
+use super::seq;
 
 /// Modes, lowest first.
 #[derive(Clone, Debug)]
@@ -58,20 +59,19 @@ pub fn dense_modes(k: MatRef<f64>, m: MatRef<f64>, count: usize) -> Result<Modes
     }
 }
 
-/// Eigenpairs of L⁻¹ B L⁻ᵀ; `inverted` when L is the factor of K (then ω² = 1/μ).
+/// Eigenpairs of L⁻¹ B L⁻ᵀ; `inverted` when L is the factor of K (then ω² = 1/μ). The solves
+/// and the eigen solver run on one thread ([`super::seq`]): the sparse modes call this for their
+/// Rayleigh-Ritz step, and faer's parallel eigen solver changes the last bits with the number
+/// of threads.
 fn reduce(l: MatRef<f64>, b: MatRef<f64>, count: usize, inverted: bool) -> Result<Modes, FemError> {
     let n = b.nrows();
     let mut x = b.to_owned();
-    l.solve_lower_triangular_in_place(x.as_mut());
+    seq::lower_solve_in_place(l, x.as_mut());
     let mut a = x.transpose().to_owned();
-    l.solve_lower_triangular_in_place(a.as_mut());
+    seq::lower_solve_in_place(l, a.as_mut());
     symmetrise(&mut a);
-    let eig = a
-        .self_adjoint_eigen(Side::Lower)
-        .map_err(|_| FemError::NoConvergence { iterations: 0 })?;
+    let (s, u) = seq::symmetric_eigen(a.as_ref()).ok_or(FemError::NoConvergence { iterations: 0 })?;
     let q = count.min(n);
-    let s = eig.S();
-    let u = eig.U();
     let mut omega = Vec::with_capacity(q);
     let mut y = Mat::<f64>::zeros(n, q);
     for j in 0..q {
@@ -92,7 +92,7 @@ fn reduce(l: MatRef<f64>, b: MatRef<f64>, count: usize, inverted: bool) -> Resul
             y[(i, j)] = u[(i, col)] * scale;
         }
     }
-    l.transpose().solve_upper_triangular_in_place(y.as_mut());
+    seq::upper_solve_in_place(l.transpose(), y.as_mut());
     Ok(Modes { omega, shapes: y })
 }
 

@@ -355,10 +355,11 @@ pub struct SparseFactor {
 }
 
 impl SparseFactor {
-    /// Factorises `a` with faer's global parallelism; FemError::NotPositiveDefinite { what:
+    /// Factorises `a` on one thread (`Par::Seq`, whose solves give the same bits on any
+    /// number of threads: [`crate::fem::seq`]); FemError::NotPositiveDefinite { what:
     /// "matrix" } if a pivot is not positive.
     pub fn new(a: &SparseMatrix) -> Result<Self, FemError> {
-        Self::with_settings(a, "matrix", faer::get_global_parallelism())
+        Self::with_settings(a, "matrix", Par::Seq)
     }
 
     /// Factorises `a` with the parallelism `par` (also used by [`SparseFactor::solve_in_place`]);
@@ -475,8 +476,10 @@ fn krylov_shape(p: usize, n: usize) -> (usize, usize) {
 ///   eigenvectors (it found a broken restart while this was written).
 ///
 /// `settings.max_iterations` bounds the number of block solves. For n ≤ 64 or p = n the dense
-/// `dense_modes` is used (0 solves). The factorisation, solves and dense products use faer's
-/// global parallelism, as the dense `lowest_modes` does.
+/// `dense_modes` is used (0 solves). The factorisation, solves and dense products run on one
+/// thread (`Par::Seq`): faer's parallel solves and products with one column split their sums by
+/// the number of threads, and the modes would change in the last bits with it (ARCHITECTURE
+/// "Bit-identical on any thread count"); the factorisation is a small part of the work.
 pub fn lowest_modes_sparse(
     k: &SparseMatrix,
     m: &SparseMatrix,
@@ -514,7 +517,7 @@ fn block_lanczos(
             0,
         ));
     }
-    let par = faer::get_global_parallelism();
+    let par = Par::Seq;
     let sigma = settings.shift;
     let factor = {
         let shifted = combine(&[(1.0, k), (-sigma, m)]);
@@ -1003,13 +1006,12 @@ impl LowRankSolve {
 
     /// Turns y = A⁻¹ b into (A + Tᵀ S T)⁻¹ b in place; `ty` (m) and `work` (m × 1) are scratch.
     pub fn correct(&self, y: &mut Col<f64>, ty: &mut [f64], work: &mut Mat<f64>) {
-        use faer::linalg::solvers::Solve;
         self.interface.restrict_into(y, ty);
         let m = ty.len();
         for r in 0..m {
             work[(r, 0)] = (0..m).map(|k| self.interface.s[(r, k)] * ty[k]).sum();
         }
-        self.lu.solve_in_place(work.as_mut());
+        super::seq::lu_solve_in_place(&self.lu, work.as_mut());
         for k in 0..m {
             let w = work[(k, 0)];
             if w != 0.0 {
@@ -1047,10 +1049,10 @@ impl Woodbury {
 }
 
 impl<'a> SparseNewmark<'a> {
-    /// Sets up the integrator: factorises K̂ (faer's global parallelism), and finds the initial
-    /// acceleration from M a0 = f0 − C v0 − K u0. When that right-hand side is exactly zero (the
-    /// common start from rest, or from a static state under f0) a0 = 0 and M is not
-    /// factorised; otherwise M must be positive definite (every DOF carries mass), else
+    /// Sets up the integrator: factorises K̂ (on one thread: [`SparseFactor::new`]), and finds
+    /// the initial acceleration from M a0 = f0 − C v0 − K u0. When that right-hand side is
+    /// exactly zero (the common start from rest, or from a static state under f0) a0 = 0 and M is
+    /// not factorised; otherwise M must be positive definite (every DOF carries mass), else
     /// FemError::NotPositiveDefinite { what: "mass matrix" }.
     #[allow(clippy::too_many_arguments)]
     pub fn new(
@@ -1082,7 +1084,7 @@ impl<'a> SparseNewmark<'a> {
     ) -> Result<Self, FemError> {
         let a = super::newmark::coefficients(params, dt);
         let n = k.nrows();
-        let par = faer::get_global_parallelism();
+        let par = Par::Seq;
         let factor = {
             let khat = combine(&[(1.0, k), (a[0], m), (a[1], c)]);
             SparseFactor::with_settings(&khat, "Newmark effective matrix", par)?

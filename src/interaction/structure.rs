@@ -152,7 +152,9 @@ impl<'a> FullStructure<'a> {
     ) -> Result<Self, FemError> {
         let a = coefficients(NewmarkParams::default(), dt);
         let n = k.nrows();
-        let par = faer::get_global_parallelism();
+        // One thread: faer's parallel solves change the last bits with the number of threads
+        // (ARCHITECTURE "Bit-identical on any thread count").
+        let par = Par::Seq;
         let factor = {
             let khat = combine(&[(1.0, k), (a[0], m), (a[1], &c)]);
             SparseFactor::with_settings(&khat, "Newmark effective matrix", par)?
@@ -578,7 +580,7 @@ impl ModalStructure {
         let mut zq = phi_rail.transpose().to_owned();
         khat.solve(zq.as_mut(), &mut scratch);
         let static_cols = {
-            let kf = SparseFactor::with_settings(k, "stiffness matrix", faer::get_global_parallelism())?;
+            let kf = SparseFactor::with_settings(k, "stiffness matrix", Par::Seq)?;
             unit_solves(&kf, n, &rail)
         };
         let static_flex = Mat::<f64>::from_fn(rail.len(), rail.len(), |r, s| static_cols[(rail[r], s)]);
