@@ -401,15 +401,21 @@ proptest! {
             for (i, line) in relaid.split_inclusive('\n').enumerate() {
                 match line.strip_suffix('\n') {
                     Some(l) => {
+                        let mut ending = endings[usize::from(choices[i % choices.len()]) % 3];
+                        // A lone CR followed by an empty line's LF would be one CR LF: one line
+                        // end where the text has two. Such an empty line ends with CR LF.
+                        if l.is_empty() && ending == "\n" && mixed.ends_with('\r') {
+                            ending = "\r\n";
+                        }
                         mixed.push_str(l);
-                        mixed.push_str(endings[usize::from(choices[i % choices.len()]) % 3]);
+                        mixed.push_str(ending);
                     }
                     None => mixed.push_str(line),
                 }
             }
             let from_mixed = load(&mixed).map_err(|d| TestCaseError::fail(format!("{d:?}\n{mixed:?}")))?;
             prop_assert_eq!(&from_mixed, &reference, "{}", path.display());
-            prop_assert_eq!(fmt(&mixed), fmt(&relaid), "{}", path.display());
+            prop_assert_eq!(fmt(&mixed), fmt(&relaid), "{}: {:?}", path.display(), mixed);
             let ending = LineEnding::of(&mixed);
             let written = ending.apply(&fmt(&mixed)).into_owned();
             prop_assert_eq!(LineEnding::of(&written), ending);
