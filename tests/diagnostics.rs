@@ -192,6 +192,8 @@ cases! {
     under_resolved_check_speeds => [UnderResolved];
     over_budget_free_vibration => [OverBudget];
     over_budget_slow_speed => [OverBudget];
+    over_budget_soil_mesh => [OverBudget];
+    under_resolved_soil_element => [UnderResolved];
     // What once broke the front end (issue 18).
     /// 65 levels of parentheses: stopped before the recursive-descent grammar.
     too_deep_parentheses => [TooDeep];

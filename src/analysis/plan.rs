@@ -215,6 +215,8 @@ pub struct Plan {
     pub refusals: Vec<Refusal>,
     /// One line per default replaced by an admissible value.
     pub defaults: Vec<String>,
+    /// Other estimates `hst show` prints (the soil's storage).
+    pub notes: Vec<String>,
     pub estimates: Vec<Estimate>,
 }
 
@@ -222,7 +224,7 @@ impl Plan {
     /// `hst show`'s table of the estimates and the defaults set.
     pub fn text(&self, limits: &Limits) -> String {
         let mut out = String::new();
-        if self.estimates.is_empty() && self.defaults.is_empty() {
+        if self.estimates.is_empty() && self.defaults.is_empty() && self.notes.is_empty() {
             return out;
         }
         let _ = writeln!(
@@ -256,7 +258,7 @@ impl Plan {
                 }
             );
         }
-        for d in &self.defaults {
+        for d in self.notes.iter().chain(&self.defaults) {
             let _ = writeln!(out, "  {d}");
         }
         out
@@ -278,7 +280,11 @@ pub fn duration_text(s: f64) -> String {
 
 /// "1.5 GB".
 pub fn bytes_text(b: f64) -> String {
-    if b >= 1e9 {
+    if b >= 1e15 || !b.is_finite() {
+        format!("{b:.1e} bytes")
+    } else if b >= 1e12 {
+        format!("{:.1} TB", b / 1e12)
+    } else if b >= 1e9 {
         format!("{:.1} GB", b / 1e9)
     } else if b >= 1e6 {
         format!("{:.0} MB", b / 1e6)
@@ -499,6 +505,7 @@ pub fn plan_deck(case: &mut Case, spans: &Spans, limits: &Limits) -> Plan {
     // at 1.40 GB for its modes and an HSLM-A4 sweep on the modal path with its error estimate
     // (three prepared paths; `/usr/bin/time -v`, BENCHMARKS.md): 48 kB an estimated DOF.
     let model_memory = dofs * 8.0 * 6000.0;
+    soil_rules(case, spans, limits, &mut plan);
     let element = case.bridge.mesh.element_size.min(case.track.sleeper.spacing);
     let length = case.bridge.span + 2.0 * case.track.approach;
     let train = case.train.clone();
@@ -653,6 +660,85 @@ pub fn plan_deck(case: &mut Case, spans: &Spans, limits: &Limits) -> Plan {
         }
     }
     plan
+}
+
+/// Boundary elements a Rayleigh wavelength at the band's upper frequency (at least).
+pub const ELEMENTS_PER_WAVELENGTH: f64 = 4.0;
+
+/// The soil's rules, for a case whose analyses stand on it: the element against the Rayleigh
+/// wavelength at the band's lower bound (30 Hz: a quadratic element spans a quarter wavelength,
+/// 8 node intervals a wavelength), and a lower bound of the lag matrices' memory from the nodes
+/// round one footing (18 entries a node pair, at least one lag), so a mesh far too fine is
+/// refused before it is made.
+fn soil_rules(case: &mut Case, spans: &Spans, limits: &Limits, plan: &mut Plan) {
+    let on_soil = case.analyses.iter().any(|a| match a {
+        Analysis::Modes { soil, .. } | Analysis::Receptance { soil, .. } => *soil != crate::case::SoilSetting::Off,
+        Analysis::Passage { options, .. } | Analysis::Sweep { options, .. } => {
+            options.soil != crate::case::SoilSetting::Off
+        }
+        Analysis::Eurocode(_) => false,
+    });
+    let Some(soil) = case.soil.as_mut() else { return };
+    if !on_soil {
+        return;
+    }
+    let rayleigh = crate::case::derived::rayleigh_speed(soil.cs, soil.cp);
+    let admissible = rayleigh / (ELEMENTS_PER_WAVELENGTH * LOWEST_BAND);
+    let given = spans.block("soil.mesh", 0).is_some_and(|b| b.given("element_size"));
+    if soil.element_size > admissible * (1.0 + 1e-9) {
+        let reason = format!(
+            "the Rayleigh wave ({rayleigh:.0} m/s) is {:.2} m long at {LOWEST_BAND} Hz, and a wavelength needs              {ELEMENTS_PER_WAVELENGTH:.0} elements",
+            rayleigh / LOWEST_BAND
+        );
+        if given {
+            plan.refusals.push(Refusal::resolution(
+                Place::Block("soil.mesh"),
+                "element_size",
+                format!(
+                    "element_size = {} m is too coarse for this soil: {reason}",
+                    soil.element_size
+                ),
+                "too coarse",
+                format!("write `element_size = {:.2} m` or less", admissible),
+            ));
+            return;
+        }
+        let new = round_down(admissible);
+        plan.defaults
+            .push(format!("soil.mesh.element_size = {new} m ({reason})"));
+        soil.element_size = new;
+    }
+    // Nodes of one footprint's patch of 9-node elements (footing and free surface round it): a
+    // lower bound of the mesh's, which holds two.
+    let a = &case.bridge.abutment;
+    let h = soil.element_size;
+    let side = |l: f64| 2.0 * ((l + 2.0 * soil.extent) / h).ceil() + 1.0;
+    let patch = side(a.footing_length) * side(a.width);
+    let at_least = 8.0 * 18.0 * patch * patch;
+    let refuse = |plan: &mut Plan, bytes: f64, how: &str, why: String| {
+        plan.refusals.push(Refusal::budget(
+            Place::Block("soil.mesh"),
+            Some("element_size"),
+            format!(
+                "the soil's lag matrices and their assembly would need {how} {}{why}, more than --max-memory ({})",
+                bytes_text(bytes),
+                bytes_text(limits.max_memory)
+            ),
+            "too fine for this machine",
+            "larger `element_size` or a smaller `extent` (the storage grows nearly like the fifth power of 1/size), or raise --max-memory".into(),
+        ));
+    };
+    if !(at_least <= limits.max_memory) {
+        refuse(
+            plan,
+            at_least,
+            "at least",
+            format!(" ({patch:.3e} nodes round each footing)"),
+        );
+    }
+    // The exact count (`bem::marching::estimated_entries` on the soil's own mesh, which `hst
+    // show` prints) needs the model built; the plan runs before anything is built, so it keeps
+    // to the bound above.
 }
 
 /// The rules the deck's own band sets once its modes are known (`run`): the step and the modal
