@@ -20,7 +20,8 @@ fn on<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
 /// The small test bridge with a one-car train (a passage of 310 steps instead of 2888) and,
 /// on the fixed base, every path of the 3D model: the modes (block Lanczos on the sparse
 /// factor), a receptance and a passage on the full path, a sweep on the modal path (11 modes up
-/// to 50 Hz instead of 47 up to 100 Hz).
+/// to 50 Hz instead of 47 up to 100 Hz), and the EN 1991-2 check with the real trains (its
+/// passages in parallel over trains and speeds).
 fn case() -> String {
     let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/cases/small-bridge.hst"))
         .expect("the small test bridge");
@@ -67,6 +68,13 @@ analysis sweep {
   model = multibody
   modal_cutoff = 50 Hz
   points = [deck.midspan]
+}
+analysis eurocode {
+  line_speed = 160 km/h
+  speed_step = 10 m/s
+  free_vibration = 0.3 s
+  track = direct_fastening
+  trains = real
 }
 ";
     let (train_at, uneven_at, analyses_at) = (
