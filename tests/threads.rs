@@ -89,13 +89,13 @@ analysis eurocode {
     )
 }
 
-/// The files of a run directory by name; in summary.json the timings (every `seconds` object)
-/// are dropped, the only thing allowed to differ.
+/// The files of a run directory by name; in summary.json the timings (every `seconds` object
+/// and every `…_seconds` value) are dropped, the only thing allowed to differ.
 fn outputs(dir: &Path) -> Vec<(String, Vec<u8>)> {
     fn drop_seconds(v: &mut serde_json::Value) {
         match v {
             serde_json::Value::Object(map) => {
-                map.remove("seconds");
+                map.retain(|key, _| key != "seconds" && !key.ends_with("_seconds"));
                 map.values_mut().for_each(drop_seconds);
             }
             serde_json::Value::Array(items) => items.iter_mut().for_each(drop_seconds),
