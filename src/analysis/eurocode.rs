@@ -298,32 +298,8 @@ pub(super) fn eurocode_analysis(
     let zeta1 = fit.rayleigh().zeta(std::f64::consts::TAU * f1);
     // The error estimates: the governing cases again at dt/2 and, on the reduced path, with the
     // modal cutoff lowered by a third (`Refinement`).
-    log("eurocode: the error estimates' structure paths (dt/2, and a higher modal cutoff)");
+    log("eurocode: the error estimates' structure paths (dt/2, and a lower modal cutoff)");
     let error_started = std::time::Instant::now();
-    let half = PassageOptions {
-        dt: check.dt / 2.0,
-        ..options.clone()
-    };
-    let solver = |cutoff: f64| match check.solver {
-        SolverChoice::Modal => Solver::Modal { cutoff },
-        SolverChoice::Full => Solver::Full,
-    };
-    let prepared_half = prepared.refined(a, modes, &fit, &trains[0], &half, solver(check.modal_cutoff))?;
-    let lowered = lowered_cutoff(check.modal_cutoff, counted);
-    let prepared_cutoff = match (check.solver, lowered) {
-        (SolverChoice::Modal, Some(lowered)) => Some(prepared.refined(
-            a,
-            modes,
-            &fit,
-            &trains[0],
-            &PassageOptions {
-                modal_cutoff: lowered,
-                ..options.clone()
-            },
-            solver(lowered),
-        )?),
-        _ => None,
-    };
     let rerun = |p: &Prepared, t: usize, v: f64| -> Result<Vec<(f64, f64)>, AnalysisError> {
         let train = &trains[t];
         let (vehicle, stepper) = p
@@ -336,22 +312,14 @@ pub(super) fn eurocode_analysis(
             .map(|p| (p.acceleration_filtered, p.displacement))
             .collect())
     };
-    let mut refinements = vec![Refinement {
-        name: format!(
-            "dt/2 = {} (Richardson, order 2)",
-            super::plan::seconds_text(check.dt / 2.0)
-        ),
-        factor: 4.0 / 3.0,
-        run: Box::new(|t, v| rerun(&prepared_half, t, v)),
-    }];
-    if let Some(p) = &prepared_cutoff {
+    let rerun = &rerun;
+    let mut refinements = Vec::new();
+    for (name, factor, refined) in super::passage_output::refinements(&options, counted) {
+        let p = prepared.refined(a, modes, &fit, &trains[0], &refined, Solver::of(&refined))?;
         refinements.push(Refinement {
-            name: format!(
-                "modal cutoff {:.1} Hz (lowered: bounds the truncation)",
-                lowered.unwrap_or(0.0)
-            ),
-            factor: 1.0,
-            run: Box::new(move |t, v| rerun(p, t, v)),
+            name,
+            factor,
+            run: Box::new(move |t, v| rerun(&p, t, v)),
         });
     }
     let report = Report {

@@ -561,6 +561,37 @@ pub(super) fn passage_analysis(
     Ok(())
 }
 
+/// The refinements of an error estimate (`eurocode::Refinement`): (what, the factor of the
+/// difference, the options to prepare the structure path with): dt/2, with Richardson's 4/3 for
+/// a scheme of order 2; on the reduced path the modal cutoff lowered by a third (not below the
+/// band `band`, Hz), whose difference bounds the truncation.
+pub(super) fn refinements(options: &PassageOptions, band: f64) -> Vec<(String, f64, PassageOptions)> {
+    let mut out = vec![(
+        format!(
+            "dt/2 = {} (Richardson, order 2)",
+            super::plan::seconds_text(options.dt / 2.0)
+        ),
+        4.0 / 3.0,
+        PassageOptions {
+            dt: options.dt / 2.0,
+            ..options.clone()
+        },
+    )];
+    if options.solver == SolverChoice::Modal
+        && let Some(lowered) = super::eurocode::lowered_cutoff(options.modal_cutoff, band)
+    {
+        out.push((
+            format!("modal cutoff {lowered:.1} Hz (lowered: bounds the truncation)"),
+            1.0,
+            PassageOptions {
+                modal_cutoff: lowered,
+                ..options.clone()
+            },
+        ));
+    }
+    out
+}
+
 /// The error of one passage's band-limited peak at the first point (`value`, at speed `v`): the
 /// passage again at dt/2 (4/3 of the difference, Richardson for order 2) and, on the modal path,
 /// with the modal cutoff lowered by a third (the difference, a bound: `eurocode::Refinement`). Returns the error, its parts and the
@@ -579,29 +610,7 @@ fn governing_error_of<'a>(
         "the error estimate at {v} m/s (dt/2 and a higher modal cutoff)"
     ));
     let started = std::time::Instant::now();
-    let mut refinements = vec![(
-        format!(
-            "dt/2 = {} (Richardson, order 2)",
-            super::plan::seconds_text(options.dt / 2.0)
-        ),
-        4.0 / 3.0,
-        PassageOptions {
-            dt: options.dt / 2.0,
-            ..options.clone()
-        },
-    )];
-    if options.solver == SolverChoice::Modal
-        && let Some(lowered) = super::eurocode::lowered_cutoff(options.modal_cutoff, band)
-    {
-        refinements.push((
-            format!("modal cutoff {lowered:.1} Hz (lowered: bounds the truncation)"),
-            1.0,
-            PassageOptions {
-                modal_cutoff: lowered,
-                ..options.clone()
-            },
-        ));
-    }
+    let refinements = refinements(options, band);
     let mut parts = Vec::new();
     for (name, factor, refined) in refinements {
         let p = make(&refined)?;

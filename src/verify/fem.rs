@@ -7,7 +7,7 @@ use faer::linalg::solvers::{DenseSolveCore, Solve};
 use faer::{Col, Mat, Par};
 
 use super::reference::{self, SimplySupportedBeam, WinklerBeam};
-use super::{Check, Measure, NotRun, Settings, Step, check, group, max_abs_nan, nan_max, nan_min};
+use super::{Check, Measure, NotRun, Settings, Step, check, group, history_error, nan_max, nan_min};
 use crate::fem::assembly::{System, assemble};
 use crate::fem::damping::Rayleigh;
 use crate::fem::mesh::{Solid, add_box};
@@ -125,16 +125,6 @@ pub(crate) fn convergence_plot(
         });
     }
     plot
-}
-
-/// max |a − b| / max |b| over a history; NaN if a value is NaN ([`nan_max`]).
-fn history_error(computed: &[f64], reference: &[f64]) -> f64 {
-    let scale = max_abs_nan(reference);
-    computed
-        .iter()
-        .zip(reference)
-        .fold(0.0, |m, (a, b)| nan_max(m, (a - b).abs()))
-        / scale
 }
 
 pub fn checks(settings: Settings) -> Vec<Check> {

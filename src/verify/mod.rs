@@ -226,6 +226,15 @@ pub fn nan_min(a: f64, b: f64) -> f64 {
     if a.is_nan() || b.is_nan() { f64::NAN } else { a.min(b) }
 }
 
+/// max |a − b| / max |b| of two histories, NaN if either holds one.
+pub(crate) fn history_error(computed: &[f64], reference: &[f64]) -> f64 {
+    computed
+        .iter()
+        .zip(reference)
+        .fold(0.0, |m, (a, b)| nan_max(m, (a - b).abs()))
+        / max_abs_nan(reference)
+}
+
 /// The largest |x| of `xs` ([`nan_max`]): 0 for none, NaN if one is NaN.
 pub fn max_abs_nan<'a>(xs: impl IntoIterator<Item = &'a f64>) -> f64 {
     xs.into_iter().fold(0.0, |m, x| nan_max(m, x.abs()))

@@ -8,7 +8,9 @@
 use std::f64::consts::PI;
 
 use super::reference::SimplySupportedBeam;
-use super::{Check, Measure, NotRun, Settings, Step, check, failed, group, max_abs_nan, nan_max, recorded};
+use super::{
+    Check, Measure, NotRun, Settings, Step, check, failed, group, history_error, max_abs_nan, nan_max, recorded,
+};
 use crate::analysis::footings::FootingResponse;
 use crate::analysis::modal::{Assembled, DampingFit, ModalSolution, assemble_case, damping_fit, solve_until_deck_mode};
 use crate::analysis::passage::{Prepared, SoilModel, Solver, acceleration_cutoff, case_options, transmitted_load};
@@ -87,19 +89,6 @@ fn whole_rails(model: &Model, dofs: &crate::fem::model::Dofs, rails: &[Vec<usize
     r.joins = r.extent();
     r.end_flexibility = [[0.0; 2]; 2];
     r
-}
-
-fn max_abs(x: &[f64]) -> f64 {
-    x.iter().fold(0.0, |m, v| nan_max(m, v.abs()))
-}
-
-/// max |a − b| / max |b|.
-fn history_error(computed: &[f64], reference: &[f64]) -> f64 {
-    computed
-        .iter()
-        .zip(reference)
-        .fold(0.0, |m, (a, b)| nan_max(m, (a - b).abs()))
-        / max_abs(reference)
 }
 
 pub fn checks(settings: Settings) -> Vec<Check> {
@@ -1237,6 +1226,7 @@ fn bridge(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::verify::max_abs_nan as max_abs;
 
     #[test]
     fn a_check_from_a_nan_history_fails() {
