@@ -193,6 +193,8 @@ cases! {
     over_budget_free_vibration => [OverBudget];
     over_budget_slow_speed => [OverBudget];
     over_budget_soil_mesh => [OverBudget];
+    over_budget_soil_lags => [OverBudget];
+    over_budget_soil_cp => [OverBudget];
     under_resolved_soil_element => [UnderResolved];
     // What once broke the front end (issue 18).
     /// 65 levels of parentheses: stopped before the recursive-descent grammar.

@@ -108,6 +108,8 @@ pub fn run_case_with(
     let mut assembled = None;
     let mut modal_cache: Option<modal::ModalSolution> = None;
     let mut soil_cache = soil::SoilCache::default();
+    // The mesh part of f1's error, from a `modes` analysis's convergence meshes (if one ran).
+    let mut mesh_f1: Option<MeshError> = None;
     let mut band_checked = false;
     for index in 0..case.analyses.len() {
         if !band_checked && !matches!(case.analyses[index], Analysis::Modes { .. }) {
@@ -157,6 +159,7 @@ pub fn run_case_with(
                     log("modes: mesh convergence, solving the coarse and the fine mesh");
                     let levels = modal::convergence(case, Parts::default(), &[0.5, 1.0, 2.0])?;
                     convergence_output(label, &levels, &mut out);
+                    mesh_f1 = mesh_error(&levels);
                 }
                 if *soil != SoilSetting::Off {
                     modes_on_soil(case, label, a, &s, &fit, &mut soil_cache, log, &mut out)?;
@@ -195,7 +198,7 @@ pub fn run_case_with(
                     let half = receptance::run(a, &reference, &fit, *load, *pulse, *duration, dt / 2.0, points, None)?;
                     let error = receptance_error(&r, &half, *dt, started.elapsed().as_secs_f64());
                     receptance_output(label, "fixed base", &r, &mut out);
-                    receptance_error_output(label, &error, &mut out);
+                    receptance_error_output(label, &error, mesh_f1.as_ref(), &mut out);
                     fixed = Some(r);
                 }
                 if *soil != SoilSetting::Off {
@@ -694,7 +697,43 @@ fn receptance_error(
     }
 }
 
-fn receptance_error_output(label: &str, e: &ReceptanceError, out: &mut RunOutput) {
+/// The mesh part of the first deck mode's error, from the three meshes of `convergence`
+/// (refinements ×0.5, ×1, ×2, sizes h, h/2 and h/4 of the coarse one): with the observed order
+/// p = log₂((f_½ − f_1)/(f_1 − f_2)) the case mesh's error is |f_1 − f_2| · 2^p/(2^p − 1)
+/// (Richardson: f ≈ f_∞ + C h^p). Where the differences do not shrink like a power of h (of
+/// opposite signs, or p < 0.5) no order is trusted and the error is twice the larger difference.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+struct MeshError {
+    f1_hz: f64,
+    observed_order: Option<f64>,
+}
+
+fn mesh_error(levels: &[modal::Level]) -> Option<MeshError> {
+    let [coarse, case, fine] = levels else { return None };
+    let (a, b, c) = (
+        coarse.deck_frequencies[0],
+        case.deck_frequencies[0],
+        fine.deck_frequencies[0],
+    );
+    if !(a.is_finite() && b.is_finite() && c.is_finite()) {
+        return None;
+    }
+    let (d1, d2) = (a - b, b - c);
+    let ratio = d1 / d2;
+    let order = (ratio > 0.0)
+        .then(|| ratio.log2())
+        .filter(|p| *p >= 0.5 && p.is_finite());
+    let f1_hz = match order {
+        Some(p) => d2.abs() * 2f64.powf(p) / (2f64.powf(p) - 1.0),
+        None => 2.0 * d1.abs().max(d2.abs()),
+    };
+    Some(MeshError {
+        f1_hz,
+        observed_order: order,
+    })
+}
+
+fn receptance_error_output(label: &str, e: &ReceptanceError, mesh: Option<&MeshError>, out: &mut RunOutput) {
     let opt =
         |v: Option<f64>, scale: f64, unit: &str| v.map_or("-".to_string(), |v| format!("± {:.1e}{unit}", v * scale));
     let _ = writeln!(
@@ -708,8 +747,28 @@ fn receptance_error_output(label: &str, e: &ReceptanceError, out: &mut RunOutput
         e.peak_frequency_hz,
         e.peak_abs_uz_m
     );
+    match mesh {
+        Some(m) => {
+            let _ = writeln!(
+                out.text,
+                "  mesh error of f1 (the modes' convergence meshes{}): ± {:.2e} Hz",
+                m.observed_order
+                    .map_or(", no steady order: twice the larger change".to_string(), |p| format!(
+                        ", observed order {p:.2}"
+                    )),
+                m.f1_hz
+            );
+        }
+        None => {
+            let _ = writeln!(
+                out.text,
+                "  mesh error of f1: not estimated (a `modes` analysis with `convergence = true` before this one gives it)"
+            );
+        }
+    }
     if let Some(entry) = out.summary.get_mut(label).and_then(|v| v.as_object_mut()) {
         entry.insert("numerical_error".into(), json!(e));
+        entry.insert("mesh_error".into(), json!(mesh));
     }
 }
 
@@ -853,4 +912,40 @@ fn modes_on_soil(
     let soil = soil_receptance(case, &reference, fit, run, std::slice::from_ref(&point), cache, log)?;
     ssi_comparison(label, &fixed, &soil, out);
     Ok(())
+}
+
+#[cfg(test)]
+mod mesh_error_tests {
+    use super::*;
+
+    fn levels(f: [f64; 3]) -> Vec<modal::Level> {
+        [0.5, 1.0, 2.0]
+            .iter()
+            .zip(f)
+            .map(|(&refine, f1)| modal::Level {
+                refine,
+                counts: Default::default(),
+                deck_frequencies: [f1, f64::NAN, f64::NAN, f64::NAN],
+            })
+            .collect()
+    }
+
+    /// f = 10 Hz + 0.8 h² on h = 1, ½, ¼: the case mesh (h = ½) is 0.2 Hz off, and Richardson
+    /// with the observed order 2 says so; with h¹ the observed order is 1 and the error 0.4 Hz.
+    /// Changes of opposite sign give no order and twice the larger change.
+    #[test]
+    fn mesh_error_from_three_meshes() {
+        let e = mesh_error(&levels([10.8, 10.2, 10.05])).unwrap();
+        assert!(
+            (e.f1_hz - 0.2).abs() < 1e-12 && (e.observed_order.unwrap() - 2.0).abs() < 1e-12,
+            "{e:?}"
+        );
+        let e = mesh_error(&levels([10.8, 10.4, 10.2])).unwrap();
+        assert!(
+            (e.f1_hz - 0.4).abs() < 1e-12 && (e.observed_order.unwrap() - 1.0).abs() < 1e-12,
+            "{e:?}"
+        );
+        let e = mesh_error(&levels([10.0, 10.3, 10.1])).unwrap();
+        assert!(e.observed_order.is_none() && (e.f1_hz - 0.6).abs() < 1e-12, "{e:?}");
+    }
 }

@@ -13,7 +13,7 @@ use crate::fem::sparse::{SparseSystem, assemble_sparse, lowest_modes_sparse};
 use super::AnalysisError;
 
 /// Sizes of a model.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
 pub struct Counts {
     pub nodes: usize,
     pub solids: usize,

@@ -72,8 +72,13 @@ pub const MAX_NODES: f64 = 2e6;
 const BEAM_MODAL_STEP: f64 = 0.4e-6;
 const DECK_MODAL_STEP: f64 = 20e-6;
 const DECK_FULL_STEP: f64 = 5.5e-3;
-/// The paper bridge's estimated DOFs, the full path's reference size.
-const DECK_REFERENCE_DOFS: f64 = 29102.0;
+/// The paper bridge's estimated DOFs (`model_size`), the full path's reference size
+/// (`tests::calibrated_on_the_paper_bridge`).
+const DECK_REFERENCE_DOFS: f64 = 39317.0;
+/// Bytes of the model an estimated DOF: the paper's bridge (15 638 DOFs, estimated
+/// `DECK_REFERENCE_DOFS`) peaked at 1.40 GB for its modes and an HSLM-A4 sweep on the modal path
+/// with its error estimate (three prepared paths; `/usr/bin/time -v`, BENCHMARKS.md).
+const MEMORY_PER_ESTIMATED_DOF: f64 = 1.40e9 / DECK_REFERENCE_DOFS;
 
 /// Where a refused value is: a key of the `index`-th analysis, or of a block by its path.
 #[derive(Clone, Debug, PartialEq)]
@@ -205,8 +210,10 @@ pub struct Estimate {
     pub passage_memory: f64,
     /// Seconds of time stepping on one core (a rough guide: `BEAM_MODAL_STEP` …).
     pub seconds: f64,
-    /// Whether the analysis also runs on the soil, whose cost the estimate leaves out.
+    /// Whether the analysis also runs on the soil.
     pub soil: bool,
+    /// Whether its memory and time include the soil's lag matrices and history sums.
+    pub soil_counted: bool,
 }
 
 /// The plan of a case: refusals, the defaults it set, the estimates.
@@ -242,7 +249,7 @@ impl Plan {
                 e.passages,
                 e.steps,
                 e.longest,
-                match (e.seconds > 0.0, e.soil) {
+                match (e.seconds > 0.0, e.soil && !e.soil_counted) {
                     (true, false) => format!("{} on one core", duration_text(e.seconds)),
                     (true, true) => format!(
                         "{} on one core on the fixed base (the soil not counted)",
@@ -501,10 +508,7 @@ pub fn plan_deck(case: &mut Case, spans: &Spans, limits: &Limits) -> Plan {
         ));
         return plan;
     }
-    // Calibrated on one measurement: the paper's bridge (15 638 DOFs, estimated 29 102) peaked
-    // at 1.40 GB for its modes and an HSLM-A4 sweep on the modal path with its error estimate
-    // (three prepared paths; `/usr/bin/time -v`, BENCHMARKS.md): 48 kB an estimated DOF.
-    let model_memory = dofs * 8.0 * 6000.0;
+    let model_memory = dofs * MEMORY_PER_ESTIMATED_DOF;
     soil_rules(case, spans, limits, &mut plan);
     let element = case.bridge.mesh.element_size.min(case.track.sleeper.spacing);
     let length = case.bridge.span + 2.0 * case.track.approach;
@@ -544,6 +548,7 @@ pub fn plan_deck(case: &mut Case, spans: &Spans, limits: &Limits) -> Plan {
                     passage_memory: 0.0,
                     seconds: 0.0,
                     soil: false,
+                    soil_counted: false,
                 });
             }
             Analysis::Receptance {
@@ -628,6 +633,7 @@ pub fn plan_deck(case: &mut Case, spans: &Spans, limits: &Limits) -> Plan {
                     passage_memory: steps * 8.0 * 8.0,
                     seconds: steps * DECK_FULL_STEP * dofs / DECK_REFERENCE_DOFS,
                     soil: *soil != crate::case::SoilSetting::Off,
+                    soil_counted: false,
                 });
             }
             _ => {
@@ -659,6 +665,7 @@ pub fn plan_deck(case: &mut Case, spans: &Spans, limits: &Limits) -> Plan {
             }
         }
     }
+    soil_storage(case, limits, &mut plan);
     plan
 }
 
@@ -736,9 +743,141 @@ fn soil_rules(case: &mut Case, spans: &Spans, limits: &Limits, plan: &mut Plan) 
             format!(" ({patch:.3e} nodes round each footing)"),
         );
     }
-    // The exact count (`bem::marching::estimated_entries` on the soil's own mesh, which `hst
-    // show` prints) needs the model built; the plan runs before anything is built, so it keeps
-    // to the bound above.
+}
+
+/// Peak memory of a run on the soil beyond the model, over its lag matrices' bytes: while they
+/// are assembled each collocation row is built and copied once (`bem::marching::assemble_lags`).
+/// BENCHMARKS.md measured peaks of 1.8 to 3.3 times the lag matrices with the model (1.4 GB)
+/// included; 2 × the lags + the model is above all four.
+const SOIL_PEAK_FACTOR: f64 = 2.0;
+/// Bytes of lag matrices one core reads a second in the history sum (BENCHMARKS.md: 10 GB/s).
+const SOIL_BYTES_PER_SECOND: f64 = 1e10;
+/// Seconds of assembly a byte of lag matrices on one core (BENCHMARKS.md: the paper's soil, 1.46
+/// GB, in about 100 s on two cores with its model).
+const SOIL_ASSEMBLY_SECONDS_PER_BYTE: f64 = 1.4e-7;
+/// Lags a node pair holds on average beyond which the step, not the mesh, drives the storage.
+const MANY_LAGS: f64 = 1000.0;
+
+/// The soil's storage at the step of each analysis on it: the boundary-element mesh is made from
+/// the footings' footprints (`bridge::model::footprints`, what the built model's footings give)
+/// and its lag matrices counted (`bem::marching::estimated_entries`, within 10 % of the
+/// assembly's); the memory and time of the analysis include them, and an analysis whose storage
+/// exceeds --max-memory is refused, naming what drives it: the analysis's step if it is finer
+/// than the soil's own, C_p if a pair holds more than `MANY_LAGS` lags, else the element size.
+fn soil_storage(case: &Case, limits: &Limits, plan: &mut Plan) {
+    use crate::case::SoilSetting::Off;
+    let Some(soil) = case.soil.as_ref() else { return };
+    if plan.refusals.iter().any(|r| r.place == Place::Block("soil.mesh")) {
+        return;
+    }
+    // (analysis, its step, whether it marches the boundary elements every step)
+    let on_soil: Vec<(usize, f64, bool)> = case
+        .analyses
+        .iter()
+        .enumerate()
+        .filter_map(|(i, a)| match a {
+            // The receptance `modes` runs on the soil (`analysis::modes_on_soil`).
+            Analysis::Modes { soil, .. } if *soil != Off => Some((i, 1e-3, true)),
+            Analysis::Receptance { soil, dt, .. } if *soil != Off => Some((i, *dt, true)),
+            Analysis::Passage { options, .. } | Analysis::Sweep { options, .. } if options.soil != Off => {
+                Some((i, options.dt, options.solver == SolverChoice::Full))
+            }
+            _ => None,
+        })
+        .collect();
+    if on_soil.is_empty() {
+        return;
+    }
+    let footprints = crate::bridge::model::footprints(&case.bridge);
+    let mesh = crate::bem::element::surface_mesh(0.0, &footprints, &[], soil.extent, soil.element_size);
+    let medium = crate::bem::kernels::Medium {
+        cs: soil.cs,
+        cp: soil.cp,
+        rho: soil.rho,
+    };
+    let own = soil.beta * soil.element_size / soil.cp;
+    let nodes = mesh.nodes.len() as f64;
+    let mut noted = Vec::new();
+    for (index, dt, marching) in on_soil {
+        let step = crate::analysis::soil::coupled_step(soil, dt);
+        let bytes = 8.0 * crate::bem::marching::estimated_entries(&mesh, &medium, step);
+        let lags = bytes / (8.0 * 18.0 * nodes * nodes);
+        if !noted.contains(&step.to_bits()) {
+            noted.push(step.to_bits());
+            plan.notes.push(format!(
+                "soil: {} boundary nodes, step {}, about {lags:.0} lags a node pair: lag matrices about {}",
+                mesh.nodes.len(),
+                seconds_text(step),
+                bytes_text(bytes)
+            ));
+        }
+        let label = case.analyses[index].label();
+        let Some(e) = plan.estimates.iter_mut().find(|e| e.label == label) else {
+            continue;
+        };
+        e.memory += SOIL_PEAK_FACTOR * bytes;
+        // The assembly, then every coupled step's history sum: each step of the full path, or
+        // the reduced path's step response of the footings (at most `Settings::max_steps`).
+        let coupled_steps = if marching {
+            e.steps.max(1000.0) * (dt / step)
+        } else {
+            crate::analysis::footings::Settings::default().max_steps as f64
+        };
+        e.seconds += bytes * SOIL_ASSEMBLY_SECONDS_PER_BYTE + coupled_steps * bytes / SOIL_BYTES_PER_SECOND;
+        e.soil_counted = true;
+        if e.memory <= limits.max_memory {
+            continue;
+        }
+        let need = format!(
+            "{label} on the soil would need about {} ({} of lag matrices: {} boundary nodes, {lags:.0} lags a pair at the step {}), more than --max-memory ({})",
+            bytes_text(e.memory),
+            bytes_text(bytes),
+            mesh.nodes.len(),
+            seconds_text(step),
+            bytes_text(limits.max_memory)
+        );
+        let refusal = if dt < own {
+            Refusal::budget(
+                Place::Analysis(index),
+                Some("dt"),
+                need,
+                "step finer than the soil needs",
+                format!(
+                    "the soil's own step is β·h/C_p = {}: a coarser `dt` (down to it) keeps fewer lags",
+                    seconds_text(own)
+                ),
+            )
+        } else if lags > MANY_LAGS {
+            Refusal::budget(
+                Place::Block("soil"),
+                Some("cp"),
+                need,
+                "too fast for this mesh",
+                format!(
+                    "the step β·h/C_p = {} is so short that the waves take about {lags:.0} steps between two nodes: is C_p = {} m/s right (ν = {:.3})?",
+                    seconds_text(own),
+                    soil.cp,
+                    crate::case::derived::poisson_from_speeds(soil.cs, soil.cp)
+                ),
+            )
+        } else {
+            Refusal::budget(
+                Place::Block("soil.mesh"),
+                Some("element_size"),
+                need,
+                "too fine for this machine",
+                "larger `element_size` or a smaller `extent` (the storage grows nearly like the fifth power of 1/size), or raise --max-memory".into(),
+            )
+        };
+        // One refusal a value: every analysis on the soil shares its storage.
+        if !plan
+            .refusals
+            .iter()
+            .any(|r| r.place == refusal.place && r.key == refusal.key)
+        {
+            plan.refusals.push(refusal);
+        }
+    }
 }
 
 /// The rules the deck's own band sets once its modes are known (`run`): the step and the modal
@@ -975,6 +1114,7 @@ fn resolve_stepping(s: &mut Stepping, model: &Model, plan: &mut Plan, limits: &L
         passage_memory,
         seconds: total * model.step_seconds,
         soil: s.soil,
+        soil_counted: false,
     });
     // The value that drives the cost: the free vibration, the slowest speed, the train's length
     // or the step.
@@ -1053,13 +1193,30 @@ pub fn model_size(case: &Case) -> (f64, f64) {
             + beam_across * m.beam_layers as f64
             + ballast_across * m.ballast_layers as f64
             + 4.0);
-    let abutments = 2.0 * (b.abutment.width / m.across + 2.0) * (b.abutment.wall_height / m.abutment_size + 2.0) * 4.0;
-    let nodes = deck + abutments;
+    let nodes = deck + abutment_nodes(case);
     (nodes, 3.0 * nodes)
+}
+
+/// Nodes of the two abutments, at most (`bridge::model::add_abutment`): the footing's box and
+/// the wall's. Along the footing its 5 breakpoints (ends, wall faces, bearing line), across the
+/// width its edges and the bearings' lines, up the footing and the wall, each gap divided to
+/// `abutment_size`: n gaps of total L hold at most L/h + n + 1 lines.
+fn abutment_nodes(case: &Case) -> f64 {
+    let b = &case.bridge;
+    let (a, h) = (&b.abutment, b.mesh.abutment_size);
+    let bearing_lines = b.beams.count as f64 * (b.beams.width / b.mesh.across + 2.0);
+    let y = a.width / h + bearing_lines + 2.0;
+    let footing = (a.footing_length / h + 5.0) * y * (a.footing_thickness / h + 2.0);
+    let wall = (a.wall_thickness / h + 3.0) * y * (a.wall_height / h + 1.0);
+    2.0 * (footing + wall)
 }
 
 /// The mesh key that makes the model largest.
 fn mesh_driver(case: &Case) -> &'static str {
+    let (nodes, _) = model_size(case);
+    if abutment_nodes(case) > 0.5 * nodes {
+        return "abutment_size";
+    }
     let m = &case.bridge.mesh;
     let layers = [
         (m.slab_layers, "slab_layers"),
@@ -1119,6 +1276,17 @@ mod tests {
         let mut high = r.case.clone();
         let plan = plan_deck_band(&mut high, &r.spans, 120.0);
         assert!(plan.refusals.iter().any(|x| x.key == Some("modal_cutoff")), "{plan:?}");
+    }
+
+    /// The time and memory constants are calibrated on the paper's bridge: its estimated DOFs
+    /// are `DECK_REFERENCE_DOFS` (within 1 DOF), so the estimate of its model is the 1.40 GB
+    /// measured. Changing `model_size` shows here, and the constants are measured again.
+    #[test]
+    fn calibrated_on_the_paper_bridge() {
+        let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/paper-12m.hst")).unwrap();
+        let case = crate::case::load(&text).unwrap().case;
+        let (_, dofs) = model_size(&case);
+        assert!((dofs - DECK_REFERENCE_DOFS).abs() < 1.0, "{dofs}");
     }
 
     #[test]

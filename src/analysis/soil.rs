@@ -107,7 +107,7 @@ pub fn describe(bridge: &BridgeModel, case: &crate::case::Case) -> Option<String
         } else {
             ", the longest"
         },
-        8.0 * entries as f64 / 1e9
+        8.0 * entries / 1e9
     ))
 }
 

@@ -231,21 +231,38 @@ impl Marching {
 /// An estimate of the entries [`assemble_lags`] stores for `mesh` at step `dt`, without
 /// integrating: per (collocation node, field node) pair the lags that [`nonzero_lags`] leaves
 /// between the distances r − l/2 and r + l/2 (l the largest element diagonal, the reach of the
-/// field node's shape function, halved as an average), 18 entries each. For `hst show`, before a run of minutes.
-pub fn estimated_entries(mesh: &SurfaceMesh, medium: &Medium, dt: f64) -> usize {
+/// field node's shape function, halved as an average), 18 entries each. Counted in floating point
+/// (a fuzzed step can ask for more lags than a `usize` holds); over at most 1500 nodes taken
+/// evenly from the mesh, every pair of them, scaled to all pairs. For `hst show` and the plan,
+/// before a run of minutes.
+pub fn estimated_entries(mesh: &SurfaceMesh, medium: &Medium, dt: f64) -> f64 {
+    entries_over_sample(mesh, medium, dt, 1500)
+}
+
+fn entries_over_sample(mesh: &SurfaceMesh, medium: &Medium, dt: f64, at_most: usize) -> f64 {
     let reach = (0..mesh.elements.len())
         .map(|e| super::element::element_size(&mesh.element_coords(e)))
         .fold(0.0, f64::max);
-    let mut total = 0;
-    for a in &mesh.nodes {
-        for b in &mesh.nodes {
-            let r = super::kernels::distance([b[0] - a[0], b[1] - a[1], b[2] - a[2]]);
-            let first = *nonzero_lags(medium, (r - 0.5 * reach).max(0.0), dt).start();
-            let last = *nonzero_lags(medium, r + 0.5 * reach, dt).end();
-            total += last + 1 - first;
+    let stride = mesh.nodes.len().div_ceil(at_most).max(1);
+    let sample: Vec<&[f64; 3]> = mesh.nodes.iter().step_by(stride).collect();
+    // Lags of one pair: ⌈τ_s⌉ + 1 − (⌈τ_p⌉ − 1) over the reach, at least the lag 0.
+    let lags = |r: f64| {
+        let first = ((r - 0.5 * reach).max(0.0) / (medium.cp * dt)).ceil() - 1.0;
+        let last_r = r + 0.5 * reach;
+        if last_r / (medium.cs * dt) <= 1.0 {
+            return 1.0;
+        }
+        let last = (last_r / (medium.cs * dt)).ceil();
+        last + 1.0 - first.max(0.0)
+    };
+    let mut total = 0.0;
+    for a in &sample {
+        for b in &sample {
+            total += lags(super::kernels::distance([b[0] - a[0], b[1] - a[1], b[2] - a[2]]));
         }
     }
-    18 * total
+    let scale = (mesh.nodes.len() as f64 / sample.len().max(1) as f64).powi(2);
+    18.0 * total * scale
 }
 
 /// The damping factors d_q = exp(−2πα qΔt) of Eq. 1 for lags 0..count.
@@ -665,10 +682,25 @@ mod tests {
             let lags = assemble_lags(&mesh, &SOIL, dt, &default_rule(), &|_| true);
             let stored: usize = lags.iter().map(|m| 18 * m.columns.len()).sum();
             let estimate = estimated_entries(&mesh, &SOIL, dt);
-            let ratio = estimate as f64 / stored as f64;
+            let ratio = estimate / stored as f64;
             println!("{extent} {size}: {estimate} against {stored}: {ratio:.3}");
             assert!((0.9..1.1).contains(&ratio), "{estimate} against {stored}");
         }
+    }
+
+    /// Counted over 1500 of the 2255 nodes of the paper's soil at 1 m (every second node), the
+    /// estimate is within 2 % of the count over every pair (the sample is an even sub-lattice,
+    /// so the distances' distribution is nearly the same).
+    #[test]
+    fn sampled_entry_count_is_close_to_the_full_count() {
+        let footprints = [([-1.5, 1.5], [-3.975, 3.975]), ([10.5, 13.5], [-3.975, 3.975])];
+        let mesh = surface_mesh(0.0, &footprints, &[], 6.0, 1.0);
+        let dt = 0.5 * 1.0 / SOIL.cp;
+        let sampled = entries_over_sample(&mesh, &SOIL, dt, 1500);
+        let full = entries_over_sample(&mesh, &SOIL, dt, usize::MAX);
+        println!("{} nodes: {sampled:.4e} against {full:.4e}", mesh.nodes.len());
+        assert!(mesh.nodes.len() > 1500);
+        assert!((sampled / full - 1.0).abs() < 0.02, "{sampled} against {full}");
     }
 
     /// Report run, not a check (`cargo test --release --lib bem::marching -- --ignored --nocapture

@@ -468,6 +468,28 @@ pub fn build(case: &Case, parts: Parts) -> Result<BridgeModel, BuildError> {
     })
 }
 
+/// The footprints of the abutments' footings on the soil (x range, y range, m), from the bridge's
+/// dimensions alone: what [`build`] gives its [`Foundation::footprint`]s, without building (the
+/// plan sizes the soil's boundary elements with it before anything is built). The footing is
+/// centred on the bearing line; across it covers its width and the bearings on it.
+pub fn footprints(bridge: &Bridge) -> Vec<([f64; 2], [f64; 2])> {
+    let a = &bridge.abutment;
+    let lf = a.footing_length / 2.0;
+    let half = bridge.slab.width / 2.0;
+    let (mut lo, mut hi) = (-a.width / 2.0, a.width / 2.0);
+    for c in beam_centres(bridge) {
+        let faces = [c - bridge.beams.width / 2.0, c + bridge.beams.width / 2.0];
+        for y in faces.into_iter().filter(|y| (-half..=half).contains(y)) {
+            lo = lo.min(y);
+            hi = hi.max(y);
+        }
+    }
+    [bridge.overhang, bridge.overhang + bridge.span]
+        .into_iter()
+        .map(|xb| ([xb - lf, xb + lf], [lo, hi]))
+        .collect()
+}
+
 /// Adds one abutment under the bearing line at `xb`: a wall of the given top, centred on the
 /// line, on a footing centred under the wall, the footing's base fixed if `fix_base`. Returns a
 /// function from a bearing's y to the wall-top node under it, and the footing's base.
@@ -709,6 +731,26 @@ mod tests {
     fn paper() -> Case {
         let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/paper-12m.hst")).unwrap();
         crate::case::load(&text).unwrap().case
+    }
+
+    /// The footprints the plan computes from the dimensions are those of the built footings,
+    /// on every bundled 3D case that has abutments.
+    #[test]
+    fn footprints_without_building_are_the_built_ones() {
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/cases");
+        let mut seen = 0;
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            let text = std::fs::read_to_string(&path).unwrap();
+            let Ok(crate::case::Loaded::Deck(r)) = crate::case::load_any(&text) else {
+                continue;
+            };
+            let built = build(&r.case, Parts::default()).unwrap();
+            let of_built: Vec<_> = built.foundations.iter().map(Foundation::footprint).collect();
+            assert_eq!(footprints(&r.case.bridge), of_built, "{}", path.display());
+            seen += 1;
+        }
+        assert!(seen >= 2, "{seen} bundled 3D cases");
     }
 
     #[test]
