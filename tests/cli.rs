@@ -44,6 +44,7 @@ fn scratch(name: &str, text: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("hst-cli-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let p = dir.join(name);
+    std::fs::create_dir_all(p.parent().unwrap()).unwrap();
     std::fs::write(&p, text).unwrap();
     p
 }
@@ -98,8 +99,10 @@ fn help_is_there_for_every_command() {
 
 #[test]
 fn fmt_rewrites_and_then_is_stable() {
+    // A folder of its own: the other tests' `fmt` runs leave their temporary files for a moment
+    // in the shared one.
     let p = scratch(
-        "messy.hst",
+        "fmt-stable/messy.hst",
         "material c {E=31 GPa\n nu = 0.2   rho=2500 kg/m3}   # concrete\n",
     );
     let path = p.to_str().unwrap();

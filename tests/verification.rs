@@ -8,7 +8,9 @@
 //! (`verify::pinned_ids`), so `hst verify` fails a run in which a pinned check is missing. Each
 //! family's test fails on a check that is missing, duplicated or not pinned; once every family
 //! has run, the last test to finish compares the whole list with the snapshot (`cargo insta
-//! accept` after adding or removing a check on purpose).
+//! accept` after adding or removing a check on purpose). Each family's computed and expected
+//! values are pinned as well (`verification__check_values_FAMILY.snap`), so a change that moves
+//! a verification number shows here.
 
 use std::sync::Mutex;
 
@@ -50,6 +52,15 @@ fn run_family(name: &str) {
         .map(|c| c.id.clone())
         .collect();
     record(name, ids.clone());
+    // The numbers are pinned too (issue 19: the restructuring keeps every verification number):
+    // each check's computed and expected value, to the last bit (`{:?}` prints the shortest
+    // text that reads back to the same f64).
+    let values: Vec<String> = checks
+        .iter()
+        .filter(|c| !verify::is_pinning_failure(c))
+        .map(|c| format!("{} {:?} {:?}", c.id, c.computed, c.expected))
+        .collect();
+    insta::assert_snapshot!(format!("check_values_{name}"), values.join("\n"));
     assert!(!checks.is_empty(), "family {name} has no checks");
     let failed: Vec<String> = checks
         .iter()

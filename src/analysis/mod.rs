@@ -569,11 +569,19 @@ fn receptance_output(label: &str, what: &str, r: &receptance::Receptance, out: &
     let opt = |v: Option<f64>, scale: f64| v.map_or("-".to_string(), |v| format!("{:.3}", v * scale));
     let _ = writeln!(
         t,
-        "  first mode      modal (fixed base) {:.3} Hz   spectrum peak {:.3} Hz   free decay {} Hz",
+        "  first mode      modal (fixed base) {:.3} Hz   spectrum peak {} Hz   free decay {} Hz",
         rf.frequency,
-        id.peak_frequency,
+        opt(Some(id.peak_frequency).filter(|f| f.is_finite()), 1.0),
         opt(id.decay_frequency, 1.0)
     );
+    if !id.peak_frequency.is_finite() {
+        let _ = writeln!(
+            t,
+            "  note: the record's spectrum has no peak near f1 (a record of {:.2} s resolves {:.1} Hz): lengthen `duration`",
+            r.time.last().copied().unwrap_or(0.0),
+            1.0 / r.time.last().copied().unwrap_or(0.0).max(f64::MIN_POSITIVE)
+        );
+    }
     let _ = writeln!(
         t,
         "  damping ratio   Rayleigh {:.3} %   with dashpots {:.3} %   free decay {} %   half-power {} %",
