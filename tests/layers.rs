@@ -1,0 +1,260 @@
+//! The layers run one way (issue 19, ARCHITECTURE "Layers"): a module may use only modules of a
+//! lower layer (or its own). The test reads every source file under `src/`, finds the top-level
+//! modules it names (`crate::x`, `use crate::{x, y}`, and `super::` paths that climb out of its
+//! own top-level module), leaves out its `#[cfg(test)]` modules (tests may use the verification
+//! helpers of any layer), and fails on an edge that runs sideways or up.
+//!
+//! `KNOWN` lists the upward edges that are still there, each with what removes it; an edge not in
+//! it fails the test, and so does a listed edge that has gone (take it off the list). The list is
+//! empty when the restructuring is done.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+
+/// The layers, lowest first. A module may use the modules of the layers before its own.
+const LAYERS: &[&[&str]] = &[
+    // Geometry and signal processing, no domain types.
+    &["vec3", "signal"],
+    // The language: syntax, units, diagnostics.
+    &["dsl"],
+    // The case: pure data, resolved from the language.
+    &["case"],
+    // Finite and boundary elements: numerics that know nothing of a case.
+    &["fem"],
+    &["bem"],
+    // The models built from a case.
+    &["train", "bridge", "excitation"],
+    &["foundation", "eurocode"],
+    // Train, track, structure and foundation coupled in time.
+    &["interaction"],
+    // The analyses: typed results, no bytes written.
+    &["analysis"],
+    // Files and text from results.
+    &["output"],
+    // The verification report and the command line.
+    &["verify"],
+    &["cli"],
+];
+
+/// Upward or sideways edges still in the code: (from, to, what removes it).
+const KNOWN: &[(&str, &str, &str)] = &[
+    ("case", "eurocode", "the beam's FE frequencies computed while resolving (move to the beam builder)"),
+    ("case", "train", "the train library resolved in the case layer"),
+    ("bem", "bridge", "bem::element uses bridge::grid (move the grid lines to fem)"),
+    ("interaction", "analysis", "the foundation (analysis::footings, analysis::soil) used by interaction::structure"),
+    ("analysis", "output", "the analyses write CSV and SVG (the results layer)"),
+];
+
+fn layer_of(module: &str) -> Option<usize> {
+    LAYERS.iter().position(|l| l.contains(&module))
+}
+
+fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.is_dir() {
+            rust_files(&path, out);
+        } else if path.extension().is_some_and(|e| e == "rs") {
+            out.push(path);
+        }
+    }
+}
+
+/// The text without its `#[cfg(test)]` items: from the attribute to the end of the item (the
+/// matching brace, or the `;` of a one-line item).
+fn without_tests(text: &str) -> String {
+    let mut out = String::new();
+    let mut rest = text;
+    while let Some(at) = rest.find("#[cfg(test)]") {
+        out.push_str(&rest[..at]);
+        let item = &rest[at..];
+        let (brace, semi) = (item.find('{'), item.find(';'));
+        let end = match (brace, semi) {
+            (Some(b), Some(s)) if s < b => s + 1,
+            (Some(b), _) => {
+                let mut depth = 0usize;
+                let mut end = item.len();
+                for (i, c) in item[b..].char_indices() {
+                    match c {
+                        '{' => depth += 1,
+                        '}' => {
+                            depth -= 1;
+                            if depth == 0 {
+                                end = b + i + 1;
+                                break;
+                            }
+                        }
+                        _ => {}
+                    }
+                }
+                end
+            }
+            (None, Some(s)) => s + 1,
+            (None, None) => item.len(),
+        };
+        rest = &item[end..];
+    }
+    out.push_str(rest);
+    out
+}
+
+/// Identifiers at the start of each path in a `{…}` group after `crate::`.
+fn group_heads(group: &str) -> Vec<String> {
+    let mut heads = Vec::new();
+    let mut depth = 0;
+    let mut start = true;
+    let mut current = String::new();
+    for c in group.chars() {
+        match c {
+            '{' => {
+                depth += 1;
+                start = false;
+            }
+            '}' => depth -= 1,
+            ',' if depth == 0 => {
+                start = true;
+                if !current.is_empty() {
+                    heads.push(std::mem::take(&mut current));
+                }
+            }
+            c if start && depth == 0 && (c.is_alphanumeric() || c == '_') => current.push(c),
+            c if start && depth == 0 && c.is_whitespace() && current.is_empty() => {}
+            _ => {
+                if start && !current.is_empty() {
+                    heads.push(std::mem::take(&mut current));
+                }
+                start = false;
+            }
+        }
+    }
+    if !current.is_empty() {
+        heads.push(current);
+    }
+    heads
+}
+
+/// The top-level modules a file of module `top` at `depth` (0 for `src/x.rs` or `src/x/mod.rs`,
+/// 1 for `src/x/y.rs`, …) names outside itself.
+fn uses(text: &str, top: &str, depth: usize) -> BTreeSet<String> {
+    let mut found = BTreeSet::new();
+    let ident = |s: &str| -> String { s.chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect() };
+    for (at, _) in text.match_indices("crate::") {
+        let after = &text[at + "crate::".len()..];
+        if let Some(group) = after.strip_prefix('{') {
+            let close = {
+                let mut depth = 1;
+                let mut end = group.len();
+                for (i, c) in group.char_indices() {
+                    match c {
+                        '{' => depth += 1,
+                        '}' => {
+                            depth -= 1;
+                            if depth == 0 {
+                                end = i;
+                                break;
+                            }
+                        }
+                        _ => {}
+                    }
+                }
+                end
+            };
+            found.extend(group_heads(&group[..close]));
+        } else {
+            found.insert(ident(after));
+        }
+    }
+    // `super::` × (depth + 1) leaves the top-level module.
+    let climb = "super::".repeat(depth + 1);
+    for (at, _) in text.match_indices(&climb) {
+        // Not part of a longer chain counted from an earlier position.
+        if text[..at].ends_with("super::") {
+            continue;
+        }
+        found.insert(ident(&text[at + climb.len()..]));
+    }
+    found.remove(top);
+    found.retain(|m| !m.is_empty());
+    found
+}
+
+#[test]
+fn no_module_uses_a_module_of_its_own_or_a_higher_layer() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = Vec::new();
+    rust_files(&src, &mut files);
+    files.sort();
+    // (from, to) → the files with the edge.
+    let mut edges: BTreeMap<(String, String), Vec<String>> = BTreeMap::new();
+    let mut unlayered = BTreeSet::new();
+    for path in &files {
+        let rel = path.strip_prefix(&src).unwrap();
+        let parts: Vec<String> = rel.iter().map(|p| p.to_string_lossy().into_owned()).collect();
+        if parts.len() == 1 && (parts[0] == "lib.rs" || parts[0] == "main.rs") {
+            continue;
+        }
+        let top = parts[0].trim_end_matches(".rs").to_string();
+        let last = parts.last().unwrap();
+        let depth = parts.len() - 1 - usize::from(last == "mod.rs");
+        let text = without_tests(&std::fs::read_to_string(path).unwrap());
+        if layer_of(&top).is_none() {
+            unlayered.insert(top.clone());
+        }
+        for to in uses(&text, &top, depth) {
+            if layer_of(&to).is_none() && !src.join(format!("{to}.rs")).exists() && !src.join(&to).is_dir() {
+                // Not a module of ours (a macro path or an item of lib.rs).
+                continue;
+            }
+            edges
+                .entry((top.clone(), to))
+                .or_default()
+                .push(rel.display().to_string());
+        }
+    }
+    assert!(
+        unlayered.is_empty(),
+        "modules in no layer of tests/layers.rs: {unlayered:?}"
+    );
+    let mut wrong = Vec::new();
+    let mut still = BTreeSet::new();
+    for ((from, to), files) in &edges {
+        let (a, b) = (layer_of(from).unwrap(), layer_of(to).unwrap_or(usize::MAX));
+        if b < a {
+            continue;
+        }
+        if KNOWN.iter().any(|(f, t, _)| f == from && t == to) {
+            still.insert((from.clone(), to.clone()));
+            continue;
+        }
+        wrong.push(format!(
+            "{from} (layer {a}) uses {to} (layer {b}) in {}",
+            files.join(", ")
+        ));
+    }
+    let gone: Vec<String> = KNOWN
+        .iter()
+        .filter(|(f, t, _)| !still.contains(&(f.to_string(), t.to_string())))
+        .map(|(f, t, why)| format!("{f} → {t} ({why})"))
+        .collect();
+    assert!(
+        wrong.is_empty(),
+        "edges that run sideways or up the layers:\n{}",
+        wrong.join("\n")
+    );
+    assert!(
+        gone.is_empty(),
+        "listed in KNOWN but gone, take them off the list:\n{}",
+        gone.join("\n")
+    );
+}
+
+/// The parser finds what it must: a grouped `use`, a path in an expression, a `super::` climb,
+/// and nothing inside a test module.
+#[test]
+fn the_reader_of_imports_finds_every_form() {
+    let text = "use crate::{fem::Model, case::{Case, Bridge}};\nfn f() { crate::bem::x(); super::super::train::y(); super::sibling(); }\n\
+                #[cfg(test)]\nmod tests { use crate::verify::z; }\n";
+    let found = uses(&without_tests(text), "bridge", 1);
+    let want: BTreeSet<String> = ["bem", "case", "fem", "train"].iter().map(|s| s.to_string()).collect();
+    assert_eq!(found, want);
+}
