@@ -13,6 +13,7 @@ pub mod dsl;
 pub mod eurocode;
 pub mod excitation;
 pub mod fem;
+pub mod foundation;
 pub mod interaction;
 pub mod output;
 pub mod signal;

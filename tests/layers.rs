@@ -1,8 +1,9 @@
 //! The layers run one way (issue 19, ARCHITECTURE "Layers"): a module may use only modules of a
 //! lower layer (or its own). The test reads every source file under `src/`, finds the top-level
 //! modules it names (`crate::x`, `use crate::{x, y}`, and `super::` paths that climb out of its
-//! own top-level module), leaves out its `#[cfg(test)]` modules (tests may use the verification
-//! helpers of any layer), and fails on an edge that runs sideways or up.
+//! own top-level module), leaves out its comments (doc links) and its `#[cfg(test)]` modules
+//! (tests may use the verification helpers of any layer), and fails on an edge that runs sideways
+//! or up.
 //!
 //! `KNOWN` lists the upward edges that are still there, each with what removes it; an edge not in
 //! it fails the test, and so does a listed edge that has gone (take it off the list). The list is
@@ -38,11 +39,17 @@ const LAYERS: &[&[&str]] = &[
 
 /// Upward or sideways edges still in the code: (from, to, what removes it).
 const KNOWN: &[(&str, &str, &str)] = &[
-    ("case", "eurocode", "the beam's FE frequencies computed while resolving (move to the beam builder)"),
+    (
+        "case",
+        "eurocode",
+        "the beam's FE frequencies computed while resolving (move to the beam builder)",
+    ),
     ("case", "train", "the train library resolved in the case layer"),
-    ("bem", "bridge", "bem::element uses bridge::grid (move the grid lines to fem)"),
-    ("interaction", "analysis", "the foundation (analysis::footings, analysis::soil) used by interaction::structure"),
-    ("analysis", "output", "the analyses write CSV and SVG (the results layer)"),
+    (
+        "analysis",
+        "output",
+        "the analyses write CSV and SVG (the results layer)",
+    ),
 ];
 
 fn layer_of(module: &str) -> Option<usize> {
@@ -96,6 +103,18 @@ fn without_tests(text: &str) -> String {
     }
     out.push_str(rest);
     out
+}
+
+/// The text without its line comments (doc comments and their links included: a link to a
+/// higher layer's item is documentation, not a dependency).
+fn without_comments(text: &str) -> String {
+    text.lines()
+        .map(|l| match l.find("//") {
+            Some(at) => &l[..at],
+            None => l,
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
 }
 
 /// Identifiers at the start of each path in a `{…}` group after `crate::`.
@@ -196,7 +215,7 @@ fn no_module_uses_a_module_of_its_own_or_a_higher_layer() {
         let top = parts[0].trim_end_matches(".rs").to_string();
         let last = parts.last().unwrap();
         let depth = parts.len() - 1 - usize::from(last == "mod.rs");
-        let text = without_tests(&std::fs::read_to_string(path).unwrap());
+        let text = without_tests(&without_comments(&std::fs::read_to_string(path).unwrap()));
         if layer_of(&top).is_none() {
             unlayered.insert(top.clone());
         }

@@ -4,13 +4,14 @@
 
 pub mod beam;
 pub mod eurocode;
-pub mod footings;
 pub mod modal;
 pub mod passage;
 mod passage_output;
 pub mod plan;
 pub mod receptance;
-pub mod soil;
+
+// The foundation's modules, at their former paths.
+pub use crate::foundation::{footings, soil};
 
 use std::fmt::{self, Write as _};
 
@@ -32,6 +33,12 @@ impl fmt::Display for AnalysisError {
 }
 
 impl std::error::Error for AnalysisError {}
+
+impl From<crate::foundation::FoundationError> for AnalysisError {
+    fn from(e: crate::foundation::FoundationError) -> Self {
+        AnalysisError(e.to_string())
+    }
+}
 
 /// Everything a run produces: files (name in the output folder, contents) and the printed text.
 #[derive(Clone, Debug, Default)]

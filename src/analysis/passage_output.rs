@@ -151,10 +151,10 @@ pub(super) fn passage_analysis(
                     Some(r)
                 }
                 (Solver::Full, Err(e)) => {
-                    let _ = writeln!(out.text, "  (no reduced path on this soil: {})", e.0);
+                    let _ = writeln!(out.text, "  (no reduced path on this soil: {e})");
                     None
                 }
-                (_, Err(e)) => return Err(e),
+                (_, Err(e)) => return Err(e.into()),
             };
             let (soil, reduced) = match (solver, response) {
                 (Solver::Full, r) => (SoilModel::BoundaryElements(coupling), r),

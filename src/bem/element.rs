@@ -659,8 +659,8 @@ impl SurfaceMesh {
 
     /// The node at (x, y) (within 1e-9 m on both grid lines), if there is one.
     pub fn node_at(&self, x: f64, y: f64) -> Option<usize> {
-        let i = crate::bridge::grid::position(&self.x_lines, x)?;
-        let j = crate::bridge::grid::position(&self.y_lines, y)?;
+        let i = crate::fem::grid::position(&self.x_lines, x)?;
+        let j = crate::fem::grid::position(&self.y_lines, y)?;
         Some(j * self.x_lines.len() + i)
     }
 
@@ -716,12 +716,12 @@ fn axis_lines(lo: f64, hi: f64, ranges: &[[f64; 2]], given: &[Vec<f64>], element
         inner.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
         let segment = if inner.is_empty() {
             let elements = ((q - p) / element_size - 1e-9).ceil().max(1.0) as usize;
-            crate::bridge::grid::divide(p, q, (q - p) / (2 * elements) as f64 * (1.0 + 1e-9))
+            crate::fem::grid::divide(p, q, (q - p) / (2 * elements) as f64 * (1.0 + 1e-9))
         } else {
             let mut lines = vec![p];
             lines.extend(inner);
             lines.push(q);
-            let mut lines = crate::bridge::grid::grid(lines, 0.5 * element_size);
+            let mut lines = crate::fem::grid::grid(lines, 0.5 * element_size);
             if (lines.len() - 1) % 2 == 1 {
                 let candidate = |k: usize| {
                     let mut l = lines.clone();
@@ -828,7 +828,7 @@ pub fn surface_mesh(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::bridge::grid::grid;
+    use crate::fem::grid::grid;
 
     /// A flat element on the rectangle [x0, x1] × [y0, y1] at z, nodes at the midpoints.
     fn flat(x: [f64; 2], y: [f64; 2], z: f64) -> [[f64; 3]; 9] {
@@ -1259,10 +1259,10 @@ mod tests {
         let given = (vec![0.0, 0.3, 0.6, 1.0], vec![0.0, 0.25, 0.5, 0.75, 1.0]);
         let mesh = surface_mesh(0.0, &[footprint], std::slice::from_ref(&given), 1.0, 1.0);
         for &x in &given.0 {
-            assert!(crate::bridge::grid::position(&mesh.x_lines, x).is_some(), "x line {x}");
+            assert!(crate::fem::grid::position(&mesh.x_lines, x).is_some(), "x line {x}");
         }
         for &y in &given.1 {
-            assert!(crate::bridge::grid::position(&mesh.y_lines, y).is_some(), "y line {y}");
+            assert!(crate::fem::grid::position(&mesh.y_lines, y).is_some(), "y line {y}");
         }
         let inside: Vec<f64> = mesh
             .x_lines

@@ -4,7 +4,8 @@
 
 pub mod classify;
 pub mod deck;
-pub mod grid;
+// The grid lines moved to `fem::grid` (the boundary elements use them too); here at their former path.
+pub use crate::fem::grid;
 pub mod model;
 
 pub use model::{BridgeModel, Part, Parts, build};

@@ -4,6 +4,7 @@
 pub mod assembly;
 pub mod beam;
 pub mod damping;
+pub mod grid;
 pub mod hex8;
 pub mod mesh;
 pub mod model;

@@ -56,16 +56,7 @@ pub trait Structure: Sync {
     fn energy(&self, state: &Self::State) -> Option<f64>;
 }
 
-/// What stands under the structure on the full path: the soil marched with it (its force has a
-/// known part each step and an implicit part in K̂, see `analysis::soil`).
-pub trait Foundation: Send {
-    /// Adds the known part of the soil's force at t_{n+1} to `f` (before the step's solve).
-    fn add_known_force(&mut self, f: &mut Col<f64>);
-    /// Completes the soil's step with the structure's new displacements.
-    fn advance(&mut self, u: &Col<f64>);
-    /// Puts the soil at rest under the static displacements `u`, held since forever.
-    fn hold(&mut self, u: &Col<f64>);
-}
+pub use crate::foundation::Foundation;
 
 /// The soil on the full path: its step stiffness in K̂ and its static stiffness in K (both by
 /// Woodbury on the sparse factors), and the soil itself. One passage at a time uses it.
@@ -410,7 +401,7 @@ pub struct ModalStructure {
     residual_rail: Mat<f64>,
     /// The reduced soil under the footings, and B = P Φ_b (r × N): the footings' rigid motions
     /// per mode.
-    soil: Option<(crate::analysis::footings::FootingResponse, Mat<f64>)>,
+    soil: Option<(crate::foundation::footings::FootingResponse, Mat<f64>)>,
     /// Number of modes kept and the highest frequency, Hz.
     pub modes: usize,
     pub highest: f64,
@@ -499,7 +490,7 @@ pub struct ModalState {
     /// u_{n−1} and u_{n−2} of the residual.
     residual_previous: Vec<[f64; 2]>,
     /// The reduced soil's state, and its motions q = B η (scratch).
-    soil: Option<(crate::analysis::footings::FootingState, Vec<f64>)>,
+    soil: Option<(crate::foundation::footings::FootingState, Vec<f64>)>,
     /// Scratch of the effective matrix's solve.
     scratch: Vec<f64>,
 }
@@ -535,7 +526,7 @@ impl ModalStructure {
         dt: f64,
         rail: Vec<usize>,
         outputs: Vec<usize>,
-        soil: Option<crate::analysis::footings::FootingResponse>,
+        soil: Option<crate::foundation::footings::FootingResponse>,
     ) -> Result<Self, FemError> {
         let a = coefficients(NewmarkParams::default(), dt);
         let n = k.nrows();
@@ -660,7 +651,7 @@ impl Structure for ModalStructure {
             residual_new: vec![0.0; self.phi_out.nrows()],
             residual_previous: residual_u.iter().map(|&x| [x, x]).collect(),
             soil: self.soil.as_ref().map(|(response, b)| {
-                let mut state = crate::analysis::footings::FootingState::new(response);
+                let mut state = crate::foundation::footings::FootingState::new(response);
                 let motions: Vec<f64> = (0..b.nrows())
                     .map(|i| (0..nm).map(|j| b[(i, j)] * q[j]).sum())
                     .collect();

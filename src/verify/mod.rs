@@ -345,6 +345,12 @@ impl Reason for crate::train::TrainError {
     }
 }
 
+impl Reason for crate::foundation::FoundationError {
+    fn reason(&self) -> String {
+        self.to_string()
+    }
+}
+
 impl Reason for crate::interaction::passage::PassageError {
     fn reason(&self) -> String {
         format!("{self:?}")

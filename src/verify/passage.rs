@@ -208,7 +208,7 @@ fn reduced_soil(
     options: &PassageOptions,
     (a, modes, fit, tr): (&Assembled, &ModalSolution, &DampingFit, &Train),
     full: &Prepared<'_>,
-    response: Result<FootingResponse, crate::analysis::AnalysisError>,
+    response: Result<FootingResponse, crate::foundation::FoundationError>,
 ) -> Result<(), NotRun> {
     let id = soil_reduced_id;
     let response = response.step("the soil reduced to the footings")?;

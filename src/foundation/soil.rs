@@ -30,7 +30,7 @@ use crate::fem::sparse::InterfaceStiffness;
 
 use faer::Mat;
 
-use super::AnalysisError;
+use super::FoundationError;
 
 /// The soil of a bridge model, ready to march.
 pub struct SoilCoupling {
@@ -59,15 +59,13 @@ pub fn coupled_step(soil: &Soil, dt: f64) -> f64 {
 }
 
 /// The BEM surface mesh under a model's footings.
-pub fn soil_mesh(foundations: &[Foundation], soil: &Soil) -> Result<SurfaceMesh, AnalysisError> {
+pub fn soil_mesh(foundations: &[Foundation], soil: &Soil) -> Result<SurfaceMesh, FoundationError> {
     if foundations.is_empty() {
-        return Err(AnalysisError(
-            "the soil needs the abutments' footings, and the model has none".into(),
-        ));
+        return Err(FoundationError::NoFootings);
     }
     let z = foundations[0].z;
     if foundations.iter().any(|f| (f.z - z).abs() > 1e-9) {
-        return Err(AnalysisError("the footings' bases are not on one level".into()));
+        return Err(FoundationError::NotLevel);
     }
     let footprints: Vec<_> = foundations.iter().map(Foundation::footprint).collect();
     Ok(surface_mesh(z, &footprints, &[], soil.extent, soil.element_size))
@@ -112,7 +110,7 @@ pub fn describe(bridge: &BridgeModel, case: &crate::case::Case) -> Option<String
 }
 
 /// Builds the soil of a bridge model whose footing bases are free, for the analysis step `dt`.
-pub fn couple(bridge: &BridgeModel, dofs: &Dofs, soil: &Soil, dt: f64) -> Result<SoilCoupling, AnalysisError> {
+pub fn couple(bridge: &BridgeModel, dofs: &Dofs, soil: &Soil, dt: f64) -> Result<SoilCoupling, FoundationError> {
     couple_foundations(&bridge.foundations, dofs, soil, dt)
 }
 
@@ -121,12 +119,12 @@ pub fn couple(bridge: &BridgeModel, dofs: &Dofs, soil: &Soil, dt: f64) -> Result
 #[derive(Default)]
 pub struct SoilCache {
     /// The key of the last soil, its interface at rest, and its footing response once made.
-    entry: Option<(String, Interface, Option<crate::analysis::footings::FootingResponse>)>,
+    entry: Option<(String, Interface, Option<super::footings::FootingResponse>)>,
 }
 
 impl SoilCache {
     /// The footing response of the soil last coupled through this cache
-    /// ([`FootingResponse::new`](crate::analysis::footings::FootingResponse::new) with the
+    /// ([`FootingResponse::new`](super::footings::FootingResponse::new) with the
     /// default settings), marched once and then shared by the analyses.
     pub fn footing_response(
         &mut self,
@@ -134,8 +132,8 @@ impl SoilCache {
         footings: &[Foundation],
         dofs: &Dofs,
         progress: &dyn Fn(usize),
-    ) -> Result<crate::analysis::footings::FootingResponse, AnalysisError> {
-        use crate::analysis::footings::FootingResponse;
+    ) -> Result<super::footings::FootingResponse, FoundationError> {
+        use super::footings::FootingResponse;
         if let Some((_, _, Some(r))) = &self.entry
             && r.dofs == coupling.stiffness.dofs
             && r.dt == coupling.dt
@@ -157,7 +155,7 @@ pub fn couple_cached(
     dofs: &Dofs,
     soil: &Soil,
     dt: f64,
-) -> Result<SoilCoupling, AnalysisError> {
+) -> Result<SoilCoupling, FoundationError> {
     let mesh = soil_mesh(&bridge.foundations, soil)?;
     let key = format!(
         "{:?} {:?} {:?} {:e}",
@@ -192,11 +190,9 @@ pub fn couple_foundations(
     dofs: &Dofs,
     soil: &Soil,
     dt: f64,
-) -> Result<SoilCoupling, AnalysisError> {
+) -> Result<SoilCoupling, FoundationError> {
     if foundations.iter().any(|f| f.fixed) {
-        return Err(AnalysisError(
-            "the footings' bases are fixed: build the model with the soil".into(),
-        ));
+        return Err(FoundationError::FixedBases);
     }
     let mesh = soil_mesh(foundations, soil)?;
     let interface = new_interface(&mesh, soil, dt);
@@ -210,11 +206,9 @@ fn coupling_of(
     dt: f64,
     mesh: SurfaceMesh,
     interface: Interface,
-) -> Result<SoilCoupling, AnalysisError> {
+) -> Result<SoilCoupling, FoundationError> {
     if foundations.iter().any(|f| f.fixed) {
-        return Err(AnalysisError(
-            "the footings' bases are fixed: build the model with the soil".into(),
-        ));
+        return Err(FoundationError::FixedBases);
     }
     let dt = coupled_step(soil, dt);
     let mut stiffness = interface_map(foundations, dofs, &mesh, &interface)?;
@@ -236,7 +230,7 @@ fn coupling_of(
 }
 
 /// The model DOFs of the footing bases: footing by footing, node by node, x y z.
-pub(crate) fn base_dofs(foundations: &[Foundation], dofs: &Dofs) -> Result<Vec<usize>, AnalysisError> {
+pub(crate) fn base_dofs(foundations: &[Foundation], dofs: &Dofs) -> Result<Vec<usize>, FoundationError> {
     let mut out = Vec::new();
     for f in foundations {
         for &node in &f.nodes {
@@ -245,7 +239,7 @@ pub(crate) fn base_dofs(foundations: &[Foundation], dofs: &Dofs) -> Result<Vec<u
                     .index((node, comp))
                     .ok()
                     .flatten()
-                    .ok_or_else(|| AnalysisError("a footing base node is fixed".into()))?;
+                    .ok_or(FoundationError::FixedBaseNode)?;
                 out.push(d);
             }
         }
@@ -259,7 +253,7 @@ fn interface_map(
     dofs: &Dofs,
     mesh: &SurfaceMesh,
     interface: &Interface,
-) -> Result<InterfaceStiffness, AnalysisError> {
+) -> Result<InterfaceStiffness, FoundationError> {
     let model_dofs = base_dofs(foundations, dofs)?;
     let column: std::collections::HashMap<usize, usize> = model_dofs.iter().enumerate().map(|(c, &d)| (d, c)).collect();
     let nodes = interface.footprint_nodes();
@@ -269,7 +263,7 @@ fn interface_map(
         let (f, weights) = foundations
             .iter()
             .find_map(|f| bilinear(f, x, y).map(|w| (f, w)))
-            .ok_or_else(|| AnalysisError(format!("the soil node at ({x:.3}, {y:.3}) m is under no footing")))?;
+            .ok_or(FoundationError::NodeUnderNoFooting { x, y })?;
         for (node, w) in weights {
             let node = f.nodes[node];
             for comp in 0..3 {
@@ -349,7 +343,7 @@ impl SoilCoupling {
     }
 }
 
-impl crate::interaction::structure::Foundation for SoilCoupling {
+impl super::Foundation for SoilCoupling {
     fn add_known_force(&mut self, f: &mut faer::Col<f64>) {
         self.add_history_force(f);
     }

@@ -35,7 +35,7 @@ use faer::Mat;
 use crate::bridge::model::Foundation as Footing;
 use crate::fem::sparse::{InterfaceStiffness, SparseMatrix};
 
-use super::AnalysisError;
+use super::FoundationError;
 use super::soil::SoilCoupling;
 
 /// Rigid motions per footing.
@@ -87,7 +87,7 @@ pub struct FootingResponse {
 fn rigid_motions(
     footings: &[Footing],
     dofs: &crate::fem::model::Dofs,
-) -> Result<(Vec<usize>, Mat<f64>), AnalysisError> {
+) -> Result<(Vec<usize>, Mat<f64>), FoundationError> {
     let model = super::soil::base_dofs(footings, dofs)?;
     let mut rows: Vec<(usize, usize, [f64; 2])> = Vec::with_capacity(model.len());
     for (f_index, f) in footings.iter().enumerate() {
@@ -118,15 +118,13 @@ fn rigid_motions(
 }
 
 /// P = (RᵀR)⁻¹Rᵀ (R's footings do not share rows, so this is the per-footing fit).
-fn fit(r: &Mat<f64>) -> Result<Mat<f64>, AnalysisError> {
+fn fit(r: &Mat<f64>) -> Result<Mat<f64>, FoundationError> {
     let rtr = r.transpose() * r;
     let lu = rtr.partial_piv_lu();
     let mut p = r.transpose().to_owned();
     crate::fem::seq::lu_solve_in_place(&lu, p.as_mut());
     if p.col_iter().flat_map(|c| c.iter().copied()).any(|v| !v.is_finite()) {
-        return Err(AnalysisError(
-            "a footing base cannot fix its rigid motions (too few nodes)".into(),
-        ));
+        return Err(FoundationError::TooFewBaseNodes);
     }
     Ok(p)
 }
@@ -156,12 +154,10 @@ impl FootingResponse {
         dofs: &crate::fem::model::Dofs,
         settings: Settings,
         progress: &dyn Fn(usize),
-    ) -> Result<FootingResponse, AnalysisError> {
+    ) -> Result<FootingResponse, FoundationError> {
         let (model, r) = rigid_motions(footings, dofs)?;
         if model != soil.stiffness.dofs {
-            return Err(AnalysisError(
-                "the footings' DOFs are not those the soil is coupled to".into(),
-            ));
+            return Err(FoundationError::OtherDofs);
         }
         let map = fit(&r)?;
         let shapes = &soil.stiffness.t * &r;
@@ -182,14 +178,11 @@ impl FootingResponse {
             });
         let response = Self::from_steps(model, map, &steps, &limit, soil.dt);
         if response.settled > settings.tolerance {
-            return Err(AnalysisError(format!(
-                "the soil's response to the footings' motions has not settled on its static value after {} steps \
-                 ({:.1e} off, {:.0e} asked): the soil mesh is too coarse or too small for the reduced path; \
-                 refine `element_size`, enlarge `extent`, or keep `β` near 0.5",
-                response.length(),
-                response.settled,
-                settings.tolerance
-            )));
+            return Err(FoundationError::NotSettled {
+                steps: response.length(),
+                off: response.settled,
+                tolerance: settings.tolerance,
+            });
         }
         Ok(response)
     }
@@ -360,7 +353,7 @@ impl ReducedFoundation {
     }
 }
 
-impl crate::interaction::structure::Foundation for ReducedFoundation {
+impl super::Foundation for ReducedFoundation {
     fn add_known_force(&mut self, f: &mut faer::Col<f64>) {
         let known = self.state.known(&self.response);
         self.map.spread_add(known, f);

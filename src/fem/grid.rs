@@ -1,6 +1,6 @@
 //! Grid lines of the structured meshes: every part of the bridge model (deck, ballast,
 //! abutments) is a set of hexahedra on lines that contain the part's edges, so that parts that
-//! touch share nodes.
+//! touch share nodes; the soil's surface mesh keeps the footings' lines the same way.
 
 /// Points from a to b, at most `h` apart, including both ends.
 pub fn divide(a: f64, b: f64, h: f64) -> Vec<f64> {
