@@ -12,5 +12,7 @@
 
 pub mod csv;
 pub mod dir;
+mod mesh_picture;
+mod plot;
 pub mod svg;
 pub mod vtu;
