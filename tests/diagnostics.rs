@@ -211,6 +211,8 @@ cases! {
     unknown_key_on_a_long_line => [UnknownKey];
     /// Lines ending with a lone CR are counted as lines.
     unknown_key_cr_line_endings => [UnknownKey];
+    /// A byte-order mark at the start is skipped, not a syntax error at 1:1.
+    unknown_key_after_a_byte_order_mark => [UnknownKey];
 
     // All errors of a file in one pass, in source order.
     several_errors => [UnknownUnit, OutOfRange, UnresolvedReference, OutOfRange, UnknownKey, MissingBlock];
