@@ -176,10 +176,10 @@ fn run_command(command: &Command, limits: &Limits, io: &mut Io) -> Exit {
                 let plan = plan::plan(&mut loaded, limits);
                 match &loaded {
                     Loaded::Beam(r) => {
-                        let _ = write!(io.stdout, "{}", case::show::show_beam(r));
+                        let _ = write!(io.stdout, "{}", crate::output::show::show_beam(r));
                     }
                     Loaded::Deck(r) => {
-                        let _ = write!(io.stdout, "{}", case::show::show(r));
+                        let _ = write!(io.stdout, "{}", crate::output::show::show(r));
                         if plan.refusals.is_empty() {
                             match crate::bridge::build(&r.case, crate::bridge::model::Parts::default()) {
                                 Ok(model) => {

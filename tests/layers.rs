@@ -42,9 +42,13 @@ const KNOWN: &[(&str, &str, &str)] = &[
     (
         "case",
         "eurocode",
-        "the beam's FE frequencies computed while resolving (move to the beam builder)",
+        "case/resolve/beam.rs: EI from f1 by the FE beam while resolving (move to the beam builder)",
     ),
-    ("case", "train", "the train library resolved in the case layer"),
+    (
+        "case",
+        "train",
+        "case/resolve/train.rs checks the layout with train::layout, analyses.rs asks train::is_point_force (move the layout to case)",
+    ),
     (
         "analysis",
         "output",

@@ -3,6 +3,9 @@
 //! The train models themselves live in `src/train/`; here are only the names a case may use, so
 //! that the resolver can check them and suggest the closest one.
 
+/// The real trains of the library, run by `analysis eurocode` with `trains = real` or `all`.
+pub const REAL_TRAINS: &[&str] = &["ice2", "talgo_av", "paper_hst"];
+
 /// Names of the library trains (`train = library.NAME`).
 pub const TRAINS: &[(&str, &str)] = &[
     (

@@ -8,7 +8,6 @@ pub mod docs;
 pub mod library;
 pub mod resolve;
 pub mod schema;
-pub mod show;
 
 pub use resolve::{
     BlockSpans, Loaded, Provenance, Resolved, ResolvedBeam, Source, Spans, load, load_any, resolve, resolve_any,
@@ -475,7 +474,7 @@ pub enum EurocodeTrains {
     Listed { library: Vec<String>, case: bool },
     /// HSLM-A1 … A10.
     HslmA,
-    /// The library's real trains (`train::library::REAL_TRAINS`).
+    /// The library's real trains (`library::REAL_TRAINS`).
     Real,
     /// HSLM-A and the real trains.
     All,
@@ -489,7 +488,7 @@ impl EurocodeTrains {
     /// The library trains of the check, by name, in order.
     pub fn library_trains(&self) -> Vec<String> {
         let hslm = (1..=10).map(|n| format!("hslm_a{n}"));
-        let real = crate::train::library::REAL_TRAINS.iter().map(|s| s.to_string());
+        let real = library::REAL_TRAINS.iter().map(|s| s.to_string());
         match self {
             Self::HslmA | Self::Both => hslm.collect(),
             Self::Real => real.collect(),
@@ -510,7 +509,7 @@ impl EurocodeTrains {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum EurocodeDamping {
     Case,
-    Table(crate::eurocode::DeckType),
+    Table(DeckType),
 }
 
 /// `analysis eurocode`: the EN 1991-2 dynamic check.
@@ -524,7 +523,7 @@ pub struct EurocodeCheck {
     /// m/s
     pub step: f64,
     pub trains: EurocodeTrains,
-    pub track: crate::eurocode::TrackType,
+    pub track: TrackType,
     pub damping: EurocodeDamping,
     /// s
     pub dt: f64,
@@ -556,4 +555,22 @@ pub fn sweep_speeds(range: [f64; 3]) -> Vec<f64> {
     }
     let n = ((end - start) / step + 1e-9).floor() as usize;
     (0..=n).map(|i| start + i as f64 * step).collect()
+}
+
+/// The deck's construction, for Table 6.6.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DeckType {
+    /// Steel and composite.
+    SteelComposite,
+    /// Prestressed concrete.
+    PrestressedConcrete,
+    /// Filler beam and reinforced concrete.
+    ReinforcedConcrete,
+}
+
+/// The track on the deck, for the acceleration limit.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TrackType {
+    Ballasted,
+    DirectFastening,
 }

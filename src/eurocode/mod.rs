@@ -11,16 +11,8 @@ pub mod beam;
 pub mod fe_beam;
 pub mod simplified;
 
-/// The deck's construction, for Table 6.6.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum DeckType {
-    /// Steel and composite.
-    SteelComposite,
-    /// Prestressed concrete.
-    PrestressedConcrete,
-    /// Filler beam and reinforced concrete.
-    ReinforcedConcrete,
-}
+// The case's data types, used by the rules below.
+pub use crate::case::{DeckType, TrackType};
 
 /// The lower bound of the critical damping ratio of EN 1991-2 Table 6.6 for a span `span` (m),
 /// as a fraction: ζ = ζ₀ + c(20 − L) % below 20 m, ζ₀ from 20 m on, with (ζ₀, c) = (0.5, 0.125)
@@ -44,13 +36,6 @@ pub fn additional_damping(span: f64) -> f64 {
     }
     let l = span;
     ((0.0187 * l - 0.00064 * l * l) / (1.0 - 0.0441 * l - 0.0044 * l * l + 0.000255 * l * l * l)).max(0.0) / 100.0
-}
-
-/// The track on the deck, for the acceleration limit.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum TrackType {
-    Ballasted,
-    DirectFastening,
 }
 
 /// The peak deck acceleration limit of EN 1990 A2.4.4.2.1, m/s²: 3.5 on ballasted track, 5 on

@@ -14,5 +14,6 @@ pub mod csv;
 pub mod dir;
 mod mesh_picture;
 mod plot;
+pub mod show;
 pub mod svg;
 pub mod vtu;

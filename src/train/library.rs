@@ -206,8 +206,8 @@ pub fn regular_distance(name: &str) -> Option<f64> {
     }
 }
 
-/// The real trains of the library, run by `analysis eurocode` with `trains = real` or `all`.
-pub const REAL_TRAINS: &[&str] = &["ice2", "talgo_av", "paper_hst"];
+// The real trains' names are the case's (`case::library::REAL_TRAINS`).
+pub use crate::case::library::REAL_TRAINS;
 
 /// The library train of this name (the names of `case::library::TRAINS`).
 pub fn library_train(name: &str) -> Option<LibraryTrain> {

@@ -314,8 +314,8 @@ pub(super) fn resolve_analyses(
                 options: passage_options(ctx),
             },
             "eurocode" => {
+                use crate::case::{DeckType, TrackType};
                 use crate::case::{EurocodeCheck, EurocodeDamping};
-                use crate::eurocode::{DeckType, TrackType};
                 let trains = r.train_set(ctx, "trains");
                 if trains.case() && !have_train {
                     ctx.error(

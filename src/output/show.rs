@@ -2,10 +2,10 @@
 //! engineer checks first (deck mass and stiffness, a beam estimate of the first frequency, soil
 //! ν and Rayleigh speed, train size).
 
-use super::derived::{
+use crate::case::derived::{
     deck_section, poisson_from_speeds, rayleigh_speed, rayleigh_speed_viktorov, simply_supported_frequency,
 };
-use super::{Case, Resolved, sweep_speeds};
+use crate::case::{Case, Resolved, sweep_speeds};
 use crate::dsl::units::{Dim, format_si};
 
 /// A derived quantity: name, SI value text, how it was computed.
@@ -165,7 +165,7 @@ pub fn derived_quantities(case: &Case) -> Vec<DerivedQuantity> {
     }
 
     for a in &case.analyses {
-        if let super::Analysis::Sweep { label, speeds, .. } = a {
+        if let crate::case::Analysis::Sweep { label, speeds, .. } = a {
             out.push(DerivedQuantity {
                 name: format!("analysis.{label}.speed_count"),
                 value: sweep_speeds(*speeds).len().to_string(),
@@ -177,7 +177,7 @@ pub fn derived_quantities(case: &Case) -> Vec<DerivedQuantity> {
 }
 
 /// The resolved values, one a line: path, SI value, source.
-fn provenance_table(title: &str, provenance: &[super::Provenance]) -> String {
+fn provenance_table(title: &str, provenance: &[crate::case::Provenance]) -> String {
     let mut out = format!("case {title:?}\n\nresolved values (SI)\n");
     let width = provenance
         .iter()
@@ -215,7 +215,7 @@ fn derived_table(derived: &[DerivedQuantity]) -> String {
 
 /// The text `hst show` prints for a beam case: the resolved values, the beam's frequencies (the
 /// closed form for one span, the FE mesh's for several), the band and the train.
-pub fn show_beam(resolved: &super::ResolvedBeam) -> String {
+pub fn show_beam(resolved: &crate::case::ResolvedBeam) -> String {
     let case = &resolved.case;
     let b = &case.beam;
     let mut out = provenance_table(&case.title, &resolved.provenance);
@@ -263,7 +263,7 @@ pub fn show_beam(resolved: &super::ResolvedBeam) -> String {
 }
 
 /// The train's section and the list of analyses.
-fn train_and_analyses(train: Option<&super::TrainSpec>, analyses: &[super::Analysis]) -> String {
+fn train_and_analyses(train: Option<&crate::case::TrainSpec>, analyses: &[crate::case::Analysis]) -> String {
     let mut out = train.map(train_section).unwrap_or_default();
     out.push_str(&format!("\nanalyses: {}\n", analyses.len()));
     for a in analyses {
@@ -322,7 +322,7 @@ fn clustered(freqs: &[f64]) -> String {
 
 /// The train: composition, axles and static loads, mass and length, natural frequencies on a
 /// rigid track, suspension isolation frequencies, and what was assumed.
-pub fn train_section(spec: &super::TrainSpec) -> String {
+pub fn train_section(spec: &crate::case::TrainSpec) -> String {
     use crate::train::dynamics::{self, ModeKind, PAPER_HERTZ_STIFFNESS, Support};
     let mut out = String::from("\ntrain\n");
     let train = match crate::train::build(spec) {
