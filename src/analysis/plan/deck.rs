@@ -1,0 +1,306 @@
+//! The plan of a 3D deck case: its rules at check time, the deck's own band at run time, and
+//! the model's size estimated before it is built.
+
+use super::*;
+
+/// Plans a 3D deck case at check time (the band's lower bound), replacing inadmissible defaults.
+pub fn plan_deck(case: &mut Case, spans: &Spans, limits: &Limits) -> Plan {
+    let mut plan = Plan::default();
+    let (nodes, dofs) = model_size(case);
+    if !(nodes <= MAX_NODES) {
+        plan.refusals.push(Refusal::budget(
+            Place::Block("bridge.mesh"),
+            Some(mesh_driver(case)),
+            format!(
+                "the mesh would have about {nodes:.3e} nodes, more than the {MAX_NODES:.0e} this machine can factorise"
+            ),
+            "mesh too fine",
+            "coarsen the mesh: larger `element_size` and `across`, fewer layers".into(),
+        ));
+        return plan;
+    }
+    let model_memory = dofs * MEMORY_PER_ESTIMATED_DOF;
+    soil_rules(case, spans, limits, &mut plan);
+    let element = case.bridge.mesh.element_size.min(case.track.sleeper.spacing);
+    let length = case.bridge.span + 2.0 * case.track.approach;
+    let train = case.train.clone();
+    for (index, analysis) in case.analyses.iter_mut().enumerate() {
+        match analysis {
+            Analysis::Modes { label, count, .. } => {
+                // Subspace iteration on 2p vectors, a few blocks of them.
+                let memory = model_memory + 6.0 * 8.0 * dofs * 2.0 * (*count as f64);
+                if memory > limits.max_memory {
+                    plan.refusals.push(Refusal::budget(
+                        Place::Analysis(index),
+                        Some("count"),
+                        format!(
+                            "{count} modes of a model of up to about {dofs:.0} DOFs need about {}, more than --max-memory ({})",
+                            bytes_text(memory),
+                            bytes_text(limits.max_memory)
+                        ),
+                        "too many modes",
+                        "ask for fewer modes (the lowest dozens are what the analyses use), or raise --max-memory".into(),
+                    ));
+                } else if (*count as f64) > dofs {
+                    plan.refusals.push(Refusal::budget(
+                        Place::Analysis(index),
+                        Some("count"),
+                        format!("{count} modes are more than the model's degrees of freedom (at most about {dofs:.0})"),
+                        "more modes than DOFs",
+                        "ask for fewer modes".into(),
+                    ));
+                }
+                plan.estimates.push(Estimate {
+                    label: label.clone(),
+                    passages: 0,
+                    steps: 0.0,
+                    longest: 0.0,
+                    memory,
+                    passage_memory: 0.0,
+                    seconds: 0.0,
+                    soil: false,
+                    soil_counted: false,
+                });
+            }
+            Analysis::Receptance {
+                label,
+                pulse,
+                duration,
+                dt,
+                soil,
+                ..
+            } => {
+                let block = spans.analysis(index);
+                let dt_given = block.is_some_and(|b| b.given("dt"));
+                let mut admissible = 1.0 / (STEPS_PER_PERIOD * LOWEST_BAND);
+                let whole = (*pulse / *dt - (*pulse / *dt).round()).abs() < 1e-6;
+                let pulse_steps = if whole { STEPS_PER_PULSE } else { STEPS_PER_UNEVEN_PULSE };
+                let reason_pulse = *pulse / pulse_steps < admissible;
+                admissible = admissible.min(*pulse / pulse_steps);
+                if *dt > admissible * (1.0 + 1e-9) {
+                    let reason = if reason_pulse {
+                        format!(
+                            "the pulse of {} needs at least {pulse_steps:.0} steps{}",
+                            seconds_text(*pulse),
+                            if whole {
+                                ""
+                            } else {
+                                " when it is not a whole number of steps"
+                            }
+                        )
+                    } else {
+                        format!("the band up to at least {LOWEST_BAND} Hz needs {STEPS_PER_PERIOD:.0} steps a period")
+                    };
+                    if dt_given {
+                        plan.refusals
+                            .push(Refusal::coarse_step(index, *dt, admissible, &reason));
+                    } else {
+                        let new = round_down(admissible);
+                        // A whole number of steps in the pulse if it can be.
+                        let k = (*pulse / new).ceil();
+                        let new = *pulse / k;
+                        plan.defaults
+                            .push(format!("{label}: dt = {} ({reason})", seconds_text(new)));
+                        *dt = new;
+                    }
+                }
+                if *duration < *pulse + 10.0 * *dt {
+                    plan.refusals.push(Refusal::resolution(
+                        Place::Analysis(index),
+                        "duration",
+                        format!(
+                            "duration = {} leaves no free vibration after the pulse of {}: the frequency and damping \
+                             are identified from it",
+                            seconds_text(*duration),
+                            seconds_text(*pulse)
+                        ),
+                        "too short",
+                        format!(
+                            "write `duration = {}` or more (1 s by default)",
+                            seconds_text(*pulse + 10.0 * *dt)
+                        ),
+                    ));
+                }
+                let steps = *duration / *dt;
+                if steps > MAX_PASSAGE_STEPS {
+                    plan.refusals.push(Refusal::budget(
+                        Place::Analysis(index),
+                        Some("duration"),
+                        format!(
+                            "{steps:.3e} time steps (duration {} / dt {}) are more than the {MAX_PASSAGE_STEPS:.0e} a history may have",
+                            seconds_text(*duration),
+                            seconds_text(*dt)
+                        ),
+                        "too many steps",
+                        "shorten `duration` or lengthen `dt`".into(),
+                    ));
+                }
+                plan.estimates.push(Estimate {
+                    label: label.clone(),
+                    passages: 1,
+                    steps,
+                    longest: steps,
+                    memory: model_memory + steps * 8.0 * 8.0,
+                    passage_memory: steps * 8.0 * 8.0,
+                    seconds: steps * DECK_FULL_STEP * dofs / DECK_REFERENCE_DOFS,
+                    soil: *soil != crate::case::SoilSetting::Off,
+                    soil_counted: false,
+                });
+            }
+            _ => {
+                let Some(mut s) = stepping(index, analysis, train.as_ref(), &mut plan, spans) else {
+                    continue;
+                };
+                let model = Model {
+                    band: LOWEST_BAND,
+                    band_known: false,
+                    element: Some(element),
+                    length,
+                    memory: model_memory,
+                    element_word: "rail element or sleeper bay",
+                    step_seconds: match s.solver {
+                        SolverChoice::Modal => DECK_MODAL_STEP,
+                        SolverChoice::Full => DECK_FULL_STEP * dofs / DECK_REFERENCE_DOFS,
+                    },
+                };
+                if let Some(cutoff) = modal_cutoff_of(analysis)
+                    && cutoff < LOWEST_BAND
+                {
+                    let what = format!("the band the acceleration is counted in (at least {LOWEST_BAND} Hz)");
+                    plan.refusals
+                        .push(Refusal::cutoff_below(index, cutoff, LOWEST_BAND, &what));
+                }
+                if let Some(dt) = resolve_stepping(&mut s, &model, &mut plan, limits) {
+                    set_dt(analysis, dt);
+                }
+            }
+        }
+    }
+    soil_storage(case, limits, &mut plan);
+    plan
+}
+
+/// The rules the deck's own band sets once its modes are known (`run`): the step and the modal
+/// cutoff against f_c (Hz). Defaults are refined as at check time; refusals are returned.
+pub fn plan_deck_band(case: &mut Case, spans: &Spans, band: f64) -> Plan {
+    let mut plan = Plan::default();
+    let admissible = 1.0 / (STEPS_PER_PERIOD * band);
+    for (index, analysis) in case.analyses.iter_mut().enumerate() {
+        let given = spans.analysis(index).is_some_and(|b| b.given("dt"));
+        let label = analysis.label().to_string();
+        let (dt, cutoff) = match analysis {
+            Analysis::Receptance { dt, .. } => (dt, None),
+            Analysis::Passage { options, .. } | Analysis::Sweep { options, .. } => {
+                let cutoff = (options.solver == SolverChoice::Modal).then_some(options.modal_cutoff);
+                (&mut options.dt, cutoff)
+            }
+            Analysis::Eurocode(c) => {
+                let cutoff = (c.solver == SolverChoice::Modal).then_some(c.modal_cutoff);
+                (&mut c.dt, cutoff)
+            }
+            Analysis::Modes { .. } => continue,
+        };
+        if let Some(cutoff) = cutoff
+            && cutoff < band
+        {
+            let what = format!("this bridge's band max(30 Hz, 1.5 f1, f3) = {band:.1} Hz");
+            plan.refusals.push(Refusal::cutoff_below(index, cutoff, band, &what));
+        }
+        if *dt > admissible * (1.0 + 1e-9) {
+            let reason = format!(
+                "this bridge's band max(30 Hz, 1.5 f1, f3) = {band:.1} Hz needs {STEPS_PER_PERIOD:.0} steps a period"
+            );
+            if given {
+                plan.refusals
+                    .push(Refusal::coarse_step(index, *dt, admissible, &reason));
+            } else {
+                let new = round_down(admissible);
+                plan.defaults
+                    .push(format!("{label}: dt = {} ({reason})", seconds_text(new)));
+                *dt = new;
+            }
+        }
+    }
+    plan
+}
+
+/// The modal cutoff of an analysis on the deck's reduced path (Hz), None on the full path.
+pub(super) fn modal_cutoff_of(a: &Analysis) -> Option<f64> {
+    let (solver, cutoff) = match a {
+        Analysis::Passage { options, .. } | Analysis::Sweep { options, .. } => (options.solver, options.modal_cutoff),
+        Analysis::Eurocode(c) => (c.solver, c.modal_cutoff),
+        _ => return None,
+    };
+    (solver == SolverChoice::Modal).then_some(cutoff)
+}
+
+pub(super) fn set_dt(a: &mut Analysis, dt: f64) {
+    match a {
+        Analysis::Passage { options, .. } | Analysis::Sweep { options, .. } => options.dt = dt,
+        Analysis::Eurocode(c) => c.dt = dt,
+        Analysis::Receptance { dt: d, .. } => *d = dt,
+        Analysis::Modes { .. } => {}
+    }
+}
+
+/// Nodes and DOFs of the 3D model, estimated from its mesh before it is built (an upper bound
+/// of the structured grid: lines along at the element size and at every sleeper, lines across
+/// at the division and at every beam face, the layers of slab, beams and ballast).
+pub fn model_size(case: &Case) -> (f64, f64) {
+    let b = &case.bridge;
+    let t = &case.track;
+    let m = &b.mesh;
+    let length = b.span + 2.0 * (b.overhang + t.approach);
+    // Lines along: the element size and the sleepers' positions (which mostly coincide).
+    let along = length / m.element_size.min(t.sleeper.spacing) + 4.0;
+    let slab_across = b.slab.width / m.across + 2.0 * b.beams.count as f64 + 4.0;
+    let beam_across = 4.0 * b.beams.count as f64;
+    let ballast_across = t.ballast.width / m.across + 4.0;
+    let deck = along
+        * (slab_across * (m.slab_layers as f64 + 1.0)
+            + beam_across * m.beam_layers as f64
+            + ballast_across * m.ballast_layers as f64
+            + 4.0);
+    let nodes = deck + abutment_nodes(case);
+    (nodes, 3.0 * nodes)
+}
+
+/// Nodes of the two abutments, at most (`bridge::model::add_abutment`): the footing's box and
+/// the wall's. Along the footing its 5 breakpoints (ends, wall faces, bearing line), across the
+/// width its edges and the bearings' lines, up the footing and the wall, each gap divided to
+/// `abutment_size`: n gaps of total L hold at most L/h + n + 1 lines.
+fn abutment_nodes(case: &Case) -> f64 {
+    let b = &case.bridge;
+    let (a, h) = (&b.abutment, b.mesh.abutment_size);
+    let bearing_lines = b.beams.count as f64 * (b.beams.width / b.mesh.across + 2.0);
+    let y = a.width / h + bearing_lines + 2.0;
+    let footing = (a.footing_length / h + 5.0) * y * (a.footing_thickness / h + 2.0);
+    let wall = (a.wall_thickness / h + 3.0) * y * (a.wall_height / h + 1.0);
+    2.0 * (footing + wall)
+}
+
+/// The mesh key that makes the model largest.
+fn mesh_driver(case: &Case) -> &'static str {
+    let (nodes, _) = model_size(case);
+    if abutment_nodes(case) > 0.5 * nodes {
+        return "abutment_size";
+    }
+    let m = &case.bridge.mesh;
+    let layers = [
+        (m.slab_layers, "slab_layers"),
+        (m.beam_layers, "beam_layers"),
+        (m.ballast_layers, "ballast_layers"),
+    ];
+    let (n, key) = layers
+        .iter()
+        .max_by_key(|(n, _)| *n)
+        .copied()
+        .unwrap_or((0, "slab_layers"));
+    if n > 64 {
+        key
+    } else if case.bridge.span / m.element_size > case.bridge.slab.width / m.across {
+        "element_size"
+    } else {
+        "across"
+    }
+}
