@@ -23,6 +23,8 @@ use std::path::{Path, PathBuf};
 use hst::cli::{Exit, run_args};
 use sha2::{Digest, Sha256};
 
+mod common;
+
 /// Name, case file (relative to the crate).
 const CASES: &[(&str, &str)] = &[
     ("small-fixed", "tests/golden/small-fixed.hst"),
@@ -33,23 +35,6 @@ const CASES: &[(&str, &str)] = &[
 
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
-}
-
-/// summary.json without its timings (every `seconds` object and `…_seconds` value).
-fn without_timings(bytes: &[u8]) -> Vec<u8> {
-    fn drop_seconds(v: &mut serde_json::Value) {
-        match v {
-            serde_json::Value::Object(map) => {
-                map.retain(|key, _| key != "seconds" && !key.ends_with("_seconds"));
-                map.values_mut().for_each(drop_seconds);
-            }
-            serde_json::Value::Array(items) => items.iter_mut().for_each(drop_seconds),
-            _ => {}
-        }
-    }
-    let mut json: serde_json::Value = serde_json::from_slice(bytes).expect("summary.json is JSON");
-    drop_seconds(&mut json);
-    serde_json::to_vec_pretty(&json).unwrap()
 }
 
 /// "case/file" → "sha256 bytes" of one run.
@@ -74,7 +59,7 @@ fn hashes(name: &str, file: &str, scratch: &Path) -> BTreeMap<String, String> {
             let file = path.file_name().unwrap().to_string_lossy().into_owned();
             let mut bytes = std::fs::read(path).expect("a written file");
             if file == "summary.json" {
-                bytes = without_timings(&bytes);
+                bytes = common::without_timings(&bytes);
             }
             let hash: String = Sha256::digest(&bytes).iter().map(|b| format!("{b:02x}")).collect();
             (format!("{name}/{file}"), format!("{hash} {}", bytes.len()))
@@ -125,7 +110,7 @@ fn verify_hashes(scratch: &Path) -> BTreeMap<String, String> {
             let rel = path.strip_prefix(&out).unwrap().to_string_lossy().into_owned();
             let mut bytes = std::fs::read(path).unwrap();
             if rel.ends_with(".json") {
-                bytes = without_timings(&bytes);
+                bytes = common::without_timings(&bytes);
             }
             let hash: String = Sha256::digest(&bytes).iter().map(|b| format!("{b:02x}")).collect();
             (format!("verify/{rel}"), format!("{hash} {}", bytes.len()))

@@ -8,6 +8,8 @@ use std::path::Path;
 
 use hst::cli::{Exit, run_args};
 
+mod common;
+
 /// Runs `f` on a rayon pool of `threads` threads.
 fn on<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
     rayon::ThreadPoolBuilder::new()
@@ -92,16 +94,6 @@ analysis eurocode {
 /// The files of a run directory by name; in summary.json the timings (every `seconds` object
 /// and every `…_seconds` value) are dropped, the only thing allowed to differ.
 fn outputs(dir: &Path) -> Vec<(String, Vec<u8>)> {
-    fn drop_seconds(v: &mut serde_json::Value) {
-        match v {
-            serde_json::Value::Object(map) => {
-                map.retain(|key, _| key != "seconds" && !key.ends_with("_seconds"));
-                map.values_mut().for_each(drop_seconds);
-            }
-            serde_json::Value::Array(items) => items.iter_mut().for_each(drop_seconds),
-            _ => {}
-        }
-    }
     let mut files: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
         .expect("the run wrote its directory")
         .map(|e| {
@@ -109,9 +101,7 @@ fn outputs(dir: &Path) -> Vec<(String, Vec<u8>)> {
             let name = path.file_name().unwrap().to_string_lossy().into_owned();
             let mut bytes = std::fs::read(&path).expect("a written file");
             if name == "summary.json" {
-                let mut json: serde_json::Value = serde_json::from_slice(&bytes).expect("summary.json is JSON");
-                drop_seconds(&mut json);
-                bytes = serde_json::to_vec_pretty(&json).unwrap();
+                bytes = common::without_timings(&bytes);
             }
             (name, bytes)
         })
