@@ -52,8 +52,9 @@ pub fn for_each_contribution(
         let d2: [Option<usize>; 6] = dofs.node_dofs(n2, 0)?;
         ed[..6].copy_from_slice(&d1);
         ed[6..].copy_from_slice(&d2);
-        let ke = beam::stiffness(&b.section, p1, p2, b.up).map_err(|_| FemError::BadBeam { element: e })?;
-        let me = beam::mass(&b.section, p1, p2, b.up).map_err(|_| FemError::BadBeam { element: e })?;
+        let ke =
+            beam::stiffness(&b.section, p1, p2, b.up).map_err(|source| FemError::BadBeam { element: e, source })?;
+        let me = beam::mass(&b.section, p1, p2, b.up).map_err(|source| FemError::BadBeam { element: e, source })?;
         add(Target::Stiffness, &ed, ke.as_flattened());
         add(Target::Mass, &ed, me.as_flattened());
     }
@@ -70,8 +71,9 @@ pub fn for_each_contribution(
             let d: [Option<usize>; 3] = dofs.node_dofs(nd, 0)?;
             ed[3 * a..3 * a + 3].copy_from_slice(&d);
         }
-        let ke = hex8::stiffness(&coords, s.young, s.poisson).map_err(|_| FemError::BadSolid { element: e })?;
-        let me = hex8::mass(&coords, s.density).map_err(|_| FemError::BadSolid { element: e })?;
+        let ke =
+            hex8::stiffness(&coords, s.young, s.poisson).map_err(|source| FemError::BadSolid { element: e, source })?;
+        let me = hex8::mass(&coords, s.density).map_err(|source| FemError::BadSolid { element: e, source })?;
         add(Target::Stiffness, &ed, ke.as_flattened());
         add(Target::Mass, &ed, me.as_flattened());
     }

@@ -95,10 +95,10 @@ pub enum BeamError {
 impl fmt::Display for BeamError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            BeamError::ZeroLength => write!(f, "beam element has zero length"),
-            BeamError::UpParallelToAxis => {
-                write!(f, "beam orientation vector `up` is parallel to the element axis")
-            }
+            BeamError::ZeroLength => f.write_str("the beam element has zero length (its two nodes coincide)"),
+            BeamError::UpParallelToAxis => f.write_str(
+                "the beam element's orientation vector `up` is zero or parallel to its axis: give an `up` across it",
+            ),
         }
     }
 }
@@ -519,6 +519,9 @@ mod tests {
         assert_eq!(local_axes(P1, P1, UP), Err(BeamError::ZeroLength));
         assert_eq!(local_axes(P1, P2, sub(P2, P1)), Err(BeamError::UpParallelToAxis));
         assert_eq!(local_axes(P1, P2, [0.0; 3]), Err(BeamError::UpParallelToAxis));
+        for e in [BeamError::ZeroLength, BeamError::UpParallelToAxis] {
+            crate::error_text::assert_sentence(&e.to_string(), &format!("{e:?}"));
+        }
         // Element along x, up = z: global matrices equal the local ones.
         let s = timo_rail();
         let kg = stiffness(&s, [1.0, 2.0, 3.0], [3.5, 2.0, 3.0], [0.0, 0.0, 2.0]).unwrap();

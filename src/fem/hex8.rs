@@ -99,23 +99,30 @@ impl fmt::Display for Hex8Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
             Hex8Error::NonPositiveJacobian { gauss_point, det } => {
+                let at = match gauss_point {
+                    0..=7 => format!("Gauss point {}", gauss_point + 1),
+                    8 => "the centre".to_string(),
+                    _ => "the evaluation point".to_string(),
+                };
                 write!(
                     f,
-                    "hex8: non-positive Jacobian determinant {det:e} at point {gauss_point}"
+                    "the hexahedron is inverted or degenerate (its Jacobian determinant is {det:e} at {at}): \
+                     check the order of its nodes and that its coordinates are finite"
                 )
             }
-            Hex8Error::InvalidMaterial { young, poisson } => {
-                write!(
-                    f,
-                    "hex8: invalid material E = {young}, nu = {poisson} (need E > 0, -1 < nu < 0.5)"
-                )
-            }
-            Hex8Error::InvalidDensity { density } => {
-                write!(f, "hex8: invalid density {density} (need finite, >= 0)")
-            }
-            Hex8Error::SingularIncompatibleModes => {
-                write!(f, "hex8: incompatible-mode stiffness is not positive definite")
-            }
+            Hex8Error::InvalidMaterial { young, poisson } => write!(
+                f,
+                "the solid's material is invalid (E = {young} Pa, ν = {poisson}): E must be positive and ν \
+                 between −1 and 0.5"
+            ),
+            Hex8Error::InvalidDensity { density } => write!(
+                f,
+                "the solid's density {density} kg/m³ is invalid: it must be a finite number, zero or more"
+            ),
+            Hex8Error::SingularIncompatibleModes => f.write_str(
+                "the hexahedron's incompatible-mode stiffness is not positive definite: the element is badly \
+                 distorted or its dimensions are ill-scaled",
+            ),
         }
     }
 }
@@ -1143,5 +1150,39 @@ mod tests {
         let s = centre_strain(&c, 1.0, 0.3, &[f64::NAN; 24]).unwrap();
         assert!(s.iter().all(|v| v.is_nan()));
         let _ = format!("{}", Hex8Error::SingularIncompatibleModes);
+    }
+
+    #[test]
+    fn errors_read_as_sentences() {
+        for e in [
+            Hex8Error::NonPositiveJacobian {
+                gauss_point: 0,
+                det: -1.0,
+            },
+            Hex8Error::NonPositiveJacobian {
+                gauss_point: 8,
+                det: f64::NAN,
+            },
+            Hex8Error::NonPositiveJacobian {
+                gauss_point: 9,
+                det: 0.0,
+            },
+            Hex8Error::InvalidMaterial {
+                young: -1.0,
+                poisson: 0.3,
+            },
+            Hex8Error::InvalidDensity { density: -1.0 },
+            Hex8Error::SingularIncompatibleModes,
+        ] {
+            crate::error_text::assert_sentence(&e.to_string(), &format!("{e:?}"));
+        }
+        assert!(
+            Hex8Error::NonPositiveJacobian {
+                gauss_point: 0,
+                det: -1.0
+            }
+            .to_string()
+            .contains("at Gauss point 1")
+        );
     }
 }

@@ -6,8 +6,10 @@
 //! removed from the system: [`Dofs`] maps each (node, component) to its index among the free DOFs.
 
 use std::collections::BTreeMap;
+use std::fmt;
 
-use super::beam::Section;
+use super::beam::{BeamError, Section};
+use super::hex8::Hex8Error;
 
 /// A node.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -81,14 +83,48 @@ pub enum FemError {
     /// An element or spring refers to a node that does not exist, or to a component the node
     /// does not have.
     BadDof { node: usize, component: usize },
-    /// A beam of zero length or with `up` along its axis.
-    BadBeam { element: usize },
-    /// A solid with a non-positive Jacobian.
-    BadSolid { element: usize },
+    /// A beam of zero length or with `up` along its axis (`source` says which).
+    BadBeam { element: usize, source: BeamError },
+    /// A solid with a non-positive Jacobian or an invalid material (`source` says which).
+    BadSolid { element: usize, source: Hex8Error },
     /// A matrix that must be positive definite is not (a mechanism, or a zero mass).
     NotPositiveDefinite { what: &'static str },
     /// An eigen solver did not converge.
     NoConvergence { iterations: usize },
+}
+
+impl fmt::Display for FemError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::BadDof { node, component } => write!(
+                f,
+                "an element or spring refers to component {component} of node {node}, which the model does not have"
+            ),
+            Self::BadBeam { element, source } => write!(f, "beam element {element} cannot be used: {source}"),
+            Self::BadSolid { element, source } => write!(f, "solid element {element} cannot be used: {source}"),
+            Self::NotPositiveDefinite { what } => write!(
+                f,
+                "the {what} is not positive definite: the model has a mechanism (a part free to move) or a zero mass"
+            ),
+            Self::NoConvergence { iterations: 0 } => f.write_str("the eigenvalue iteration did not converge"),
+            Self::NoConvergence { iterations } => {
+                write!(
+                    f,
+                    "the eigenvalue iteration did not converge in {iterations} iterations"
+                )
+            }
+        }
+    }
+}
+
+impl std::error::Error for FemError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            Self::BadBeam { source, .. } => Some(source),
+            Self::BadSolid { source, .. } => Some(source),
+            _ => None,
+        }
+    }
 }
 
 impl Model {
@@ -209,5 +245,40 @@ impl Dofs {
             *slot = self.index((node, first + c))?;
         }
         Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every variant reads as a sentence, and a bad element's cause is its source.
+    #[test]
+    fn fem_errors_read_as_sentences() {
+        let errors = [
+            FemError::BadDof { node: 4, component: 5 },
+            FemError::BadBeam {
+                element: 2,
+                source: BeamError::ZeroLength,
+            },
+            FemError::BadSolid {
+                element: 7,
+                source: Hex8Error::InvalidDensity { density: -1.0 },
+            },
+            FemError::NotPositiveDefinite { what: "mass matrix" },
+            FemError::NoConvergence { iterations: 0 },
+            FemError::NoConvergence { iterations: 7 },
+        ];
+        for e in &errors {
+            crate::error_text::assert_sentence(&e.to_string(), &format!("{e:?}"));
+        }
+        assert_eq!(
+            FemError::NotPositiveDefinite { what: "mass matrix" }.to_string(),
+            "the mass matrix is not positive definite: the model has a mechanism (a part free to move) or a zero mass"
+        );
+        let bad = &errors[2];
+        let source = std::error::Error::source(bad).map(ToString::to_string);
+        assert_eq!(source, Some(Hex8Error::InvalidDensity { density: -1.0 }.to_string()));
+        assert!(bad.to_string().ends_with(source.as_deref().unwrap_or("?")));
     }
 }

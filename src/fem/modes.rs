@@ -143,7 +143,7 @@ pub fn lowest_modes(
         shifted -= Mat::<f64>::from_fn(n, n, |i, j| settings.shift * m[(i, j)]);
     }
     let factor = shifted.llt(Side::Lower).map_err(|_| FemError::NotPositiveDefinite {
-        what: "K − σM (shift above the lowest eigenvalue, or a mechanism)",
+        what: "shifted stiffness K − σM",
     })?;
     drop(shifted);
     // Starting vectors (Bathe): the diagonal of M, then unit vectors at the largest m_ii/k_ii.

@@ -66,3 +66,28 @@ impl fmt::Display for FoundationError {
 }
 
 impl std::error::Error for FoundationError {}
+
+#[cfg(test)]
+mod tests {
+    use super::FoundationError;
+
+    #[test]
+    fn foundation_errors_read_as_sentences() {
+        for e in [
+            FoundationError::NoFootings,
+            FoundationError::NotLevel,
+            FoundationError::FixedBases,
+            FoundationError::FixedBaseNode,
+            FoundationError::NodeUnderNoFooting { x: 1.0, y: -2.5 },
+            FoundationError::TooFewBaseNodes,
+            FoundationError::OtherDofs,
+            FoundationError::NotSettled {
+                steps: 400,
+                off: 0.02,
+                tolerance: 1e-3,
+            },
+        ] {
+            crate::error_text::assert_sentence(&e.to_string(), &format!("{e:?}"));
+        }
+    }
+}

@@ -195,6 +195,22 @@ pub enum PassageError {
     Diverged { time: f64, displacement: f64 },
 }
 
+impl std::fmt::Display for PassageError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Vehicle => f.write_str("the train's effective matrix is not positive definite"),
+            Self::Statics(why) => f.write_str(why),
+            Self::Diverged { time, displacement } => write!(
+                f,
+                "the response diverged: an output point moved {displacement:.3e} m at t = {time:.3} s, so the model \
+                 is unstable at this time step"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for PassageError {}
+
 /// A deck displacement beyond this (m) is no railway bridge's: the march has gone unstable.
 pub const DIVERGED: f64 = 1.0;
 
@@ -583,4 +599,27 @@ pub fn run<S: Structure>(
         });
     }
     Ok(history)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::PassageError;
+
+    /// Every variant reads as a sentence; the divergence keeps its time and displacement.
+    #[test]
+    fn passage_errors_read_as_sentences() {
+        let diverged = PassageError::Diverged {
+            time: 1.25,
+            displacement: 3.5e4,
+        };
+        for e in [
+            PassageError::Vehicle,
+            PassageError::Statics("the static system of train and track is singular".into()),
+            diverged.clone(),
+        ] {
+            crate::error_text::assert_sentence(&e.to_string(), &format!("{e:?}"));
+        }
+        let text = diverged.to_string();
+        assert!(text.contains("3.500e4 m") && text.contains("t = 1.250 s"), "{text}");
+    }
 }

@@ -53,7 +53,14 @@ impl fmt::Display for OutputError {
     }
 }
 
-impl std::error::Error for OutputError {}
+impl std::error::Error for OutputError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            OutputError::Io { error, .. } => Some(error),
+            _ => None,
+        }
+    }
+}
 
 fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
     move |error| OutputError::Io {
@@ -254,6 +261,32 @@ mod tests {
             .collect();
         v.sort();
         v
+    }
+
+    /// Every variant reads as a sentence; the file system's error is the source of `Io`.
+    #[test]
+    fn output_errors_read_as_sentences() {
+        let path = PathBuf::from("results/run");
+        let errors = [
+            OutputError::NotAFolder { path: path.clone() },
+            OutputError::Foreign {
+                path: path.clone(),
+                marker: "summary.json",
+            },
+            OutputError::Contains {
+                path: path.clone(),
+                inner: path.join("case.hst"),
+            },
+            OutputError::Io {
+                path: path.clone(),
+                error: std::io::Error::new(std::io::ErrorKind::PermissionDenied, "permission denied"),
+            },
+        ];
+        for e in &errors {
+            crate::error_text::assert_sentence(&e.to_string(), &format!("{e:?}"));
+        }
+        let source = std::error::Error::source(&errors[3]).map(ToString::to_string);
+        assert_eq!(source.as_deref(), Some("permission denied"));
     }
 
     #[test]

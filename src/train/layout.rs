@@ -66,6 +66,54 @@ pub enum LayoutError {
     AxlesOverlap { car: usize, first_axle: usize, gap: f64 },
 }
 
+impl std::fmt::Display for LayoutError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        use crate::dsl::units::{Dim, format_si};
+        let end_name = |e: &End| if *e == End::Front { "front" } else { "rear" };
+        match self {
+            Self::SharedWithoutNeighbour { car, end } => write!(
+                f,
+                "car {} has a shared {} bogie but no car {}: give that end its own bogie",
+                car + 1,
+                end_name(end),
+                if *end == End::Front { "in front" } else { "behind" }
+            ),
+            Self::NoBogieAtJunction { car } => write!(
+                f,
+                "cars {car} and {} both say `shared`: no bogie is named at their junction (one of them names it)",
+                car + 1
+            ),
+            Self::ArticulatedOverhang { car, end, overhang } => write!(
+                f,
+                "car {} is articulated at its {} end but its bogie is {} from that end: an articulated end sits on \
+                 the bogie centre",
+                car + 1,
+                end_name(end),
+                format_si(*overhang, Dim::LENGTH)
+            ),
+            Self::NegativeOverhang { car, end, overhang } => write!(
+                f,
+                "the {} bogie of car {} lies {} beyond the car's end: `bogie_distance` plus the overhangs must \
+                 equal `length`",
+                end_name(end),
+                car + 1,
+                format_si(-overhang, Dim::LENGTH)
+            ),
+            Self::AxlesOverlap { car, first_axle, gap } => write!(
+                f,
+                "axles {} and {} (at car {}) are {} apart, closer than {}: they overlap",
+                first_axle + 1,
+                first_axle + 2,
+                car + 1,
+                format_si(*gap, Dim::LENGTH),
+                format_si(MIN_AXLE_GAP, Dim::LENGTH)
+            ),
+        }
+    }
+}
+
+impl std::error::Error for LayoutError {}
+
 impl Layout {
     /// Axle positions from the front, m (first axle at 0), two per bogie.
     pub fn axle_positions(&self) -> Vec<f64> {
@@ -253,5 +301,45 @@ pub fn axle_span(positions: &[f64]) -> f64 {
     match (positions.first(), positions.last()) {
         (Some(a), Some(b)) => b - a,
         _ => 0.0,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every variant reads as a sentence, with cars and axles counted from 1 and lengths in m.
+    #[test]
+    fn layout_errors_read_as_sentences() {
+        let errors = [
+            LayoutError::SharedWithoutNeighbour {
+                car: 0,
+                end: End::Front,
+            },
+            LayoutError::NoBogieAtJunction { car: 2 },
+            LayoutError::ArticulatedOverhang {
+                car: 1,
+                end: End::Rear,
+                overhang: 0.5,
+            },
+            LayoutError::NegativeOverhang {
+                car: 0,
+                end: End::Front,
+                overhang: -0.25,
+            },
+            LayoutError::AxlesOverlap {
+                car: 0,
+                first_axle: 1,
+                gap: 0.5,
+            },
+        ];
+        for e in &errors {
+            crate::error_text::assert_sentence(&e.to_string(), &format!("{e:?}"));
+        }
+        assert_eq!(
+            errors[4].to_string(),
+            "axles 2 and 3 (at car 1) are 0.5 m apart, closer than 1 m: they overlap"
+        );
+        assert!(errors[3].to_string().contains("lies 0.25 m beyond"));
     }
 }

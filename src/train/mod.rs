@@ -40,10 +40,46 @@ pub struct Train {
 /// Why a train cannot be built.
 #[derive(Clone, Debug, PartialEq)]
 pub enum TrainError {
+    /// The library has no train of this name.
     UnknownLibraryTrain(String),
+    /// The consist cannot be laid out: every reason found (at least one).
     Layout(Vec<LayoutError>),
     /// The stiffness with the wheels held is not positive definite (a suspension of zero stiffness).
     Singular,
+}
+
+impl std::fmt::Display for TrainError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::UnknownLibraryTrain(name) => write!(
+                f,
+                "the library has no train `{name}`: choose one of paper_hst, ice2, talgo_av and hslm_a1 to hslm_a10"
+            ),
+            Self::Layout(errors) => {
+                f.write_str("the consist cannot be laid out: ")?;
+                for (i, e) in errors.iter().enumerate() {
+                    if i > 0 {
+                        f.write_str("; ")?;
+                    }
+                    write!(f, "{e}")?;
+                }
+                Ok(())
+            }
+            Self::Singular => f.write_str(
+                "the train's stiffness with the wheels held is not positive definite: a suspension has zero stiffness",
+            ),
+        }
+    }
+}
+
+impl std::error::Error for TrainError {
+    /// The first reason of a layout that fails (all of them are in the message).
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            Self::Layout(errors) => errors.first().map(|e| e as _),
+            _ => None,
+        }
+    }
 }
 
 impl Train {
@@ -264,6 +300,35 @@ pub fn is_point_force(spec: &TrainSpec) -> bool {
 mod tests {
     use super::*;
     use crate::case::TrainSpec;
+
+    /// Every variant reads as a sentence; a layout's reasons are all in it, the first is its source.
+    #[test]
+    fn train_errors_read_as_sentences() {
+        let overlap = LayoutError::AxlesOverlap {
+            car: 0,
+            first_axle: 1,
+            gap: 0.5,
+        };
+        let junction = LayoutError::NoBogieAtJunction { car: 1 };
+        let layout = TrainError::Layout(vec![overlap.clone(), junction.clone()]);
+        for e in [
+            TrainError::UnknownLibraryTrain("paper_hts".into()),
+            layout.clone(),
+            TrainError::Singular,
+        ] {
+            crate::error_text::assert_sentence(&e.to_string(), &format!("{e:?}"));
+        }
+        assert_eq!(
+            layout.to_string(),
+            format!("the consist cannot be laid out: {overlap}; {junction}")
+        );
+        let source = std::error::Error::source(&layout).map(ToString::to_string);
+        assert_eq!(source, Some(overlap.to_string()));
+        assert!(matches!(
+            build(&TrainSpec::Library("paper_hts".into())),
+            Err(TrainError::UnknownLibraryTrain(_))
+        ));
+    }
 
     #[test]
     fn characteristic_distance_is_the_coach_length() {

@@ -102,11 +102,7 @@ fn block_lanczos(
     let sigma = settings.shift;
     let factor = {
         let shifted = combine(&[(1.0, k), (-sigma, m)]);
-        SparseFactor::with_settings(
-            &shifted,
-            "K − σM (shift above the lowest eigenvalue, or a mechanism)",
-            par,
-        )?
+        SparseFactor::with_settings(&shifted, "shifted stiffness K − σM", par)?
     };
     let diagonal = |a: &SparseMatrix, i: usize| a.get(i, i).copied().unwrap_or(0.0);
     let mut random_state = 0x5EED_u64;
