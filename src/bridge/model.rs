@@ -89,13 +89,69 @@ impl Default for Parts {
     }
 }
 
-/// A geometry the model cannot be built from.
+/// A geometry the model cannot be built from. Widths and lengths are in m.
 #[derive(Clone, Debug, PartialEq)]
-pub struct BuildError(pub String);
+pub enum BuildError {
+    /// The ballast is wider than the slab it rests on.
+    BallastWiderThanSlab { ballast_width: f64, slab_width: f64 },
+    /// The sleepers are longer than the ballast is wide.
+    SleepersLongerThanBallast { sleeper_length: f64, ballast_width: f64 },
+    /// The rails are as far apart as the sleepers are long, or farther.
+    RailsOffSleepers { rail_spacing: f64, sleeper_length: f64 },
+    /// The abutment footing is shorter than the wall is thick.
+    FootingShorterThanWall { footing_length: f64, wall_thickness: f64 },
+    /// The abutments do not reach the outer bearings (`bearings_apart`: between their outer edges).
+    AbutmentsNarrowerThanBearings { abutment_width: f64, bearings_apart: f64 },
+    /// A node of the ballast's base is not on the slab's top.
+    BallastMissesSlab,
+    /// A sleeper is not on a grid line along the deck.
+    SleeperOffGrid,
+    /// A rail is not on a grid line across the ballast.
+    RailOffGrid,
+}
 
 impl fmt::Display for BuildError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
+        match self {
+            Self::BallastWiderThanSlab {
+                ballast_width,
+                slab_width,
+            } => write!(
+                f,
+                "the ballast ({ballast_width} m wide) is wider than the slab ({slab_width} m): it must rest on the deck"
+            ),
+            Self::SleepersLongerThanBallast {
+                sleeper_length,
+                ballast_width,
+            } => write!(
+                f,
+                "the sleepers ({sleeper_length} m long) are longer than the ballast is wide ({ballast_width} m)"
+            ),
+            Self::RailsOffSleepers {
+                rail_spacing,
+                sleeper_length,
+            } => write!(
+                f,
+                "the rails ({rail_spacing} m apart) do not both stand on the sleepers ({sleeper_length} m long)"
+            ),
+            Self::FootingShorterThanWall {
+                footing_length,
+                wall_thickness,
+            } => write!(
+                f,
+                "the abutment footing ({footing_length} m long) is shorter than the wall is thick ({wall_thickness} m)"
+            ),
+            Self::AbutmentsNarrowerThanBearings {
+                abutment_width,
+                bearings_apart,
+            } => write!(
+                f,
+                "the abutments ({abutment_width} m wide) do not reach the outer bearings ({bearings_apart} m apart)"
+            ),
+            Self::BallastMissesSlab => f.write_str("the ballast's base misses the slab's top"),
+            Self::SleeperOffGrid => f.write_str("a sleeper is off the grid"),
+            Self::RailOffGrid => f.write_str("a rail is off the grid"),
+        }
     }
 }
 
@@ -186,39 +242,38 @@ pub fn build(case: &Case, parts: Parts) -> Result<BridgeModel, BuildError> {
     let ballast_density = track.ballast.material.rho * (track.ballast.width / 2.0) / hb_mesh;
     if parts.track {
         if track.ballast.width > bridge.slab.width + 1e-9 {
-            return Err(BuildError(format!(
-                "the ballast ({} m wide) is wider than the slab ({} m): it must rest on the deck",
-                track.ballast.width, bridge.slab.width
-            )));
+            return Err(BuildError::BallastWiderThanSlab {
+                ballast_width: track.ballast.width,
+                slab_width: bridge.slab.width,
+            });
         }
         if track.sleeper.length > track.ballast.width + 1e-9 {
-            return Err(BuildError(format!(
-                "the sleepers ({} m long) are longer than the ballast is wide ({} m)",
-                track.sleeper.length, track.ballast.width
-            )));
+            return Err(BuildError::SleepersLongerThanBallast {
+                sleeper_length: track.sleeper.length,
+                ballast_width: track.ballast.width,
+            });
         }
         if spacing >= track.sleeper.length {
-            return Err(BuildError(format!(
-                "the rails ({spacing} m apart) do not both stand on the sleepers ({} m long)",
-                track.sleeper.length
-            )));
+            return Err(BuildError::RailsOffSleepers {
+                rail_spacing: spacing,
+                sleeper_length: track.sleeper.length,
+            });
         }
     }
     if parts.abutments {
         let a = &bridge.abutment;
         if a.footing_length + 1e-9 < a.wall_thickness {
-            return Err(BuildError(format!(
-                "the abutment footing ({} m long) is shorter than the wall is thick ({} m)",
-                a.footing_length, a.wall_thickness
-            )));
+            return Err(BuildError::FootingShorterThanWall {
+                footing_length: a.footing_length,
+                wall_thickness: a.wall_thickness,
+            });
         }
         let outer = beam_centres(bridge).iter().fold(0.0f64, |m, c| m.max(c.abs())) + bridge.beams.width / 2.0;
         if a.width / 2.0 + 1e-9 < outer {
-            return Err(BuildError(format!(
-                "the abutments ({} m wide) do not reach the outer bearings ({} m apart)",
-                a.width,
-                2.0 * outer
-            )));
+            return Err(BuildError::AbutmentsNarrowerThanBearings {
+                abutment_width: a.width,
+                bearings_apart: 2.0 * outer,
+            });
         }
     }
 
@@ -288,7 +343,7 @@ pub fn build(case: &Case, parts: Parts) -> Result<BridgeModel, BuildError> {
                 for (k, &zk) in bz.iter().enumerate() {
                     let node = if k == 0 && on_deck {
                         deck.node(i - first_deck_line, j, top)
-                            .ok_or_else(|| BuildError("the ballast's base misses the slab's top".into()))?
+                            .ok_or(BuildError::BallastMissesSlab)?
                     } else {
                         let n = model.add_node([xi, deck_y[j], zk]);
                         part.push(Part::Ballast);
@@ -342,7 +397,7 @@ pub fn build(case: &Case, parts: Parts) -> Result<BridgeModel, BuildError> {
         };
         let mut sleeper_nodes = Vec::new();
         for &xs in &sleepers {
-            let i = position(&x, xs).ok_or_else(|| BuildError("a sleeper is off the grid".into()))?;
+            let i = position(&x, xs).ok_or(BuildError::SleeperOffGrid)?;
             let nodes: Vec<usize> = (j_left..=j_right).map(|jb| ballast[&(i, jb, kt)]).collect();
             for &n in &nodes {
                 model.nodes[n].frame = true;
@@ -378,7 +433,7 @@ pub fn build(case: &Case, parts: Parts) -> Result<BridgeModel, BuildError> {
             mass_per_length: Some(track.rail.mass),
         };
         for (r, &yr) in rail_y.iter().enumerate() {
-            let jr = position(&yb, yr).ok_or_else(|| BuildError("a rail is off the grid".into()))?;
+            let jr = position(&yb, yr).ok_or(BuildError::RailOffGrid)?;
             for &xi in &x {
                 let n = model.add_frame_node([xi, yr, z_rail]);
                 part.push(Part::Rail);
@@ -727,6 +782,53 @@ impl BridgeModel {
 mod tests {
     use super::*;
     use crate::fem::model::Dofs;
+
+    /// Every variant reads as a sentence; a too wide ballast keeps the widths as data and the
+    /// message of before.
+    #[test]
+    fn build_errors_read_as_sentences() {
+        let errors = [
+            BuildError::BallastWiderThanSlab {
+                ballast_width: 4.5,
+                slab_width: 4.0,
+            },
+            BuildError::SleepersLongerThanBallast {
+                sleeper_length: 2.6,
+                ballast_width: 2.4,
+            },
+            BuildError::RailsOffSleepers {
+                rail_spacing: 1.5,
+                sleeper_length: 1.4,
+            },
+            BuildError::FootingShorterThanWall {
+                footing_length: 1.0,
+                wall_thickness: 1.2,
+            },
+            BuildError::AbutmentsNarrowerThanBearings {
+                abutment_width: 3.0,
+                bearings_apart: 3.5,
+            },
+            BuildError::BallastMissesSlab,
+            BuildError::SleeperOffGrid,
+            BuildError::RailOffGrid,
+        ];
+        for e in &errors {
+            crate::error_text::assert_sentence(&e.to_string(), &format!("{e:?}"));
+        }
+        assert_eq!(
+            errors[0].to_string(),
+            "the ballast (4.5 m wide) is wider than the slab (4 m): it must rest on the deck"
+        );
+        let mut case = paper();
+        case.track.ballast.width = case.bridge.slab.width + 1.0;
+        assert_eq!(
+            build(&case, Parts::default()).err(),
+            Some(BuildError::BallastWiderThanSlab {
+                ballast_width: case.track.ballast.width,
+                slab_width: case.bridge.slab.width,
+            })
+        );
+    }
 
     fn paper() -> Case {
         let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/paper-12m.hst")).unwrap();
