@@ -51,11 +51,16 @@ pub struct BeamDamping {
 
 impl BeamModel {
     pub fn new(spec: &BeamSpec) -> Result<Self, AnalysisError> {
-        let fe = FeBeam::new(&spec.spans, spec.mass_per_length, spec.ei, spec.elements_per_span)
-            .map_err(|e| AnalysisError(format!("the beam's FE model: {e:?}")))?;
-        let fe_modes = fe
-            .modes(usize::MAX)
-            .map_err(|e| AnalysisError(format!("the beam's modes: {e:?}")))?;
+        let fe = FeBeam::new(&spec.spans, spec.mass_per_length, spec.ei, spec.elements_per_span).map_err(|source| {
+            AnalysisError::Fem {
+                what: "building the beam's FE model",
+                source,
+            }
+        })?;
+        let fe_modes = fe.modes(usize::MAX).map_err(|source| AnalysisError::Fem {
+            what: "solving for the beam's modes",
+            source,
+        })?;
         let closed = match spec.spans.as_slice() {
             [span] => Some(BeamBridge {
                 span: *span,
@@ -153,7 +158,7 @@ impl BeamModel {
         free: f64,
     ) -> Result<Vec<Response>, AnalysisError> {
         let modes = self.counted_modes();
-        let fem = |e| AnalysisError(format!("the beam's passage at {speed} m/s: {e:?}"));
+        let fem = |source| AnalysisError::BeamPassage { speed, source };
         match (solver, &self.closed) {
             (SolverChoice::Modal, Some(b)) => {
                 let b = BeamBridge {
@@ -191,10 +196,10 @@ impl BeamModel {
     pub fn static_max(&self, axles: &[(f64, f64)], x: f64) -> Result<f64, AnalysisError> {
         match &self.closed {
             Some(b) => Ok(static_maximum(axles, b.span, &|a| b.influence(x, a))),
-            None => self
-                .fe
-                .static_maximum(axles, x)
-                .map_err(|e| AnalysisError(format!("the beam's static deflection: {e:?}"))),
+            None => self.fe.static_maximum(axles, x).map_err(|source| AnalysisError::Fem {
+                what: "computing the beam's static deflection",
+                source,
+            }),
         }
     }
 }
@@ -303,7 +308,9 @@ pub fn run_beam_case(case: &BeamCase, log: &mut dyn FnMut(&str)) -> Result<RunOu
             } => sweep_output(case, &beam, own, label, *speeds, options, *limit, log, &mut out)?,
             Analysis::Eurocode(check) => eurocode_output(case, &beam, check, log, &mut out)?,
             Analysis::Receptance { .. } => {
-                return Err(AnalysisError("a receptance needs the 3D bridge and its track".into()));
+                return Err(AnalysisError::Other(
+                    "a receptance needs the 3D bridge and its track".into(),
+                ));
             }
         }
     }
@@ -352,7 +359,10 @@ fn modes_output(
                 FeBeam::new(&beam.spec.spans, beam.spec.mass_per_length, beam.spec.ei, m)
                     .and_then(|b| b.modes(shown.len()))
                     .map(|modes| (m, modes.frequencies()))
-                    .map_err(|e| AnalysisError(format!("the beam's modes: {e:?}")))
+                    .map_err(|source| AnalysisError::Fem {
+                        what: "solving for the beam's modes",
+                        source,
+                    })
             })
             .collect::<Result<_, _>>()?
     } else {
@@ -641,7 +651,7 @@ fn eurocode_output(
         trains(case.train.as_ref(), &check.trains)?.into_iter().unzip();
     let speeds = check_speeds(check.from, check.line_speed, check.step, 4, &[f1], &coaches);
     if speeds.is_empty() {
-        return Err(AnalysisError(format!(
+        return Err(AnalysisError::Other(format!(
             "`analysis eurocode`: no speeds from {} m/s to 1.2 × {} m/s",
             check.from, check.line_speed
         )));

@@ -144,7 +144,8 @@ pub(crate) fn trains(
         .map(|n| build(&TrainSpec::Library(n)))
         .collect::<Result<Vec<_>, AnalysisError>>()?;
     if which.case() {
-        let spec = case_train.ok_or_else(|| AnalysisError("`trains = case` needs a train in the case".into()))?;
+        let spec =
+            case_train.ok_or_else(|| AnalysisError::Other("`trains = case` needs a train in the case".into()))?;
         out.push(build(spec)?);
     }
     Ok(out)
@@ -163,7 +164,7 @@ pub(super) fn eurocode_analysis(
     out: &mut RunOutput,
 ) -> Result<(), AnalysisError> {
     let f = |n: usize| modes.deck_mode(n).map(|i| modes.frequencies[i]);
-    let f1 = f(1).ok_or_else(|| AnalysisError("the eurocode check needs the first deck mode".into()))?;
+    let f1 = f(1).ok_or_else(|| AnalysisError::Other("the eurocode check needs the first deck mode".into()))?;
     let counted = counted_frequency(f1, f(3).unwrap_or(0.0));
     let span = case.bridge.span;
     // Damping: the bridge's own, or Table 6.6 + Δζ as Rayleigh damping at f1 and the counted
@@ -206,7 +207,7 @@ pub(super) fn eurocode_analysis(
     let (trains, coaches): (Vec<Train>, Vec<f64>) = trains(case.train.as_ref(), &check.trains)?.into_iter().unzip();
     let speeds = check_speeds(check.from, check.line_speed, check.step, 4, &[f1], &coaches);
     if speeds.is_empty() {
-        return Err(AnalysisError(format!(
+        return Err(AnalysisError::Other(format!(
             "`analysis eurocode`: no speeds from {} m/s to 1.2 × {} m/s",
             check.from, check.line_speed
         )));
@@ -240,8 +241,11 @@ pub(super) fn eurocode_analysis(
     // Each output's static influence vector K⁻¹e_out, for the static displacement under each
     // train (the dynamic amplification).
     log("eurocode: the outputs' static influence lines");
-    let factor = crate::fem::sparse::SparseFactor::new(&a.system.k)
-        .map_err(|e| AnalysisError(format!("the static stiffness cannot be factored: {e:?}")))?;
+    let factor = crate::fem::sparse::SparseFactor::with_settings(&a.system.k, "static stiffness", faer::Par::Seq)
+        .map_err(|source| AnalysisError::Fem {
+            what: "factoring the static stiffness",
+            source,
+        })?;
     let n = a.system.dofs.len();
     let influences = check
         .points
@@ -251,7 +255,7 @@ pub(super) fn eurocode_analysis(
                 .bridge
                 .locate(point)
                 .and_then(|node| a.system.dofs.index((node, 2)).ok().flatten())
-                .ok_or_else(|| AnalysisError(format!("the output point {} is not on the model", point.name)))?;
+                .ok_or_else(|| AnalysisError::Other(format!("the output point {} is not on the model", point.name)))?;
             let mut e = faer::Col::<f64>::zeros(n);
             e[dof] = 1.0;
             factor.solve_col_in_place(&mut e);
@@ -264,7 +268,7 @@ pub(super) fn eurocode_analysis(
         log(&format!("eurocode: {} at {} speeds", train.name, speeds.len()));
         let (vehicle, stepper) = prepared
             .other_level(train, VehicleModel::Force)
-            .ok_or_else(|| AnalysisError(format!("{}: no moving-force model", train.name)))?;
+            .ok_or_else(|| AnalysisError::Other(format!("{}: no moving-force model", train.name)))?;
         let length = train.axles.iter().fold(0.0f64, |m, x| m.max(x.position));
         let peaks: Result<Vec<Vec<(f64, f64)>>, AnalysisError> = {
             use rayon::prelude::*;
@@ -293,8 +297,9 @@ pub(super) fn eurocode_analysis(
     }
     let seconds = started.elapsed().as_secs_f64();
     // The beam with the first deck mode, for DER and LIR: modal mass at midspan m L / 2 = 1/φ².
-    let beam_mass = first_mode_mass_per_length(a, modes, &check.points[0], span)
-        .ok_or_else(|| AnalysisError(format!("the output point {} is not on the model", check.points[0].name)))?;
+    let beam_mass = first_mode_mass_per_length(a, modes, &check.points[0], span).ok_or_else(|| {
+        AnalysisError::Other(format!("the output point {} is not on the model", check.points[0].name))
+    })?;
     let zeta1 = fit.rayleigh().zeta(std::f64::consts::TAU * f1);
     // The error estimates: the governing cases again at dt/2 and, on the reduced path, with the
     // modal cutoff lowered by a third (`Refinement`).
@@ -304,7 +309,7 @@ pub(super) fn eurocode_analysis(
         let train = &trains[t];
         let (vehicle, stepper) = p
             .other_level(train, VehicleModel::Force)
-            .ok_or_else(|| AnalysisError(format!("{}: no moving-force model", train.name)))?;
+            .ok_or_else(|| AnalysisError::Other(format!("{}: no moving-force model", train.name)))?;
         let length = train.axles.iter().fold(0.0f64, |m, x| m.max(x.position));
         let r = p.run_with(&vehicle, &stepper, &[], v, p.steps_for(v, length), None)?;
         Ok(r.peaks
@@ -394,12 +399,12 @@ pub(crate) fn write_report(
             .iter()
             .enumerate()
             .max_by(|x, y| x.1.0.total_cmp(&y.1.0))
-            .ok_or_else(|| AnalysisError("no speeds".into()))?;
+            .ok_or_else(|| AnalysisError::Other("no speeds".into()))?;
         let (ku, &(u_max, tu)) = env_u
             .iter()
             .enumerate()
             .max_by(|x, y| x.1.0.total_cmp(&y.1.0))
-            .ok_or_else(|| AnalysisError("no speeds".into()))?;
+            .ok_or_else(|| AnalysisError::Other("no speeds".into()))?;
         // The governing values' numerical error: each refinement re-runs the governing train at
         // the governing speed (for the acceleration and, if another, for the displacement).
         let mut estimate = |t: usize, k: usize, of: fn((f64, f64)) -> f64| -> Result<ErrorEstimate, AnalysisError> {

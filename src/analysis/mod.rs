@@ -17,26 +17,113 @@ use std::fmt::{self, Write as _};
 
 use serde_json::json;
 
-use crate::bridge::model::{BridgeModel, Parts};
+use crate::bridge::model::{BridgeModel, BuildError, Parts};
 use crate::case::{Analysis, Case, SoilSetting};
-use crate::fem::model::Dofs;
+use crate::fem::model::{Dofs, FemError};
+use crate::foundation::FoundationError;
+use crate::interaction::passage::PassageError;
 use crate::output::{csv, svg, vtu};
+use crate::train::TrainError;
 
-/// Why an analysis could not run.
+/// Why an analysis could not run: the lower layer's error with the step it stopped, or a
+/// one-off reason of the analysis itself.
 #[derive(Clone, Debug, PartialEq)]
-pub struct AnalysisError(pub String);
+pub enum AnalysisError {
+    /// The bridge model cannot be built from the case's geometry.
+    Build(BuildError),
+    /// The soil cannot be coupled to the footings, or reduced to them.
+    Foundation(FoundationError),
+    /// The case's (or a library) train cannot be built.
+    Train(TrainError),
+    /// A finite-element step failed; `what` names it for the message "`what` failed: …"
+    /// ("the eigen solver", "assembling the model").
+    Fem { what: &'static str, source: FemError },
+    /// A passage of the train over the bridge model failed at `speed`, m/s; `on_footings` if
+    /// it ran on the soil reduced to the footings (a soil mesh too coarse for the step is a
+    /// cause of divergence there).
+    Passage {
+        speed: f64,
+        on_footings: bool,
+        source: PassageError,
+    },
+    /// A passage over the beam of a beam case failed at `speed`, m/s.
+    BeamPassage { speed: f64, source: FemError },
+    /// Values the band of the deck's own modes refuses (a run without the case's spans: see
+    /// [`run_case_with`] for the located refusals).
+    Refused(Vec<plan::Refusal>),
+    /// A reason of one analysis that no lower error carries, as a sentence.
+    Other(String),
+}
 
 impl fmt::Display for AnalysisError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
+        match self {
+            Self::Build(e) => write!(f, "cannot build the model: {e}"),
+            Self::Foundation(e) => write!(f, "{e}"),
+            Self::Train(e) => write!(f, "the train cannot be built: {e}"),
+            Self::Fem { what, source } => write!(f, "{what} failed: {source}"),
+            Self::Passage {
+                speed,
+                on_footings,
+                source: PassageError::Diverged { time, displacement },
+            } => write!(
+                f,
+                "the passage at {speed} m/s diverged: a deck point moved {displacement:.3e} m at t = {time:.3} s, \
+                 so the model is unstable at this time step{}",
+                if *on_footings {
+                    " (on the soil reduced to the footings: a soil mesh too coarse for the time step gives a \
+                     response that is not dissipative; refine `element_size` or enlarge `extent`)"
+                } else {
+                    ""
+                }
+            ),
+            Self::Passage { speed, source, .. } => write!(f, "the passage at {speed} m/s failed: {source}"),
+            Self::BeamPassage { speed, source } => write!(f, "the beam's passage at {speed} m/s failed: {source}"),
+            Self::Refused(refusals) => write_refusals(f, refusals),
+            Self::Other(why) => f.write_str(why),
+        }
     }
 }
 
-impl std::error::Error for AnalysisError {}
+/// The refused values as "message (help)", separated by "; ".
+fn write_refusals(f: &mut fmt::Formatter<'_>, refusals: &[plan::Refusal]) -> fmt::Result {
+    for (i, r) in refusals.iter().enumerate() {
+        if i > 0 {
+            f.write_str("; ")?;
+        }
+        write!(f, "{} ({})", r.message, r.help)?;
+    }
+    Ok(())
+}
 
-impl From<crate::foundation::FoundationError> for AnalysisError {
-    fn from(e: crate::foundation::FoundationError) -> Self {
-        AnalysisError(e.to_string())
+impl std::error::Error for AnalysisError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            Self::Build(e) => Some(e),
+            Self::Foundation(e) => Some(e),
+            Self::Train(e) => Some(e),
+            Self::Fem { source, .. } | Self::BeamPassage { source, .. } => Some(source),
+            Self::Passage { source, .. } => Some(source),
+            Self::Refused(_) | Self::Other(_) => None,
+        }
+    }
+}
+
+impl From<BuildError> for AnalysisError {
+    fn from(e: BuildError) -> Self {
+        AnalysisError::Build(e)
+    }
+}
+
+impl From<FoundationError> for AnalysisError {
+    fn from(e: FoundationError) -> Self {
+        AnalysisError::Foundation(e)
+    }
+}
+
+impl From<TrainError> for AnalysisError {
+    fn from(e: TrainError) -> Self {
+        AnalysisError::Train(e)
     }
 }
 
@@ -80,12 +167,7 @@ const PICTURES: usize = 4;
 pub fn run_case(case: &Case, log: &mut dyn FnMut(&str)) -> Result<RunOutput, AnalysisError> {
     run_case_with(case, None, log).map_err(|e| match e {
         RunError::Analysis(e) => e,
-        RunError::Refused(r) => AnalysisError(
-            r.iter()
-                .map(|r| format!("{} ({})", r.message, r.help))
-                .collect::<Vec<_>>()
-                .join("; "),
-        ),
+        RunError::Refused(r) => AnalysisError::Refused(r),
     })
 }
 
@@ -93,8 +175,28 @@ pub fn run_case(case: &Case, log: &mut dyn FnMut(&str)) -> Result<RunOutput, Ana
 /// were known (`plan::plan_deck_band`).
 #[derive(Clone, Debug, PartialEq)]
 pub enum RunError {
+    /// An analysis failed.
     Analysis(AnalysisError),
+    /// The deck's band refused these values (each located by the case's spans).
     Refused(Vec<plan::Refusal>),
+}
+
+impl fmt::Display for RunError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            RunError::Analysis(e) => write!(f, "{e}"),
+            RunError::Refused(r) => write_refusals(f, r),
+        }
+    }
+}
+
+impl std::error::Error for RunError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            RunError::Analysis(e) => Some(e),
+            RunError::Refused(_) => None,
+        }
+    }
 }
 
 impl From<AnalysisError> for RunError {
@@ -187,7 +289,9 @@ pub fn run_case_with(
                     log("receptance: solving for the modes that set the damping");
                     modal_cache = Some(modal::solve_until_deck_mode(a, 12, case.bridge.damping.modes[1], 96)?);
                 }
-                let s = modal_cache.as_ref().ok_or_else(|| AnalysisError("no modes".into()))?;
+                let s = modal_cache
+                    .as_ref()
+                    .ok_or_else(|| AnalysisError::Other("no modes".into()))?;
                 let fit = modal::damping_fit(&case.bridge, s)?;
                 let reference = receptance::modal_reference(a, s, &fit)?;
                 let mut fixed = None;
@@ -284,7 +388,7 @@ fn damping_modes<'a>(
         log(&format!("{what}: solving for the modes that set the damping"));
         *cache = Some(modal::solve_until_deck_mode(a, 12, case.bridge.damping.modes[1], 96)?);
     }
-    let s = cache.as_ref().ok_or_else(|| AnalysisError("no modes".into()))?;
+    let s = cache.as_ref().ok_or_else(|| AnalysisError::Other("no modes".into()))?;
     let fit = modal::damping_fit(&case.bridge, s)?;
     Ok((s, fit))
 }
@@ -298,7 +402,7 @@ fn get_model<'a>(
         log("building and assembling the bridge and track model");
         *cache = Some(modal::assemble_case(case, Parts::default())?);
     }
-    cache.as_ref().ok_or_else(|| AnalysisError("no model".into()))
+    cache.as_ref().ok_or_else(|| AnalysisError::Other("no model".into()))
 }
 
 /// Displacement of every node (translations) in a mode's shape.
@@ -802,7 +906,7 @@ fn soil_receptance(
     let soil = case
         .soil
         .as_ref()
-        .ok_or_else(|| AnalysisError("the case has no `soil` block".into()))?;
+        .ok_or_else(|| AnalysisError::Other("the case has no `soil` block".into()))?;
     log("receptance: building the model on the soil");
     let a = modal::assemble_case(
         case,
@@ -927,6 +1031,113 @@ fn modes_on_soil(
     let soil = soil_receptance(case, &reference, fit, run, std::slice::from_ref(&point), cache, log)?;
     ssi_comparison(label, &fixed, &soil, out);
     Ok(())
+}
+
+#[cfg(test)]
+mod error_tests {
+    use std::error::Error as _;
+
+    use super::*;
+
+    /// Every variant reads as a sentence, with the lower error's own sentence in it.
+    #[test]
+    fn analysis_errors_read_as_sentences() {
+        let refusal = plan::Refusal {
+            place: plan::Place::Analysis(0),
+            key: Some("dt"),
+            over_budget: false,
+            message: "the time step is too coarse for the deck's band".into(),
+            label: "too coarse".into(),
+            help: "make `dt` 1 ms or less".into(),
+        };
+        let errors = [
+            AnalysisError::Build(BuildError::SleeperOffGrid),
+            AnalysisError::Foundation(FoundationError::NoFootings),
+            AnalysisError::Train(TrainError::Singular),
+            AnalysisError::Fem {
+                what: "the eigen solver",
+                source: FemError::NoConvergence { iterations: 40 },
+            },
+            AnalysisError::Passage {
+                speed: 80.0,
+                on_footings: true,
+                source: PassageError::Diverged {
+                    time: 0.5,
+                    displacement: 2e3,
+                },
+            },
+            AnalysisError::Passage {
+                speed: 80.0,
+                on_footings: false,
+                source: PassageError::Statics("the static system of train and track is singular".into()),
+            },
+            AnalysisError::BeamPassage {
+                speed: 60.0,
+                source: FemError::NotPositiveDefinite { what: "beam stiffness" },
+            },
+            AnalysisError::Refused(vec![refusal.clone(), refusal]),
+            AnalysisError::Other("the case has no `soil` block".into()),
+        ];
+        for e in &errors {
+            let text = e.to_string();
+            crate::error_text::assert_sentence(&text, &format!("{e:?}"));
+            if let Some(source) = e.source() {
+                let lower = source.to_string();
+                let diverged = matches!(
+                    e,
+                    AnalysisError::Passage {
+                        source: PassageError::Diverged { .. },
+                        ..
+                    }
+                );
+                assert!(diverged || text.ends_with(&lower), "`{text}` without `{lower}`");
+            }
+        }
+        assert!(errors[4].to_string().starts_with(
+            "the passage at 80 m/s diverged: a deck point moved 2.000e3 m at t = 0.500 s, so the model is unstable"
+        ));
+        assert_eq!(
+            errors[5].to_string(),
+            "the passage at 80 m/s failed: the static system of train and track is singular"
+        );
+    }
+
+    /// A FemError wrapped with its step: the message says both, and `source()` gives the
+    /// FemError back.
+    #[test]
+    fn a_fem_error_is_read_back_through_source() {
+        let fem = FemError::NotPositiveDefinite { what: "mass matrix" };
+        let e = AnalysisError::Fem {
+            what: "the eigen solver",
+            source: fem.clone(),
+        };
+        assert_eq!(
+            e.to_string(),
+            "the eigen solver failed: the mass matrix is not positive definite: the model has a mechanism \
+             (a part free to move) or a zero mass"
+        );
+        let source = e.source().and_then(|s| s.downcast_ref::<FemError>());
+        assert_eq!(source, Some(&fem));
+        // Through a run's error too, and `?` makes the typed variants.
+        let run = RunError::from(e);
+        let inner = run
+            .source()
+            .and_then(|s| s.source())
+            .and_then(|s| s.downcast_ref::<FemError>());
+        assert_eq!(inner, Some(&fem));
+        fn step(built: Result<(), BuildError>) -> Result<(), AnalysisError> {
+            built?;
+            Ok(())
+        }
+        assert_eq!(
+            step(Err(BuildError::RailOffGrid)),
+            Err(AnalysisError::Build(BuildError::RailOffGrid))
+        );
+        assert_eq!(
+            AnalysisError::from(FoundationError::NotLevel).to_string(),
+            FoundationError::NotLevel.to_string()
+        );
+    }
 }
 
 #[cfg(test)]

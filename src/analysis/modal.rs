@@ -31,8 +31,11 @@ pub struct Assembled {
 
 /// Builds and assembles the model of a case.
 pub fn assemble_case(case: &Case, parts: Parts) -> Result<Assembled, AnalysisError> {
-    let bridge = build(case, parts).map_err(|e| AnalysisError(format!("cannot build the model: {e}")))?;
-    let system = assemble_sparse(&bridge.model).map_err(|e| AnalysisError(format!("cannot assemble: {e:?}")))?;
+    let bridge = build(case, parts)?;
+    let system = assemble_sparse(&bridge.model).map_err(|source| AnalysisError::Fem {
+        what: "assembling the model",
+        source,
+    })?;
     let counts = Counts {
         nodes: bridge.model.nodes.len(),
         solids: bridge.model.solids.len(),
@@ -64,7 +67,10 @@ impl ModalSolution {
 /// The `count` lowest modes of an assembled model.
 pub fn solve(a: &Assembled, count: usize) -> Result<ModalSolution, AnalysisError> {
     let (modes, iterations) = lowest_modes_sparse(&a.system.k, &a.system.m, count, SubspaceSettings::default())
-        .map_err(|e| AnalysisError(format!("the eigen solver failed: {e:?}")))?;
+        .map_err(|source| AnalysisError::Fem {
+            what: "the eigen solver",
+            source,
+        })?;
     let info = classify(&a.bridge, &a.system.dofs, modes.shapes.as_ref());
     Ok(ModalSolution {
         frequencies: modes.frequencies(),
@@ -118,7 +124,7 @@ pub fn damping_fit(bridge: &Bridge, modes: &ModalSolution) -> Result<DampingFit,
     let [i, j] = bridge.damping.modes;
     let find = |n: usize| {
         modes.deck_mode(n).ok_or_else(|| {
-            AnalysisError(format!(
+            AnalysisError::Other(format!(
                 "the damping block asks for deck mode {n}, but only {} deck modes are among the {} modes computed",
                 modes.info.iter().filter(|m| m.deck_number.is_some()).count(),
                 modes.info.len()

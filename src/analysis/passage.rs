@@ -172,7 +172,7 @@ impl<'a> Prepared<'a> {
         solver: Solver,
     ) -> Result<Prepared<'a>, AnalysisError> {
         if matches!(soil, SoilModel::BoundaryElements(_)) && solver != Solver::Full {
-            return Err(AnalysisError(
+            return Err(AnalysisError::Other(
                 "the boundary elements run on the full path only: reduce the soil to the footings for the modal path"
                     .into(),
             ));
@@ -207,30 +207,33 @@ impl<'a> Prepared<'a> {
         let bm = &a.bridge;
         let sys = &a.system;
         if bm.rails[0].is_empty() {
-            return Err(AnalysisError(
+            return Err(AnalysisError::Other(
                 "a passage needs the track: the model has no rails".into(),
             ));
         }
         let vehicle = Vehicle::new(train, options.model).ok_or_else(|| {
-            AnalysisError(format!(
+            AnalysisError::Other(format!(
                 "the train `{}` is a row of point forces: it has no masses or suspensions, so only `model = force` can run it",
                 train.name
             ))
         })?;
         let stepper = VehicleStepper::new(&vehicle, options.dt, Default::default())
-            .ok_or_else(|| AnalysisError("the train's effective matrix is not positive definite".into()))?;
-        let mut rails = Rails::new(&bm.model, &sys.dofs, &bm.rails).map_err(|e| AnalysisError(format!("{e:?}")))?;
+            .ok_or_else(|| AnalysisError::Other("the train's effective matrix is not positive definite".into()))?;
+        let mut rails = Rails::new(&bm.model, &sys.dofs, &bm.rails).map_err(|source| AnalysisError::Fem {
+            what: "locating the rails in the model",
+            source,
+        })?;
         let mut outputs = Vec::new();
         for p in &options.points {
             let node = bm
                 .locate(p)
-                .ok_or_else(|| AnalysisError(format!("the point `{}` is not on the model", p.name)))?;
+                .ok_or_else(|| AnalysisError::Other(format!("the point `{}` is not on the model", p.name)))?;
             let dof = sys
                 .dofs
                 .index((node, 2))
                 .ok()
                 .flatten()
-                .ok_or_else(|| AnalysisError(format!("the point `{}` does not move vertically", p.name)))?;
+                .ok_or_else(|| AnalysisError::Other(format!("the point `{}` does not move vertically", p.name)))?;
             outputs.push(dof);
         }
         let c = rayleigh_sparse(&fit.rayleigh(), &sys.m, &sys.k, &sys.c);
@@ -254,8 +257,12 @@ impl<'a> Prepared<'a> {
                 });
                 (
                     Path::Full(Box::new(
-                        FullStructure::with_soil(&sys.k, &sys.m, c, options.dt, rail_dofs, outputs, soil)
-                            .map_err(|e| AnalysisError(format!("{e:?}")))?,
+                        FullStructure::with_soil(&sys.k, &sys.m, c, options.dt, rail_dofs, outputs, soil).map_err(
+                            |source| AnalysisError::Fem {
+                                what: "setting up the full path's time integration",
+                                source,
+                            },
+                        )?,
                     )),
                     None,
                 )
@@ -301,7 +308,10 @@ impl<'a> Prepared<'a> {
                         )
                     }
                 }
-                .map_err(|e| AnalysisError(format!("{e:?}")))?;
+                .map_err(|source| AnalysisError::Fem {
+                    what: "setting up the modal path's time integration",
+                    source,
+                })?;
                 let info = (m.modes, m.highest);
                 (Path::Modal(m), Some(info))
             }
@@ -461,18 +471,10 @@ impl<'a> Prepared<'a> {
             Path::Full(s) => passage::run(s.as_ref(), &self.rails, vehicle, stepper, &setup),
             Path::Modal(s) => passage::run(s, &self.rails, vehicle, stepper, &setup),
         }
-        .map_err(|e| match e {
-            passage::PassageError::Diverged { time, displacement } => AnalysisError(format!(
-                "the passage at {speed} m/s diverged: a deck point moved {displacement:.3e} m at t = {time:.3} s, \
-                 so the model is unstable at this time step{}",
-                if self.ground == Ground::Footings {
-                    " (on the soil reduced to the footings: a soil mesh too coarse for the time step gives a \
-                     response that is not dissipative; refine `element_size` or enlarge `extent`)"
-                } else {
-                    ""
-                }
-            )),
-            other => AnalysisError(format!("{other:?}")),
+        .map_err(|source| AnalysisError::Passage {
+            speed,
+            on_footings: self.ground == Ground::Footings,
+            source,
         })?;
         let peaks = history
             .outputs
@@ -651,8 +653,11 @@ fn modes_up_to(
 ) -> Result<(faer::Mat<f64>, Vec<f64>), AnalysisError> {
     let mut count = count.max(1);
     loop {
-        let (modes, _) = lowest_modes_sparse(k, m, count, SubspaceSettings::default())
-            .map_err(|e| AnalysisError(format!("the eigen solver failed: {e:?}")))?;
+        let (modes, _) =
+            lowest_modes_sparse(k, m, count, SubspaceSettings::default()).map_err(|source| AnalysisError::Fem {
+                what: "the eigen solver",
+                source,
+            })?;
         let top = modes.omega.last().copied().unwrap_or(0.0) / std::f64::consts::TAU;
         if top > cutoff || count >= k.nrows() {
             let n = modes

@@ -40,13 +40,14 @@ fn train_of(case: &Case) -> Result<Train, AnalysisError> {
 
 /// The case's train, built (a deck's or a beam's).
 pub(super) fn case_train(spec: Option<&crate::case::TrainSpec>) -> Result<Train, AnalysisError> {
-    let spec = spec.ok_or_else(|| AnalysisError("a passage needs a train: add `train = library.paper_hst`".into()))?;
+    let spec =
+        spec.ok_or_else(|| AnalysisError::Other("a passage needs a train: add `train = library.paper_hst`".into()))?;
     build_train(spec)
 }
 
 /// A train from its spec, its failure as an analysis error.
 pub(super) fn build_train(spec: &crate::case::TrainSpec) -> Result<Train, AnalysisError> {
-    crate::train::build(spec).map_err(|e| AnalysisError(format!("the train cannot be built: {e:?}")))
+    crate::train::build(spec).map_err(AnalysisError::Train)
 }
 
 /// A speed in a file name: `80ms`, `87p5ms`.
@@ -110,7 +111,9 @@ pub(super) fn passage_analysis(
             )?)
         }
         (None, SoilSetting::On | SoilSetting::Both) => {
-            return Err(AnalysisError("`soil = on` needs a `soil` block in the case".into()));
+            return Err(AnalysisError::Other(
+                "`soil = on` needs a `soil` block in the case".into(),
+            ));
         }
         _ => None,
     };
@@ -753,7 +756,7 @@ fn soil_for_sweep(
     let block = case
         .soil
         .as_ref()
-        .ok_or_else(|| AnalysisError("`soil = on` needs a `soil` block in the case".into()))?;
+        .ok_or_else(|| AnalysisError::Other("`soil = on` needs a `soil` block in the case".into()))?;
     let started = std::time::Instant::now();
     log("sweep: building the model on the soil");
     let model = super::modal::assemble_case(

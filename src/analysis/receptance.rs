@@ -97,7 +97,7 @@ pub fn modal_reference(
     let c = rayleigh_sparse(&fit.rayleigh(), &sys.m, &sys.k, &sys.c);
     let m1 = modes
         .deck_mode(1)
-        .ok_or_else(|| AnalysisError("no deck mode among the modes computed".into()))?;
+        .ok_or_else(|| AnalysisError::Other("no deck mode among the modes computed".into()))?;
     let w1 = modes.omega[m1];
     let phi: Vec<f64> = (0..n).map(|i| modes.shapes[(i, m1)]).collect();
     let mut cphi = vec![0.0; n];
@@ -132,7 +132,7 @@ pub fn run(
     let rails = a
         .bridge
         .rail_midspan()
-        .ok_or_else(|| AnalysisError("the receptance loads the rails, and the model has no track".into()))?;
+        .ok_or_else(|| AnalysisError::Other("the receptance loads the rails, and the model has no track".into()))?;
     let load_dofs: Vec<usize> = rails
         .iter()
         .filter_map(|&node| sys.dofs.index((node, 2)).ok().flatten())
@@ -142,13 +142,13 @@ pub fn run(
         let node = a
             .bridge
             .locate(p)
-            .ok_or_else(|| AnalysisError(format!("no node for the point `{}`", p.name)))?;
+            .ok_or_else(|| AnalysisError::Other(format!("no node for the point `{}`", p.name)))?;
         let dof = sys
             .dofs
             .index((node, 2))
             .ok()
             .flatten()
-            .ok_or_else(|| AnalysisError(format!("the point `{}` is on a fixed node", p.name)))?;
+            .ok_or_else(|| AnalysisError::Other(format!("the point `{}` is on a fixed node", p.name)))?;
         watched.push((p.clone(), dof));
     }
     let c = rayleigh_sparse(&fit.rayleigh(), &sys.m, &sys.k, &sys.c);
@@ -172,7 +172,10 @@ pub fn run(
         &force_at(0.0),
         soil.as_ref().map(|s| s.stiffness.clone()),
     )
-    .map_err(|e| AnalysisError(format!("cannot set up the time integration: {e:?}")))?;
+    .map_err(|source| AnalysisError::Fem {
+        what: "setting up the time integration",
+        source,
+    })?;
     let with_first = |v: f64| {
         let mut h = Vec::with_capacity(steps + 1);
         h.push(v);

@@ -128,7 +128,7 @@ fn deck_against_beam(case: &Case, settings: Settings, out: &mut Vec<Check>) -> R
         Err(e) => out.push(super::failed(
             "bridge.deck_first_bending",
             "deck modes",
-            &format!("the deck's modes failed: {e:?}"),
+            &format!("the deck's modes failed: {e}"),
         )),
         Ok((modes, _)) => out.push(check(
             "bridge.deck_first_bending",

@@ -305,25 +305,25 @@ pub fn failed(id: &str, what: &str, why: &str) -> Check {
 }
 
 /// Why a group of checks could not be computed: the step that failed and its error, as
-/// "assembly failed: NotPositiveDefinite { what: \"K\" }". A check function that stops early
-/// returns it, and [`recorded`] turns it into a failed check for each check it did not push.
+/// "assembly failed: the mass matrix is not positive definite: …". A check function that stops
+/// early returns it, and [`recorded`] turns it into a failed check for each check it did not push.
 #[derive(Clone, Debug, PartialEq)]
 pub struct NotRun(pub String);
 
-/// The text of an error in a [`NotRun`] (the crate's FE errors have no `Display`).
+/// The text of an error in a [`NotRun`]: its message for users (`Display`).
 pub trait Reason {
     fn reason(&self) -> String;
 }
 
 impl Reason for crate::fem::model::FemError {
     fn reason(&self) -> String {
-        format!("{self:?}")
+        self.to_string()
     }
 }
 
 impl Reason for crate::analysis::AnalysisError {
     fn reason(&self) -> String {
-        self.0.clone()
+        self.to_string()
     }
 }
 
@@ -333,15 +333,18 @@ impl Reason for crate::bridge::model::BuildError {
     }
 }
 
+/// faer's error, which has no `Display`.
 impl Reason for faer::linalg::evd::EvdError {
     fn reason(&self) -> String {
-        format!("{self:?}")
+        match self {
+            faer::linalg::evd::EvdError::NoConvergence => "the eigendecomposition did not converge".to_string(),
+        }
     }
 }
 
 impl Reason for crate::train::TrainError {
     fn reason(&self) -> String {
-        format!("{self:?}")
+        self.to_string()
     }
 }
 
@@ -353,7 +356,7 @@ impl Reason for crate::foundation::FoundationError {
 
 impl Reason for crate::interaction::passage::PassageError {
     fn reason(&self) -> String {
-        format!("{self:?}")
+        self.to_string()
     }
 }
 
@@ -888,7 +891,7 @@ mod tests {
             assert!(!c.passed && c.computed.is_nan(), "{c:?}");
             assert_eq!(
                 c.not_run.as_deref(),
-                Some("the modes failed: NoConvergence { iterations: 7 }")
+                Some("the modes failed: the eigenvalue iteration did not converge in 7 iterations")
             );
             assert_eq!(c.family, "fem");
             assert_eq!(c.topic, "elements");

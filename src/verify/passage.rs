@@ -250,7 +250,7 @@ fn reduced_soil(
                 out.push(failed(
                     &id(name),
                     "a passage on the soil",
-                    &format!("a passage failed: {}", e.0),
+                    &format!("a passage failed: {e}"),
                 ));
                 continue;
             }
@@ -344,7 +344,7 @@ fn beam_equivalent(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRu
         let r = match p.run(v, None) {
             Ok(r) => r,
             Err(e) => {
-                out.push(failed(&id(name), what, &format!("the passage failed: {}", e.0)));
+                out.push(failed(&id(name), what, &format!("the passage failed: {e}")));
                 continue;
             }
         };
@@ -960,7 +960,7 @@ fn bridge(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
                 out.push(failed(
                     &id,
                     "the reduced path against the full one",
-                    &format!("a passage failed: {}", e.0),
+                    &format!("a passage failed: {e}"),
                 ));
                 continue;
             }
