@@ -328,7 +328,7 @@ pub fn train_section(spec: &crate::case::TrainSpec) -> String {
     let train = match crate::train::build(spec) {
         Ok(t) => t,
         Err(e) => {
-            out.push_str(&format!("  cannot be built: {e:?}\n"));
+            out.push_str(&format!("  cannot be built: {e}\n"));
             return out;
         }
     };
