@@ -51,10 +51,14 @@ pub enum TrainError {
 impl std::fmt::Display for TrainError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            Self::UnknownLibraryTrain(name) => write!(
-                f,
-                "the library has no train `{name}`: choose one of paper_hst, ice2, talgo_av and hslm_a1 to hslm_a10"
-            ),
+            Self::UnknownLibraryTrain(name) => {
+                let names: Vec<&str> = crate::case::library::TRAINS.iter().map(|t| t.0).collect();
+                write!(
+                    f,
+                    "the library has no train `{name}`: choose one of {}",
+                    names.join(", ")
+                )
+            }
             Self::Layout(errors) => {
                 f.write_str("the consist cannot be laid out: ")?;
                 for (i, e) in errors.iter().enumerate() {
