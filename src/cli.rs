@@ -184,7 +184,7 @@ fn run_command(command: &Command, limits: &Limits, io: &mut Io) -> Exit {
                             match crate::bridge::build(&r.case, crate::bridge::model::Parts::default()) {
                                 Ok(model) => {
                                     let _ = write!(io.stdout, "{}", model.summary());
-                                    if let Some(text) = crate::analysis::soil::describe(&model, &r.case) {
+                                    if let Some(text) = crate::foundation::soil::describe(&model, &r.case) {
                                         let _ = write!(io.stdout, "{text}");
                                     }
                                 }

@@ -10,8 +10,7 @@ mod passage_output;
 pub mod plan;
 pub mod receptance;
 
-// The foundation's modules, at their former paths.
-pub use crate::foundation::{footings, soil};
+use crate::foundation::soil;
 
 use std::fmt::{self, Write as _};
 

@@ -24,9 +24,9 @@ use crate::signal::filter::lowpass_zero_phase;
 use crate::train::Train;
 
 use super::AnalysisError;
-use super::footings::{FootingResponse, ReducedFoundation};
 use super::modal::{Assembled, DampingFit, ModalSolution};
-use super::soil::SoilCoupling;
+use crate::foundation::footings::{FootingResponse, ReducedFoundation};
+use crate::foundation::soil::SoilCoupling;
 
 /// Which structure path a passage runs on.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -95,7 +95,7 @@ pub enum Ground {
     FixedBase,
     /// The boundary elements marched with the structure (the full path only).
     BoundaryElements,
-    /// The soil reduced to the footings' rigid motions (`analysis::footings`).
+    /// The soil reduced to the footings' rigid motions (`foundation::footings`).
     Footings,
 }
 
@@ -243,7 +243,7 @@ impl<'a> Prepared<'a> {
         let mut kept_basis = None;
         let (path, modal) = match solver {
             Solver::Full => {
-                type Side = Box<dyn crate::interaction::structure::Foundation>;
+                type Side = Box<dyn crate::foundation::Foundation>;
                 let soil = soil.map(|s| match s {
                     SoilModel::BoundaryElements(mut s) => {
                         let statics = s.static_stiffness();
@@ -838,7 +838,7 @@ mod soil_tests {
         let profile = (env("HST_UNEVEN", "0") == "1").then(|| Profile::new(case.unevenness.as_ref().unwrap()));
         let t = std::time::Instant::now();
         let couple = || {
-            super::super::soil::couple(
+            crate::foundation::soil::couple(
                 &a_soil.bridge,
                 &a_soil.system.dofs,
                 case.soil.as_ref().unwrap(),
@@ -854,7 +854,7 @@ mod soil_tests {
             &mut coupling,
             &a_soil.bridge.foundations,
             &a_soil.system.dofs,
-            super::super::footings::Settings {
+            crate::foundation::footings::Settings {
                 max_steps,
                 ..Default::default()
             },

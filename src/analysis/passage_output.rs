@@ -65,7 +65,7 @@ pub(super) fn passage_analysis(
     a: &Assembled,
     modes: &ModalSolution,
     fit: &DampingFit,
-    cache: &mut super::soil::SoilCache,
+    cache: &mut crate::foundation::soil::SoilCache,
     log: &mut dyn FnMut(&str),
     out: &mut RunOutput,
 ) -> Result<(), AnalysisError> {
@@ -122,7 +122,7 @@ pub(super) fn passage_analysis(
         (Some(a_soil), Some(block)) => {
             log("passage: the boundary elements of the soil (assembled once per case, shared by its analyses)");
             let mut coupling =
-                super::soil::couple_cached(cache, &a_soil.bridge, &a_soil.system.dofs, block, options.dt)?;
+                crate::foundation::soil::couple_cached(cache, &a_soil.bridge, &a_soil.system.dofs, block, options.dt)?;
             let _ = writeln!(
                 out.text,
                 "  on the soil: {} boundary elements, {} nodes, β = {:.3}, {} lags, {:.0} MB of lag matrices, step {} s",
@@ -738,10 +738,10 @@ fn curve_error<'a>(
 }
 
 /// The soil's side of a sweep: the model with free footing bases, its boundary elements reduced
-/// to the footings (`analysis::footings`), and the path the options ask for on it.
+/// to the footings (`foundation::footings`), and the path the options ask for on it.
 struct SoilSweep {
     model: Assembled,
-    response: super::footings::FootingResponse,
+    response: crate::foundation::footings::FootingResponse,
     assemble_seconds: f64,
     response_seconds: f64,
     lag_bytes: usize,
@@ -750,7 +750,7 @@ struct SoilSweep {
 fn soil_for_sweep(
     case: &Case,
     options: &PassageOptions,
-    cache: &mut super::soil::SoilCache,
+    cache: &mut crate::foundation::soil::SoilCache,
     log: &mut dyn FnMut(&str),
 ) -> Result<SoilSweep, AnalysisError> {
     let block = case
@@ -767,7 +767,8 @@ fn soil_for_sweep(
         },
     )?;
     log("sweep: the boundary elements of the soil (assembled once per case, shared by its analyses)");
-    let mut coupling = super::soil::couple_cached(cache, &model.bridge, &model.system.dofs, block, options.dt)?;
+    let mut coupling =
+        crate::foundation::soil::couple_cached(cache, &model.bridge, &model.system.dofs, block, options.dt)?;
     let assemble_seconds = started.elapsed().as_secs_f64();
     let lag_bytes = coupling.lag_bytes();
     log(&format!(
@@ -904,7 +905,7 @@ pub(super) fn sweep_analysis(
     a: &Assembled,
     modes: &ModalSolution,
     fit: &DampingFit,
-    cache: &mut super::soil::SoilCache,
+    cache: &mut crate::foundation::soil::SoilCache,
     log: &mut dyn FnMut(&str),
     out: &mut RunOutput,
 ) -> Result<(), AnalysisError> {

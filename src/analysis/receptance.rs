@@ -13,7 +13,7 @@ use crate::signal::spectrum::{Spectrum, fourier_amplitude_padded};
 
 use super::AnalysisError;
 use super::modal::{Assembled, DampingFit, ModalSolution};
-use super::soil::SoilCoupling;
+use crate::foundation::soil::SoilCoupling;
 
 /// The force history: P₀ for 0 ≤ t < T, P₀/2 at t = T (the mean of the jump, so that the
 /// trapezoidal rule of the average-acceleration scheme delivers the impulse P₀T exactly when T

@@ -9,8 +9,8 @@
 
 use std::collections::HashMap;
 
-use super::grid::{divide, grid, position};
 use crate::case::Bridge;
+use crate::fem::grid::{divide, grid, position};
 use crate::fem::mesh::hex_corners;
 use crate::fem::model::{Model, SolidElement};
 

@@ -4,8 +4,6 @@
 
 pub mod classify;
 pub mod deck;
-// The grid lines moved to `fem::grid` (the boundary elements use them too); here at their former path.
-pub use crate::fem::grid;
 pub mod model;
 
 pub use model::{BridgeModel, Part, Parts, build};

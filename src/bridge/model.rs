@@ -23,9 +23,9 @@ use std::collections::HashMap;
 use std::fmt;
 
 use super::deck::{Deck, add_deck_on, beam_centres, deck_lines};
-use super::grid::{add_soft, divide, grid, nearest, position};
 use crate::case::{Bridge, Case, Point, SleeperModel, Surface, Track};
 use crate::fem::beam::Section;
+use crate::fem::grid::{add_soft, divide, grid, nearest, position};
 use crate::fem::hex8;
 use crate::fem::mesh::hex_corners;
 use crate::fem::model::{BeamElement, Model, SolidElement, Spring};

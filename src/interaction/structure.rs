@@ -56,7 +56,7 @@ pub trait Structure: Sync {
     fn energy(&self, state: &Self::State) -> Option<f64>;
 }
 
-pub use crate::foundation::Foundation;
+use crate::foundation::Foundation;
 
 /// The soil on the full path: its step stiffness in K̂ and its static stiffness in K (both by
 /// Woodbury on the sparse factors), and the soil itself. One passage at a time uses it.
@@ -511,7 +511,7 @@ impl ModalStructure {
         Self::with_soil(k, c, shapes, omega, dt, rail, outputs, None)
     }
 
-    /// As [`ModalStructure::new`] on the reduced soil (`analysis::footings`): `k` is then the
+    /// As [`ModalStructure::new`] on the reduced soil (`foundation::footings`): `k` is then the
     /// stiffness with the soil's static stiffness, K + Pᵀ E_∞ P, and the modes are of it. The
     /// soil's dynamic part enters in modal coordinates: with q = B η the footings' motions,
     /// Bᵀ(Q(t) + E_∞ q) is the modal force beyond the static stiffness; its instantaneous part

@@ -11,7 +11,6 @@ use super::reference::SimplySupportedBeam;
 use super::{
     Check, Measure, NotRun, Settings, Step, check, failed, group, history_error, max_abs_nan, nan_max, recorded,
 };
-use crate::analysis::footings::FootingResponse;
 use crate::analysis::modal::{Assembled, DampingFit, ModalSolution, assemble_case, damping_fit, solve_until_deck_mode};
 use crate::analysis::passage::{Prepared, SoilModel, Solver, acceleration_cutoff, case_options, transmitted_load};
 use crate::bridge::model::Parts;
@@ -21,6 +20,7 @@ use crate::fem::beam::Section;
 use crate::fem::model::{BeamElement, Model};
 use crate::fem::modes::SubspaceSettings;
 use crate::fem::sparse::{SparseMatrix, assemble_sparse, combine, lowest_modes_sparse};
+use crate::foundation::footings::FootingResponse;
 use crate::interaction::contact::{Law, PAPER_HERTZ_STIFFNESS};
 use crate::interaction::passage::{self, History, Rails, Setup};
 use crate::interaction::structure::{FullStructure, ModalStructure, Structure};
@@ -131,7 +131,7 @@ fn soil(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
     let a = assemble_case(&case, parts).step("the model's assembly on the soil")?;
     let tr = train::build(case.train.as_ref().step("finding the case's train")?).step("building the train")?;
     let mut coupling =
-        crate::analysis::soil::couple(&a.bridge, &a.system.dofs, block, options.dt).step("coupling the soil")?;
+        crate::foundation::soil::couple(&a.bridge, &a.system.dofs, block, options.dt).step("coupling the soil")?;
     let response = FootingResponse::new(
         &mut coupling,
         &a.bridge.foundations,

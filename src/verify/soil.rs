@@ -1,6 +1,6 @@
 //! The `soil` family: the boundary-element half-space with the footprints' displacements
 //! prescribed ([`crate::bem::coupling`]) and coupled to finite elements
-//! ([`crate::analysis::soil`]), against references that do not come from the marching:
+//! ([`crate::foundation::soil`]), against references that do not come from the marching:
 //!
 //! * the static vertical stiffness of a rigid square footing, against a Boussinesq collocation
 //!   ([`super::rigid_footing`], frictionless) times the no-slip factor of a rigid disc;
@@ -10,7 +10,6 @@
 
 use faer::Col;
 
-use crate::analysis::soil::couple_foundations;
 use crate::bem::coupling::{Interface, rigid_vertical_history};
 use crate::bem::element::surface_mesh;
 use crate::bem::kernels::Medium;
@@ -20,6 +19,7 @@ use crate::fem::mesh::{Solid, add_box};
 use crate::fem::model::Model;
 use crate::fem::newmark::NewmarkParams;
 use crate::fem::sparse::{SparseNewmark, assemble_sparse};
+use crate::foundation::soil::couple_foundations;
 
 use super::rigid_footing::rigid_rectangle_vertical_extrapolated;
 use super::{Check, Measure, NotRun, Settings, Step, check, group, nan_max, timed};
@@ -329,7 +329,7 @@ fn block_static() -> Result<(f64, f64), NotRun> {
 /// The vertical impedance of the rigid footprint [−1, 1]² on the BEM alone (1 m elements, 1 m of
 /// free surface, β = 0.5): the records of a Hann displacement pulse of 10 ms, from which
 /// [`Impedance::at`] takes S(ω) = F(ω)/W(ω) with the forces read at mid-step (module docs of
-/// `analysis::soil`).
+/// `foundation::soil`).
 struct Impedance {
     dt: f64,
     w: Vec<f64>,

@@ -132,7 +132,7 @@ pub(super) fn soil_storage(case: &Case, limits: &Limits, plan: &mut Plan) {
     let nodes = mesh.nodes.len() as f64;
     let mut noted = Vec::new();
     for (index, dt, marching) in on_soil {
-        let step = crate::analysis::soil::coupled_step(soil, dt);
+        let step = crate::foundation::soil::coupled_step(soil, dt);
         let bytes = 8.0 * crate::bem::marching::estimated_entries(&mesh, &medium, step);
         let lags = bytes / (8.0 * 18.0 * nodes * nodes);
         if !noted.contains(&step.to_bits()) {
@@ -154,7 +154,7 @@ pub(super) fn soil_storage(case: &Case, limits: &Limits, plan: &mut Plan) {
         let coupled_steps = if marching {
             e.steps.max(1000.0) * (dt / step)
         } else {
-            crate::analysis::footings::Settings::default().max_steps as f64
+            crate::foundation::footings::Settings::default().max_steps as f64
         };
         e.seconds += bytes * SOIL_ASSEMBLY_SECONDS_PER_BYTE + coupled_steps * bytes / SOIL_BYTES_PER_SECOND;
         e.soil_counted = true;
