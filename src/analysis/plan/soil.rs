@@ -130,13 +130,15 @@ pub(super) fn soil_storage(case: &Case, limits: &Limits, plan: &mut Plan) {
     };
     let own = soil.beta * soil.element_size / soil.cp;
     let nodes = mesh.nodes.len() as f64;
-    let mut noted = Vec::new();
+    // The lag matrices' bytes of each coupled step, counted once however many analyses share it.
+    let mut counted: Vec<(u64, f64)> = Vec::new();
     for (index, dt, marching) in on_soil {
         let step = crate::foundation::soil::coupled_step(soil, dt);
-        let bytes = 8.0 * crate::bem::marching::estimated_entries(&mesh, &medium, step);
+        let known = counted.iter().find(|(s, _)| *s == step.to_bits()).map(|(_, b)| *b);
+        let bytes = known.unwrap_or_else(|| 8.0 * crate::bem::marching::estimated_entries(&mesh, &medium, step));
         let lags = bytes / (8.0 * 18.0 * nodes * nodes);
-        if !noted.contains(&step.to_bits()) {
-            noted.push(step.to_bits());
+        if known.is_none() {
+            counted.push((step.to_bits(), bytes));
             plan.notes.push(format!(
                 "soil: {} boundary nodes, step {}, about {lags:.0} lags a node pair: lag matrices about {}",
                 mesh.nodes.len(),
