@@ -71,6 +71,25 @@ fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
     }
 }
 
+/// The offset in `text` (which follows an opening brace) of the brace that closes it, or its
+/// length if none does.
+fn closing_brace(text: &str) -> usize {
+    let mut depth = 1usize;
+    for (i, c) in text.char_indices() {
+        match c {
+            '{' => depth += 1,
+            '}' => {
+                depth -= 1;
+                if depth == 0 {
+                    return i;
+                }
+            }
+            _ => {}
+        }
+    }
+    text.len()
+}
+
 /// The text without its `#[cfg(test)]` items: from the attribute to the end of the item (the
 /// matching brace, or the `;` of a one-line item).
 fn without_tests(text: &str) -> String {
@@ -82,24 +101,7 @@ fn without_tests(text: &str) -> String {
         let (brace, semi) = (item.find('{'), item.find(';'));
         let end = match (brace, semi) {
             (Some(b), Some(s)) if s < b => s + 1,
-            (Some(b), _) => {
-                let mut depth = 0usize;
-                let mut end = item.len();
-                for (i, c) in item[b..].char_indices() {
-                    match c {
-                        '{' => depth += 1,
-                        '}' => {
-                            depth -= 1;
-                            if depth == 0 {
-                                end = b + i + 1;
-                                break;
-                            }
-                        }
-                        _ => {}
-                    }
-                }
-                end
-            }
+            (Some(b), _) => (b + closing_brace(&item[b + 1..]) + 2).min(item.len()),
             (None, Some(s)) => s + 1,
             (None, None) => item.len(),
         };
@@ -164,25 +166,7 @@ fn uses(text: &str, top: &str, depth: usize) -> BTreeSet<String> {
     for (at, _) in text.match_indices("crate::") {
         let after = &text[at + "crate::".len()..];
         if let Some(group) = after.strip_prefix('{') {
-            let close = {
-                let mut depth = 1;
-                let mut end = group.len();
-                for (i, c) in group.char_indices() {
-                    match c {
-                        '{' => depth += 1,
-                        '}' => {
-                            depth -= 1;
-                            if depth == 0 {
-                                end = i;
-                                break;
-                            }
-                        }
-                        _ => {}
-                    }
-                }
-                end
-            };
-            found.extend(group_heads(&group[..close]));
+            found.extend(group_heads(&group[..closing_brace(group)]));
         } else {
             found.insert(ident(after));
         }
