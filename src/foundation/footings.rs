@@ -1,5 +1,5 @@
 //! The soil reduced to the footings' rigid motions: the precomputed foundation response of the
-//! reduced path on the soil (ARCHITECTURE "The soil reduced to the footings").
+//! reduced path on the soil (docs/design/soil.md, "The soil reduced to the footings").
 //!
 //! **Reduction.** Each footing moves as a rigid body at its base: q (6 per footing: u_x, u_y,
 //! u_z and the rotations θ_x, θ_y, θ_z about the centre of its base) with base displacements
@@ -8,7 +8,7 @@
 //! same work and a rigid motion is passed on exactly (P R = I). The paper's footing is 1 m of
 //! concrete 25 times stiffer than its soil (E 20 GPa against 2ρC_s²(1 + ν) = 0.81 GPa) over a
 //! 3 m length, and a rigid footing is the usual engineering model of such; on the test case the
-//! rigid fit changes the deck's peak by 0.2 % (ARCHITECTURE).
+//! rigid fit changes the deck's peak by 0.2 % (docs/design/soil.md).
 //!
 //! **Response.** The soil is linear and time-invariant, so its generalised force Q^n (mid-step,
 //! as the boundary elements' traction, module `soil`) is a convolution of the footings' past

@@ -1,5 +1,5 @@
 //! The bridge on the soil: the boundary-element half-space under the abutments' footings,
-//! coupled to the finite elements (paper §2; ARCHITECTURE "The soil").
+//! coupled to the finite elements (paper §2; docs/design/soil.md, "The soil").
 //!
 //! The footings' bases are left free ([`Parts::soil`](crate::bridge::model::Parts)); the soil
 //! surface is meshed over their footprints and `extent` of free surface around them with its own
