@@ -242,7 +242,7 @@ fn run(file: &Path, r: &Loaded, plan: &Plan, out: &Path, io: &mut Io) -> Exit {
         Loaded::Beam(b) => crate::analysis::beam::run_beam_case(&b.case, &mut log).map_err(RunError::Analysis),
     };
     let result = match result {
-        Ok(result) => result,
+        Ok(results) => crate::output::report::render(&results),
         Err(RunError::Analysis(e)) => {
             let _ = writeln!(io.stderr, "error: {}: {e}", file.display());
             return Exit::Invalid;

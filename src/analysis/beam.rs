@@ -18,6 +18,7 @@ use serde_json::json;
 use super::eurocode::{Report, TrainPeaks, trains, write_report};
 use super::passage::max_abs;
 use super::passage_output::{case_train, speed_tag};
+use super::results::{CaseResults, Entry};
 use super::{AnalysisError, RunOutput};
 use crate::case::{Analysis, BeamCase, BeamSpec, EurocodeCheck, EurocodeDamping, Point, SolverChoice, sweep_speeds};
 use crate::eurocode::beam::{BeamBridge, Response, static_maximum};
@@ -216,24 +217,24 @@ fn axles_of(train: &crate::train::Train) -> Vec<(f64, f64)> {
 }
 
 /// Runs every analysis of a beam case.
-pub fn run_beam_case(case: &BeamCase, log: &mut dyn FnMut(&str)) -> Result<RunOutput, AnalysisError> {
-    let mut out = RunOutput::starting(case.analyses.len());
+pub fn run_beam_case(case: &BeamCase, log: &mut dyn FnMut(&str)) -> Result<CaseResults, AnalysisError> {
+    let mut results = CaseResults::default();
     let beam = BeamModel::new(&case.beam)?;
     let own = BeamDamping {
         zeta: case.beam.zeta,
         rayleigh: beam.rayleigh(case.beam.zeta),
     };
     let spans = spans_text(&case.beam.spans);
-    let _ = writeln!(
-        out.text,
+    results.entries.push(Entry::Note(format!(
         "beam: {spans}, m = {:.0} kg/m, EI = {:.4e} N·m², ζ = {:.2} %; f1 = {:.3} Hz, band up to {:.1} Hz",
         case.beam.mass_per_length,
         case.beam.ei,
         100.0 * case.beam.zeta,
         beam.frequency(1),
         beam.counted()
-    );
+    )));
     for analysis in &case.analyses {
+        let mut out = RunOutput::default();
         match analysis {
             Analysis::Modes {
                 label,
@@ -313,8 +314,9 @@ pub fn run_beam_case(case: &BeamCase, log: &mut dyn FnMut(&str)) -> Result<RunOu
                 ));
             }
         }
+        results.entries.push(Entry::Written(out));
     }
-    out.finished()
+    Ok(results)
 }
 
 fn spans_text(spans: &[f64]) -> String {

@@ -1,6 +1,9 @@
-//! The analyses a case declares, run on the models built from it, and their results as files
-//! (CSV, JSON, SVG, VTU) and a printed summary. [`run_case`] computes everything before a single
-//! file is written, so a failing analysis leaves no partial output.
+//! The analyses a case declares, run on the models built from it. [`run_case`] returns their
+//! results ([`results::CaseResults`]) and writes nothing: `output::report::render` makes the
+//! files (CSV, JSON, SVG, VTU) and the printed summary from them, so everything is computed before
+//! a single file is written and a failing analysis leaves no partial output. The passage, sweep
+//! and eurocode analyses and the beam's still write their own bytes ([`results::Written`]) until
+//! they are on the results layer.
 
 pub mod beam;
 pub mod eurocode;
@@ -9,20 +12,23 @@ pub mod passage;
 mod passage_output;
 pub mod plan;
 pub mod receptance;
+pub mod results;
 
 use crate::foundation::soil;
 
-use std::fmt::{self, Write as _};
-
-use serde_json::json;
+use std::fmt;
 
 use crate::bridge::model::{BridgeModel, BuildError, Parts};
 use crate::case::{Analysis, Case, SoilSetting};
 use crate::fem::model::{Dofs, FemError};
 use crate::foundation::FoundationError;
 use crate::interaction::passage::PassageError;
-use crate::output::{csv, svg, vtu};
 use crate::train::TrainError;
+
+pub use results::{
+    CaseResults, Entry, FixedReceptance, MeshError, ModesOnSoil, ModesResult, ReceptanceError, ReceptanceResult,
+    SsiComparison,
+};
 
 /// Why an analysis could not run: the lower layer's error with the step it stopped, or a
 /// one-off reason of the analysis itself.
@@ -126,44 +132,15 @@ impl From<TrainError> for AnalysisError {
     }
 }
 
-/// Everything a run produces: files (name in the output folder, contents) and the printed text.
-#[derive(Clone, Debug, Default)]
-pub struct RunOutput {
-    pub files: Vec<(String, Vec<u8>)>,
-    pub text: String,
-    pub summary: serde_json::Map<String, serde_json::Value>,
-}
-
-impl RunOutput {
-    /// An output with the line saying so when a case has nothing to run.
-    fn starting(analyses: usize) -> Self {
-        let mut out = Self::default();
-        if analyses == 0 {
-            let _ = writeln!(out.text, "nothing to run: the case declares no analysis");
-        }
-        out
-    }
-
-    fn file(&mut self, name: impl Into<String>, contents: impl Into<Vec<u8>>) {
-        self.files.push((name.into(), contents.into()));
-    }
-
-    /// Adds `summary.json` (every analysis's entry) and returns the output.
-    fn finished(mut self) -> Result<Self, AnalysisError> {
-        let summary = serde_json::Value::Object(self.summary.clone());
-        self.file(
-            "summary.json",
-            serde_json::to_string_pretty(&summary).unwrap_or_default() + "\n",
-        );
-        Ok(self)
-    }
-}
+/// The bytes of an analysis not yet on the results layer (`results::Written`), under the name
+/// its writers use.
+pub(crate) type RunOutput = results::Written;
 
 /// How many deck modes get a picture.
 const PICTURES: usize = 4;
 
 /// Runs every analysis of a case. `log` receives progress lines as the work goes on.
-pub fn run_case(case: &Case, log: &mut dyn FnMut(&str)) -> Result<RunOutput, AnalysisError> {
+pub fn run_case(case: &Case, log: &mut dyn FnMut(&str)) -> Result<CaseResults, AnalysisError> {
     run_case_with(case, None, log).map_err(|e| match e {
         RunError::Analysis(e) => e,
         RunError::Refused(r) => AnalysisError::Refused(r),
@@ -210,9 +187,9 @@ pub fn run_case_with(
     case: &Case,
     spans: Option<&crate::case::Spans>,
     log: &mut dyn FnMut(&str),
-) -> Result<RunOutput, RunError> {
+) -> Result<CaseResults, RunError> {
     let mut case = case.clone();
-    let mut out = RunOutput::starting(case.analyses.len());
+    let mut results = CaseResults::default();
     let mut assembled = None;
     let mut modal_cache: Option<modal::ModalSolution> = None;
     let mut soil_cache = soil::SoilCache::default();
@@ -234,13 +211,13 @@ pub fn run_case_with(
                     return Err(RunError::Refused(p.refusals));
                 }
                 for d in &p.defaults {
-                    let _ = writeln!(out.text, "resolution: {d}");
+                    results.entries.push(Entry::Note(format!("resolution: {d}")));
                 }
             }
         }
         let case = &case;
         let analysis = &case.analyses[index];
-        match analysis {
+        let entry = match analysis {
             Analysis::Modes {
                 label,
                 count,
@@ -262,17 +239,18 @@ pub fn run_case_with(
                     }
                 }
                 let fit = modal::damping_fit(&case.bridge, &s)?;
-                modes_output(case, label, a, &s, &fit, *count, *max_frequency, &mut out);
+                let mut r = modes_result(case, label, a, &s, &fit, *count, *max_frequency);
                 if *convergence {
                     log("modes: mesh convergence, solving the coarse and the fine mesh");
                     let levels = modal::convergence(case, Parts::default(), &[0.5, 1.0, 2.0])?;
-                    convergence_output(label, &levels, &mut out);
                     mesh_f1 = mesh_error(&levels);
+                    r.convergence = Some(levels);
                 }
                 if *soil != SoilSetting::Off {
-                    modes_on_soil(case, label, a, &s, &fit, &mut soil_cache, log, &mut out)?;
+                    r.soil = Some(modes_on_soil(case, a, &s, &fit, &mut soil_cache, log)?);
                 }
                 modal_cache = Some(s);
+                Entry::Modes(Box::new(r))
             }
             Analysis::Receptance {
                 label,
@@ -293,7 +271,12 @@ pub fn run_case_with(
                     .ok_or_else(|| AnalysisError::Other("no modes".into()))?;
                 let fit = modal::damping_fit(&case.bridge, s)?;
                 let reference = receptance::modal_reference(a, s, &fit)?;
-                let mut fixed = None;
+                let mut result = ReceptanceResult {
+                    label: label.clone(),
+                    fixed: None,
+                    soil: None,
+                    ssi: None,
+                };
                 if *soil != SoilSetting::On {
                     log(&format!(
                         "receptance: {} steps of {} s on {} DOFs",
@@ -307,9 +290,11 @@ pub fn run_case_with(
                     let started = std::time::Instant::now();
                     let half = receptance::run(a, &reference, &fit, *load, *pulse, *duration, dt / 2.0, points, None)?;
                     let error = receptance_error(&r, &half, *dt, started.elapsed().as_secs_f64());
-                    receptance_output(label, "fixed base", &r, &mut out);
-                    receptance_error_output(label, &error, mesh_f1.as_ref(), &mut out);
-                    fixed = Some(r);
+                    result.fixed = Some(FixedReceptance {
+                        record: r,
+                        error,
+                        mesh_error: mesh_f1.clone(),
+                    });
                 }
                 if *soil != SoilSetting::Off {
                     let r = soil_receptance(
@@ -321,15 +306,15 @@ pub fn run_case_with(
                         &mut soil_cache,
                         log,
                     )?;
-                    receptance_output(&format!("{label}-soil"), "on the soil", &r, &mut out);
-                    if let Some(f) = &fixed {
-                        ssi_comparison(label, f, &r, &mut out);
-                    }
+                    result.ssi = result.fixed.as_ref().map(|f| ssi_comparison(&f.record, &r));
+                    result.soil = Some(r);
                 }
+                Entry::Receptance(Box::new(result))
             }
             Analysis::Passage { label, speeds, options } => {
                 let a = get_model(case, &mut assembled, log)?;
                 let (s, fit) = damping_modes(case, a, &mut modal_cache, "passage", log)?;
+                let mut out = RunOutput::default();
                 passage_output::passage_analysis(
                     case,
                     label,
@@ -342,6 +327,7 @@ pub fn run_case_with(
                     log,
                     &mut out,
                 )?;
+                Entry::Written(out)
             }
             Analysis::Sweep {
                 label,
@@ -351,6 +337,7 @@ pub fn run_case_with(
             } => {
                 let a = get_model(case, &mut assembled, log)?;
                 let (s, fit) = damping_modes(case, a, &mut modal_cache, "sweep", log)?;
+                let mut out = RunOutput::default();
                 passage_output::sweep_analysis(
                     case,
                     label,
@@ -364,17 +351,20 @@ pub fn run_case_with(
                     log,
                     &mut out,
                 )?;
+                Entry::Written(out)
             }
             Analysis::Eurocode(check) => {
                 let a = get_model(case, &mut assembled, log)?;
                 let (s, fit) = damping_modes(case, a, &mut modal_cache, "eurocode", log)?;
+                let mut out = RunOutput::default();
                 eurocode::eurocode_analysis(case, check, a, s, &fit, log, &mut out)?;
+                Entry::Written(out)
             }
-        }
+        };
+        results.entries.push(entry);
     }
-    Ok(out.finished()?)
+    Ok(results)
 }
-
 /// The modes that set the damping (solved once per case) and the damping fit on them.
 fn damping_modes<'a>(
     case: &Case,
@@ -419,8 +409,9 @@ fn node_displacements(bm: &BridgeModel, dofs: &Dofs, shapes: faer::MatRef<f64>, 
         .collect()
 }
 
-#[allow(clippy::too_many_arguments)]
-fn modes_output(
+/// The result of a `modes` analysis: the modes shown (the `count` lowest, and all up to
+/// `max_frequency`), their shapes on the mesh and the pictures of the first deck modes.
+fn modes_result(
     case: &Case,
     label: &str,
     a: &modal::Assembled,
@@ -428,370 +419,79 @@ fn modes_output(
     fit: &modal::DampingFit,
     count: usize,
     max_frequency: Option<f64>,
-    out: &mut RunOutput,
-) {
-    let c = a.counts;
+) -> ModesResult {
     let shown: Vec<usize> = (0..s.frequencies.len())
         .filter(|&m| m < count || max_frequency.is_some_and(|f| s.frequencies[m] <= f))
         .collect();
-    let t = &mut out.text;
-    let _ = writeln!(
-        t,
-        "\nanalysis {label}: {} modes of the fixed-base model ({} DOFs: {} nodes, {} solids, {} beams, {} springs)",
-        shown.len(),
-        c.dofs,
-        c.nodes,
-        c.solids,
-        c.beams,
-        c.springs
-    );
-    let _ = writeln!(
-        t,
-        "  {:>4}  {:>9}  {:>4}  {:<46} {:>5}  {:>6} {:>6} {:>6} {:>6}",
-        "mode", "f (Hz)", "deck", "shape", "fit", "deck", "track", "rails", "abut."
-    );
-    for &m in &shown {
-        let i = &s.info[m];
-        let _ = writeln!(
-            t,
-            "  {:>4}  {:>9.3}  {:>4}  {:<46} {:>5.2}  {:>5.0}% {:>5.0}% {:>5.0}% {:>5.0}%",
-            m + 1,
-            s.frequencies[m],
-            i.deck_number.map_or(String::from("-"), |d| d.to_string()),
-            i.kind.to_string(),
-            i.fit,
-            100.0 * i.shares[0],
-            100.0 * i.shares[1],
-            100.0 * i.shares[2],
-            100.0 * i.shares[3],
-        );
-    }
-    let _ = writeln!(
-        t,
-        "  Rayleigh damping, ζ = {} % at deck modes {} and {} ({:.3} Hz, {:.3} Hz): α0 = {:.6} 1/s, α1 = {:.6e} s",
-        100.0 * fit.zeta,
-        fit.modes[0],
-        fit.modes[1],
-        fit.frequencies[0],
-        fit.frequencies[1],
-        fit.alpha0,
-        fit.alpha1
-    );
-
-    // Files.
-    let modes_col: Vec<f64> = shown.iter().map(|&m| (m + 1) as f64).collect();
-    let freq: Vec<f64> = shown.iter().map(|&m| s.frequencies[m]).collect();
-    let deck: Vec<f64> = shown
+    let modes = shown
         .iter()
-        .map(|&m| s.info[m].deck_number.map_or(f64::NAN, |d| d as f64))
+        .map(|&m| results::ModeRow {
+            mode: m + 1,
+            frequency_hz: s.frequencies[m],
+            deck_mode: s.info[m].deck_number,
+            shape: s.info[m].kind.to_string(),
+            fit: s.info[m].fit,
+            shares: s.info[m].shares,
+        })
         .collect();
-    let share = |p: usize| -> Vec<f64> { shown.iter().map(|&m| s.info[m].shares[p]).collect() };
-    let (s0, s1, s2, s3) = (share(0), share(1), share(2), share(3));
-    out.files.push((
-        format!("{label}.csv"),
-        csv::table(
-            &[
-                "mode",
-                "frequency_hz",
-                "deck_mode",
-                "share_deck",
-                "share_ballast_sleepers",
-                "share_rails",
-                "share_abutments",
-            ],
-            &[&modes_col, &freq, &deck, &s0, &s1, &s2, &s3],
-        )
-        .into_bytes(),
-    ));
     let bm = &a.bridge;
-    let points: Vec<[f64; 3]> = bm.model.nodes.iter().map(|n| n.x).collect();
-    let hexes: Vec<[usize; 8]> = bm.model.solids.iter().map(|e| e.nodes).collect();
-    let lines: Vec<[usize; 2]> = bm.model.beams.iter().map(|b| b.nodes).collect();
-    let mesh = vtu::VtuMesh {
-        points: &points,
-        hexes: &hexes,
-        lines: &lines,
+    let mesh = results::Mesh {
+        points: bm.model.nodes.iter().map(|n| n.x).collect(),
+        hexes: bm.model.solids.iter().map(|e| e.nodes).collect(),
+        lines: bm.model.beams.iter().map(|b| b.nodes).collect(),
     };
     // Nodal displacements of every mode that is written or pictured, computed once each.
     let pictured: Vec<(usize, usize)> = (1..=PICTURES).filter_map(|n| s.deck_mode(n).map(|m| (n, m))).collect();
     let mut wanted: Vec<usize> = shown.iter().copied().chain(pictured.iter().map(|&(_, m)| m)).collect();
     wanted.sort_unstable();
     wanted.dedup();
-    let displacements: std::collections::HashMap<usize, Vec<[f64; 3]>> = wanted
+    let mut displacements: std::collections::HashMap<usize, Vec<[f64; 3]>> = wanted
         .iter()
         .map(|&m| (m, node_displacements(bm, &a.system.dofs, s.shapes.as_ref(), m)))
         .collect();
-    let mut collection = Vec::new();
-    let mut names = Vec::new();
-    for &m in &shown {
-        let d = &displacements[&m];
-        let name = format!("{label}-{:02}.vtu", m + 1);
-        out.files.push((
-            name.clone(),
-            vtu::unstructured_grid(&mesh, &[("mode_shape", d)], &[], &[]).into_bytes(),
-        ));
-        names.push(name);
-    }
-    for (i, &m) in shown.iter().enumerate() {
-        collection.push(((m + 1) as f64, names[i].as_str()));
-    }
-    let pvd = vtu::pvd_collection(&collection);
-    out.file(format!("{label}.pvd"), pvd);
-
-    // Pictures of the first deck modes: the deck's outline and its deformed shape.
-    let deck_hexes: Vec<[usize; 8]> = bm.solids_of[&crate::bridge::Part::Deck]
+    let pictures = pictured
         .iter()
-        .map(|&e| bm.model.solids[e].nodes)
-        .collect();
-    let edges = svg::boundary_edges(&deck_hexes);
-    let size = case.bridge.span.max(case.bridge.slab.width);
-    for &(n, m) in &pictured {
-        let d = &displacements[&m];
-        let peak = d
-            .iter()
-            .enumerate()
-            .filter(|(i, _)| bm.part[*i] == crate::bridge::Part::Deck)
-            .map(|(_, v)| crate::vec3::norm(*v))
-            .fold(0.0, f64::max);
-        let scale = if peak > 0.0 { 0.08 * size / peak } else { 0.0 };
-        let title = format!(
-            "deck mode {n} (mode {}): {:.2} Hz, {}",
-            m + 1,
-            s.frequencies[m],
-            s.info[m].kind
-        );
-        out.file(
-            format!("{label}-deck-{n}.svg"),
-            svg::mesh_picture(&title, &points, &edges, Some(d), scale, svg::View::Isometric),
-        );
-    }
-
-    out.summary.insert(
-        label.to_string(),
-        json!({
-            "kind": "modes",
-            "model": c,
-            "modes": shown.iter().map(|&m| json!({
-                "mode": m + 1,
-                "frequency_hz": s.frequencies[m],
-                "deck_mode": s.info[m].deck_number,
-                "shape": s.info[m].kind.to_string(),
-                "fit": s.info[m].fit,
-                "energy_shares": {
-                    "deck": s.info[m].shares[0],
-                    "ballast_sleepers": s.info[m].shares[1],
-                    "rails": s.info[m].shares[2],
-                    "abutments": s.info[m].shares[3],
-                },
-            })).collect::<Vec<_>>(),
-            "rayleigh": fit,
-        }),
-    );
-}
-
-fn convergence_output(label: &str, levels: &[modal::Level], out: &mut RunOutput) {
-    let t = &mut out.text;
-    let _ = writeln!(
-        t,
-        "  mesh convergence (mesh sizes divided by the refinement, layers multiplied):"
-    );
-    let _ = writeln!(
-        t,
-        "  {:>10} {:>8}  {:>10} {:>10} {:>10} {:>10}",
-        "refinement", "DOFs", "deck 1 Hz", "deck 2 Hz", "deck 3 Hz", "deck 4 Hz"
-    );
-    for l in levels {
-        let f = l.deck_frequencies;
-        let _ = writeln!(
-            t,
-            "  {:>10} {:>8}  {:>10.3} {:>10.3} {:>10.3} {:>10.3}",
-            format!("×{}", l.refine),
-            l.counts.dofs,
-            f[0],
-            f[1],
-            f[2],
-            f[3]
-        );
-    }
-    if let [.., a, b] = levels {
-        let change = (a.deck_frequencies[0] - b.deck_frequencies[0]).abs() / b.deck_frequencies[0];
-        let _ = writeln!(
-            t,
-            "  f1 changes by {:.2} % between the two finest meshes ({})",
-            100.0 * change,
-            if change < 0.01 {
-                "converged to 1 %"
-            } else {
-                "not converged to 1 %: refine the mesh"
+        .map(|&(n, m)| {
+            let d = displacements[&m].clone();
+            let deck_peak = d
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| bm.part[*i] == crate::bridge::Part::Deck)
+                .map(|(_, v)| crate::vec3::norm(*v))
+                .fold(0.0, f64::max);
+            results::DeckPicture {
+                deck_mode: n,
+                mode: m + 1,
+                frequency_hz: s.frequencies[m],
+                shape: s.info[m].kind.to_string(),
+                displacements: d,
+                deck_peak,
             }
-        );
-    }
-    let refine: Vec<f64> = levels.iter().map(|l| l.refine).collect();
-    let dofs: Vec<f64> = levels.iter().map(|l| l.counts.dofs as f64).collect();
-    let cols: Vec<Vec<f64>> = (0..4)
-        .map(|n| levels.iter().map(|l| l.deck_frequencies[n]).collect())
+        })
         .collect();
-    out.files.push((
-        format!("{label}-convergence.csv"),
-        csv::table(
-            &[
-                "refinement",
-                "dofs",
-                "deck_mode_1_hz",
-                "deck_mode_2_hz",
-                "deck_mode_3_hz",
-                "deck_mode_4_hz",
-            ],
-            &[&refine, &dofs, &cols[0], &cols[1], &cols[2], &cols[3]],
-        )
-        .into_bytes(),
-    ));
-    if let Some(serde_json::Value::Object(m)) = out.summary.get_mut(label) {
-        m.insert("convergence".into(), json!(levels));
+    let shapes = shown
+        .iter()
+        .map(|m| displacements.remove(m).unwrap_or_default())
+        .collect();
+    ModesResult {
+        label: label.to_string(),
+        counts: a.counts,
+        modes,
+        rayleigh: fit.clone(),
+        mesh,
+        shapes,
+        deck_hexes: bm.solids_of[&crate::bridge::Part::Deck]
+            .iter()
+            .map(|&e| bm.model.solids[e].nodes)
+            .collect(),
+        deck_size: case.bridge.span.max(case.bridge.slab.width),
+        pictures,
+        convergence: None,
+        soil: None,
     }
 }
 
-fn receptance_output(label: &str, what: &str, r: &receptance::Receptance, out: &mut RunOutput) {
-    let id = &r.identified;
-    let rf = &r.reference;
-    let t = &mut out.text;
-    let _ = writeln!(
-        t,
-        "\nanalysis {label} ({what}): impulse on both rails at midspan, {} steps of {} s",
-        r.steps,
-        r.time.get(1).copied().unwrap_or(0.0)
-    );
-    if let Some(s) = &r.soil {
-        let _ = writeln!(
-            t,
-            "  soil: {} boundary elements, {} nodes, β = {:.3}, {} lags, {:.0} MB of lag matrices",
-            s.elements,
-            s.nodes,
-            s.beta,
-            s.lags,
-            s.lag_bytes as f64 / 1e6
-        );
-    }
-    for (p, h) in &r.histories {
-        let peak = h.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let _ = writeln!(t, "  {:<28} peak |u_z| = {:.4e} m", p.name, peak);
-    }
-    let opt = |v: Option<f64>, scale: f64| v.map_or("-".to_string(), |v| format!("{:.3}", v * scale));
-    let _ = writeln!(
-        t,
-        "  first mode      modal (fixed base) {:.3} Hz   spectrum peak {} Hz   free decay {} Hz",
-        rf.frequency,
-        opt(Some(id.peak_frequency).filter(|f| f.is_finite()), 1.0),
-        opt(id.decay_frequency, 1.0)
-    );
-    if !id.peak_frequency.is_finite() {
-        let _ = writeln!(
-            t,
-            "  note: the record's spectrum has no peak near f1 (a record of {:.2} s resolves {:.1} Hz): lengthen `duration`",
-            r.time.last().copied().unwrap_or(0.0),
-            1.0 / r.time.last().copied().unwrap_or(0.0).max(f64::MIN_POSITIVE)
-        );
-    }
-    let _ = writeln!(
-        t,
-        "  damping ratio   Rayleigh {:.3} %   with dashpots {:.3} %   free decay {} %   half-power {} %",
-        100.0 * rf.rayleigh_zeta,
-        100.0 * rf.modal_zeta,
-        opt(id.decay_zeta, 100.0),
-        opt(id.half_power_zeta, 100.0)
-    );
-    // Too short a record for the free-decay fit: three peaks after the filter's settling at
-    // both ends (`signal::identify::free_decay_filtered`, cutoff 1.5 f1).
-    let needed = r.pulse + (2.0 * crate::signal::identify::FREE_DECAY_FILTER_SETTLING / 1.5 + 2.0) / rf.frequency;
-    let decay_note = id.decay_frequency.is_none().then(|| {
-        format!(
-            "the record is too short for the free-decay fit of f1 and ζ: it needs about {:.2} s (three periods of f1 after \
-             the pulse and the filter's settling at both ends); make `duration` {:.2} s or longer",
-            needed - r.pulse,
-            needed.max(r.time.last().copied().unwrap_or(0.0))
-        )
-    });
-    if let Some(note) = &decay_note {
-        let _ = writeln!(t, "  note: {note}");
-    }
-    if let Some((_, h)) = r.histories.first() {
-        let peak = h.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let tail = h.len().saturating_sub(h.len() / 10);
-        let end = h[tail..].iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        if peak > 0.0 && end > 0.05 * peak {
-            let _ = writeln!(
-                t,
-                "  note: the record ends at {:.0} % of its peak, so the half-power estimate is biased high; trust the free decay, or lengthen `duration`",
-                100.0 * end / peak
-            );
-        }
-    }
-    let mut headers = vec!["time_s".to_string(), "force_per_rail_n".to_string()];
-    headers.extend(r.histories.iter().map(|(p, _)| format!("{}_uz_m", p.name)));
-    let header_refs: Vec<&str> = headers.iter().map(String::as_str).collect();
-    let mut cols: Vec<&[f64]> = vec![&r.time, &r.force];
-    cols.extend(r.histories.iter().map(|(_, h)| h.as_slice()));
-    out.file(format!("{label}.csv"), csv::table(&header_refs, &cols));
-    // The spectrum up to 100 Hz (the paper's band of interest), per unit load.
-    let keep = r.spectrum.frequency.iter().take_while(|f| **f <= 100.0).count();
-    let freq = &r.spectrum.frequency[..keep];
-    let amp = &r.spectrum.amplitude[..keep];
-    out.file(
-        format!("{label}-spectrum.csv"),
-        csv::table(&["frequency_hz", "amplitude_m_s"], &[freq, amp]),
-    );
-    let mut plot = svg::Plot::new(
-        format!(
-            "Receptance: {} under the impulse",
-            r.histories.first().map_or("", |h| &h.0.name)
-        ),
-        "time (s)",
-        "vertical displacement (m)",
-    );
-    for (p, h) in &r.histories {
-        plot.series
-            .push(svg::Series::line(p.name.clone(), r.time.clone(), h.clone()));
-    }
-    out.file(format!("{label}.svg"), svg::render(&plot));
-    let mut spec = svg::Plot::new("Receptance: amplitude spectrum", "frequency (Hz)", "|U(f)| (m·s)");
-    spec.series.push(svg::Series::line(
-        r.histories.first().map_or(String::new(), |h| h.0.name.clone()),
-        freq.to_vec(),
-        amp.to_vec(),
-    ));
-    spec.vlines
-        .push((rf.frequency, format!("modal f1 = {:.2} Hz", rf.frequency)));
-    out.file(format!("{label}-spectrum.svg"), svg::render(&spec));
-    let mut entry = json!({
-            "kind": "receptance",
-            "base": what,
-            "soil": r.soil,
-            "steps": r.steps,
-            "identified": id,
-            "modal": rf,
-            "peaks": r.histories.iter().map(|(p, h)| json!({
-                "point": p.name,
-                "peak_abs_uz_m": h.iter().fold(0.0f64, |m, v| m.max(v.abs())),
-            })).collect::<Vec<_>>(),
-    });
-    if let (Some(note), Some(m)) = (decay_note, entry.as_object_mut()) {
-        m.insert("not_identified".into(), json!(note));
-    }
-    out.summary.insert(label.to_string(), entry);
-}
-
-/// The numerical error of a receptance's results, from the same record at dt/2: 4/3 of each
-/// difference (Richardson for the average-acceleration scheme, of order 2).
-#[derive(Clone, Debug, serde::Serialize)]
-struct ReceptanceError {
-    refined_dt_s: f64,
-    peak_frequency_hz: f64,
-    decay_frequency_hz: Option<f64>,
-    decay_zeta: Option<f64>,
-    peak_abs_uz_m: f64,
-    seconds: f64,
-}
-
+/// The numerical error of a receptance record `r` from the same record `half` at dt/2.
 fn receptance_error(
     r: &receptance::Receptance,
     half: &receptance::Receptance,
@@ -815,17 +515,8 @@ fn receptance_error(
     }
 }
 
-/// The mesh part of the first deck mode's error, from the three meshes of `convergence`
-/// (refinements ×0.5, ×1, ×2, sizes h, h/2 and h/4 of the coarse one): with the observed order
-/// p = log₂((f_½ − f_1)/(f_1 − f_2)) the case mesh's error is |f_1 − f_2| · 2^p/(2^p − 1)
-/// (Richardson: f ≈ f_∞ + C h^p). Where the differences do not shrink like a power of h (of
-/// opposite signs, or p < 0.5) no order is trusted and the error is twice the larger difference.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
-struct MeshError {
-    f1_hz: f64,
-    observed_order: Option<f64>,
-}
-
+/// The mesh part of the first deck mode's error from the three convergence meshes
+/// ([`MeshError`]).
 fn mesh_error(levels: &[modal::Level]) -> Option<MeshError> {
     let [coarse, case, fine] = levels else { return None };
     let (a, b, c) = (
@@ -849,45 +540,6 @@ fn mesh_error(levels: &[modal::Level]) -> Option<MeshError> {
         f1_hz,
         observed_order: order,
     })
-}
-
-fn receptance_error_output(label: &str, e: &ReceptanceError, mesh: Option<&MeshError>, out: &mut RunOutput) {
-    let opt =
-        |v: Option<f64>, scale: f64, unit: &str| v.map_or("-".to_string(), |v| format!("± {:.1e}{unit}", v * scale));
-    let _ = writeln!(
-        out.text,
-        "  numerical error (the record again at dt/2 = {}, Richardson, {:.1} s): free decay f1 {}, ζ {}, \
-         spectrum peak ± {:.1e} Hz, peak |u_z| ± {:.1e} m",
-        plan::seconds_text(e.refined_dt_s),
-        e.seconds,
-        opt(e.decay_frequency_hz, 1.0, " Hz"),
-        opt(e.decay_zeta, 100.0, " points"),
-        e.peak_frequency_hz,
-        e.peak_abs_uz_m
-    );
-    match mesh {
-        Some(m) => {
-            let _ = writeln!(
-                out.text,
-                "  mesh error of f1 (the modes' convergence meshes{}): ± {:.2e} Hz",
-                m.observed_order
-                    .map_or(", no steady order: twice the larger change".to_string(), |p| format!(
-                        ", observed order {p:.2}"
-                    )),
-                m.f1_hz
-            );
-        }
-        None => {
-            let _ = writeln!(
-                out.text,
-                "  mesh error of f1: not estimated (a `modes` analysis with `convergence = true` before this one gives it)"
-            );
-        }
-    }
-    if let Some(entry) = out.summary.get_mut(label).and_then(|v| v.as_object_mut()) {
-        entry.insert("numerical_error".into(), json!(e));
-        entry.insert("mesh_error".into(), json!(mesh));
-    }
 }
 
 /// The receptance on the soil (the model rebuilt with free footing bases), with the fixed-base
@@ -938,74 +590,34 @@ fn soil_receptance(
 }
 
 /// The fixed-base and soil receptances side by side: the paper's frequency shift and damping.
-fn ssi_comparison(label: &str, fixed: &receptance::Receptance, soil: &receptance::Receptance, out: &mut RunOutput) {
-    let (f0, f1) = (fixed.identified.decay_frequency, soil.identified.decay_frequency);
-    let (z0, z1) = (fixed.identified.decay_zeta, soil.identified.decay_zeta);
-    let t = &mut out.text;
-    let _ = writeln!(t, "\nanalysis {label}: soil-structure interaction (free decay)");
-    let opt = |v: Option<f64>, scale: f64| v.map_or("-".to_string(), |v| format!("{:.3}", v * scale));
-    let _ = writeln!(
-        t,
-        "  f1     fixed base {} Hz   on the soil {} Hz",
-        opt(f0, 1.0),
-        opt(f1, 1.0)
-    );
-    if let (Some(a), Some(b)) = (f0, f1) {
-        let _ = writeln!(t, "  shift  {:+.3} Hz ({:+.2} %)", b - a, 100.0 * (b - a) / a);
+fn ssi_comparison(fixed: &receptance::Receptance, soil: &receptance::Receptance) -> SsiComparison {
+    SsiComparison {
+        fixed_f1_hz: fixed.identified.decay_frequency,
+        soil_f1_hz: soil.identified.decay_frequency,
+        fixed_zeta: fixed.identified.decay_zeta,
+        soil_zeta: soil.identified.decay_zeta,
+        fixed_peak_m: fixed.first_peak().unwrap_or(0.0),
+        soil_peak_m: soil.first_peak().unwrap_or(0.0),
     }
-    let _ = writeln!(
-        t,
-        "  ζ      fixed base {} %   on the soil {} %",
-        opt(z0, 100.0),
-        opt(z1, 100.0)
-    );
-    let peak = |r: &receptance::Receptance| {
-        r.histories
-            .first()
-            .map_or(0.0, |(_, h)| h.iter().fold(0.0f64, |m, v| m.max(v.abs())))
-    };
-    let _ = writeln!(
-        t,
-        "  peak   fixed base {:.4e} m   on the soil {:.4e} m",
-        peak(fixed),
-        peak(soil)
-    );
-    out.summary.insert(
-        format!("{label}-ssi"),
-        json!({
-            "kind": "soil-structure interaction",
-            "fixed_f1_hz": f0,
-            "soil_f1_hz": f1,
-            "fixed_zeta": z0,
-            "soil_zeta": z1,
-        }),
-    );
 }
 
 /// `modes` with the soil: the fixed-base modes stand; the first mode's frequency and damping on
 /// the soil are identified from a receptance (the case's own on the soil if it has one, else the
 /// paper's: −1 N on both rails at midspan for 0.045 s, 1 s at 1 ms).
-#[allow(clippy::too_many_arguments)]
 fn modes_on_soil(
     case: &Case,
-    label: &str,
     a: &modal::Assembled,
     s: &modal::ModalSolution,
     fit: &modal::DampingFit,
     cache: &mut soil::SoilCache,
     log: &mut dyn FnMut(&str),
-    out: &mut RunOutput,
-) -> Result<(), AnalysisError> {
+) -> Result<ModesOnSoil, AnalysisError> {
     let own = case
         .analyses
         .iter()
         .any(|x| matches!(x, Analysis::Receptance { soil, .. } if *soil != SoilSetting::Off));
     if own {
-        let _ = writeln!(
-            out.text,
-            "  on the soil: the first mode's frequency and damping are identified by the receptance on the soil (below)"
-        );
-        return Ok(());
+        return Ok(ModesOnSoil::ByReceptance);
     }
     let point = crate::case::Point {
         name: "deck.midspan".into(),
@@ -1028,8 +640,7 @@ fn modes_on_soil(
         None,
     )?;
     let soil = soil_receptance(case, &reference, fit, run, std::slice::from_ref(&point), cache, log)?;
-    ssi_comparison(label, &fixed, &soil, out);
-    Ok(())
+    Ok(ModesOnSoil::Compared(ssi_comparison(&fixed, &soil)))
 }
 
 #[cfg(test)]

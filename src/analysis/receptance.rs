@@ -57,7 +57,7 @@ pub struct ModalReference {
 }
 
 /// A receptance result.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize)]
 pub struct Receptance {
     pub time: Vec<f64>,
     /// Force on each rail, N.
@@ -83,6 +83,31 @@ pub struct SoilSize {
     pub beta: f64,
     pub lags: usize,
     pub lag_bytes: usize,
+}
+
+impl Receptance {
+    /// The largest |u_z| of the first point's record, m.
+    pub fn first_peak(&self) -> Option<f64> {
+        self.histories
+            .first()
+            .map(|(_, h)| h.iter().fold(0.0f64, |m, v| m.max(v.abs())))
+    }
+
+    /// Why the free decay gave no f1 and ζ, when it did not: the record is too short for three
+    /// peaks after the pulse and the low-pass filter's settling at both ends
+    /// (`signal::identify::free_decay_filtered`, cutoff 1.5 f1), and how long it should be.
+    pub fn decay_note(&self) -> Option<String> {
+        let needed = self.pulse
+            + (2.0 * crate::signal::identify::FREE_DECAY_FILTER_SETTLING / 1.5 + 2.0) / self.reference.frequency;
+        self.identified.decay_frequency.is_none().then(|| {
+            format!(
+                "the record is too short for the free-decay fit of f1 and ζ: it needs about {:.2} s (three periods of f1 after \
+                 the pulse and the filter's settling at both ends); make `duration` {:.2} s or longer",
+                needed - self.pulse,
+                needed.max(self.time.last().copied().unwrap_or(0.0))
+            )
+        })
+    }
 }
 
 /// The modal values of deck mode 1 of an assembled (fixed-base) model: frequency, Rayleigh ζ and

@@ -360,7 +360,7 @@ pub struct Unevenness {
 }
 
 /// The surface an output point lies on.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 pub enum Surface {
     Deck,
     LeftRail,
@@ -369,7 +369,7 @@ pub enum Surface {
 }
 
 /// An output point.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Point {
     pub name: String,
     /// Along the track from the first bearing line, m.

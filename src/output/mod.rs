@@ -14,6 +14,7 @@ pub mod csv;
 pub mod dir;
 mod mesh_picture;
 mod plot;
+pub mod report;
 pub mod show;
 pub mod svg;
 pub mod vtu;

@@ -12,7 +12,7 @@ use rustfft::FftPlanner;
 use rustfft::num_complex::Complex64;
 
 /// One-sided amplitude spectrum |U(f)| of a history.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Spectrum {
     /// Frequencies f_k = k/(NΔt), k = 0..=N/2, in Hz, evenly spaced from 0.
     pub frequency: Vec<f64>,
