@@ -99,13 +99,25 @@ pub fn checks(_settings: Settings) -> Vec<Check> {
     out
 }
 
-/// Every check of the family: they take milliseconds, so they are timed together.
+/// Every check of the family: they take milliseconds, so they are timed together. The groups
+/// run in the order of the report.
 fn all(out: &mut Vec<Check>) {
     let paper = paper_train();
     let bogie = test_bogie();
     let car = single_car(&bogie);
+    matrices(out, &paper, &car, &bogie);
+    statics(out, &paper);
+    single_car_frequencies(out, &car, &bogie);
+    transmissibility(out, &bogie);
+    articulation(out, &paper);
+    hslm_a_layouts(out);
+    paper_layout(out);
+}
 
-    // --- Matrices.
+/// The matrices of the paper's train and of a single car: symmetric, a positive definite mass,
+/// the rigid modes of the free train and of the train on a rigid track, and the bogie block
+/// against the paper's Eq. 8.
+fn matrices(out: &mut Vec<Check>, paper: &Multibody, car: &Multibody, bogie: &BogieType) {
     let worst = [
         &paper.mass,
         &paper.stiffness,
@@ -142,7 +154,7 @@ fn all(out: &mut Vec<Check>) {
     ));
 
     // Free train: K's null space.
-    for (name, mb) in [("paper_hst", &paper), ("single_car", &car)] {
+    for (name, mb) in [("paper_hst", paper), ("single_car", car)] {
         let e = eigenvalues(&mb.stiffness);
         let scale = e.last().copied().unwrap_or(1.0);
         let zero = e.iter().filter(|x| x.abs() <= 1e-10 * scale).count();
@@ -207,9 +219,12 @@ fn all(out: &mut Vec<Check>) {
             "same arithmetic, round-off only",
         ));
     }
+}
 
-    // --- Statics.
-    let statics = dynamics::statics(&paper).expect("paper statics");
+/// The static axle loads of the paper's train: their sum against its weight, and three axles
+/// against the lever rule.
+fn statics(out: &mut Vec<Check>, paper: &Multibody) {
+    let statics = dynamics::statics(paper).expect("paper statics");
     let total_load: f64 = statics.axle_loads.iter().sum();
     let t = tr::build(&TrainSpec::Library("paper_hst".into())).expect("builds");
     let weight = t.total_mass() * GRAVITY;
@@ -244,250 +259,255 @@ fn all(out: &mut Vec<Check>) {
             "statically determinate: the solve must reproduce the hand value to round-off",
         ));
     }
+}
 
-    // --- Frequencies of one car on two bogies, wheels held (closed-form two-level systems).
-    {
-        let (mc, jc, l) = (24000.0, 1.48e6, 18.7 / 2.0);
-        let (mb_, jb, k1, k2, lw) = (
-            bogie.mass,
-            bogie.pitch_inertia,
-            bogie.k1,
-            bogie.k2,
-            bogie.wheelbase / 2.0,
-        );
-        // Bounce: body on 2k2 over both bogies (2M_b) on 4k1.
-        let (b1, b2) = two_dof_roots(
-            [[2.0 * k2, -2.0 * k2], [-2.0 * k2, 2.0 * k2 + 4.0 * k1]],
-            [mc, 2.0 * mb_],
-        );
-        // Pitch: body θ with bogies in antiphase y: K = [[2k2 l², −2k2 l], [−2k2 l, 2k2 + 4k1]], M = (J_c, 2M_b).
-        let (p1, p2) = two_dof_roots(
-            [[2.0 * k2 * l * l, -2.0 * k2 * l], [-2.0 * k2 * l, 2.0 * k2 + 4.0 * k1]],
-            [jc, 2.0 * mb_],
-        );
-        let bogie_pitch = (2.0 * k1 * lw * lw / jb).sqrt() / TWO_PI;
-        let f = |x: f64| x.sqrt() / TWO_PI;
-        let body_bounce = frequencies_of(&car, Support::FixedWheels, dynamics::ModeKind::BodyBounce);
-        let body_pitch = frequencies_of(&car, Support::FixedWheels, dynamics::ModeKind::BodyPitch);
-        let bogie_bounce = frequencies_of(&car, Support::FixedWheels, dynamics::ModeKind::BogieBounce);
-        let bogie_pitches = frequencies_of(&car, Support::FixedWheels, dynamics::ModeKind::BogiePitch);
-        let mode = |f: &Result<Vec<f64>, NotRun>, pick: &dyn Fn(&[f64]) -> Option<f64>, name: &str| {
-            f.clone()
-                .and_then(|f| pick(&f).step(&format!("finding the {name} mode")))
-        };
-        let first = |f: &[f64]| f.first().copied();
-        let near = |x: f64| move |f: &[f64]| closest(f, x);
-        let cases = [
-            (
-                "body_bounce",
-                mode(&body_bounce, &first, "body bounce"),
-                f(b1),
-                "M_c on 2k2 over 2M_b on 4k1: lower root",
-            ),
-            (
-                "body_pitch",
-                mode(&body_pitch, &first, "body pitch"),
-                f(p1),
-                "J_c on 2k2 l_c² over bogies in antiphase: lower root",
-            ),
-            (
-                "bogie_bounce_in_phase",
-                mode(&bogie_bounce, &near(f(b2)), "bogie bounce"),
-                f(b2),
-                "the same system: upper root",
-            ),
-            (
-                "bogie_bounce_antiphase",
-                mode(&bogie_bounce, &near(f(p2)), "bogie bounce"),
-                f(p2),
-                "the pitch system: upper root",
-            ),
-            (
-                "bogie_pitch",
-                mode(&bogie_pitches, &first, "bogie pitch"),
-                bogie_pitch,
-                "√(2 k1 l_w² / J_b): decoupled, the secondary acts at the bogie centre",
-            ),
-        ];
-        for (name, computed, expected, how) in cases {
-            let id = format!("train.single_car_{name}");
-            let what = format!("{name} frequency of one Table 1 passenger car on two bogies, wheels held");
-            out.push(or_failed(&id, &what, computed, |computed| {
-                check(
-                    &id,
-                    &what,
-                    &format!("closed form, two-level car: {how}"),
-                    computed,
-                    expected,
-                    "Hz",
-                    Measure::Relative,
-                    1e-9,
-                    "symmetric car: bounce and pitch decouple exactly into 2-DOF systems; eigen solver round-off",
-                )
-            }));
-        }
-        // Wheelset hop on the Hertz springs: √((2k_H + k1)/M_w), the bogie nearly still.
-        let hop = frequencies_of(
-            &car,
-            Support::ContactSpring(2.0 * PAPER_HERTZ_STIFFNESS),
-            dynamics::ModeKind::Wheelset,
-        );
-        let estimate = ((2.0 * PAPER_HERTZ_STIFFNESS + k1) / bogie.wheelset_mass).sqrt() / TWO_PI;
-        let id = "train.single_car_wheelset_hop";
-        let what = "lowest wheelset-hop frequency of one car on contact springs 2k_H = 2.8e9 N/m per axle";
-        out.push(or_failed(id, what, mode(&hop, &first, "wheelset hop"), |hop| {
+/// Frequencies of one car on two bogies, wheels held, against closed-form two-level systems, and
+/// its wheelset hop on the contact springs.
+fn single_car_frequencies(out: &mut Vec<Check>, car: &Multibody, bogie: &BogieType) {
+    let (mc, jc, l) = (24000.0, 1.48e6, 18.7 / 2.0);
+    let (mb_, jb, k1, k2, lw) = (
+        bogie.mass,
+        bogie.pitch_inertia,
+        bogie.k1,
+        bogie.k2,
+        bogie.wheelbase / 2.0,
+    );
+    // Bounce: body on 2k2 over both bogies (2M_b) on 4k1.
+    let (b1, b2) = two_dof_roots(
+        [[2.0 * k2, -2.0 * k2], [-2.0 * k2, 2.0 * k2 + 4.0 * k1]],
+        [mc, 2.0 * mb_],
+    );
+    // Pitch: body θ with bogies in antiphase y: K = [[2k2 l², −2k2 l], [−2k2 l, 2k2 + 4k1]], M = (J_c, 2M_b).
+    let (p1, p2) = two_dof_roots(
+        [[2.0 * k2 * l * l, -2.0 * k2 * l], [-2.0 * k2 * l, 2.0 * k2 + 4.0 * k1]],
+        [jc, 2.0 * mb_],
+    );
+    let bogie_pitch = (2.0 * k1 * lw * lw / jb).sqrt() / TWO_PI;
+    let f = |x: f64| x.sqrt() / TWO_PI;
+    let body_bounce = frequencies_of(car, Support::FixedWheels, dynamics::ModeKind::BodyBounce);
+    let body_pitch = frequencies_of(car, Support::FixedWheels, dynamics::ModeKind::BodyPitch);
+    let bogie_bounce = frequencies_of(car, Support::FixedWheels, dynamics::ModeKind::BogieBounce);
+    let bogie_pitches = frequencies_of(car, Support::FixedWheels, dynamics::ModeKind::BogiePitch);
+    let mode = |f: &Result<Vec<f64>, NotRun>, pick: &dyn Fn(&[f64]) -> Option<f64>, name: &str| {
+        f.clone()
+            .and_then(|f| pick(&f).step(&format!("finding the {name} mode")))
+    };
+    let first = |f: &[f64]| f.first().copied();
+    let near = |x: f64| move |f: &[f64]| closest(f, x);
+    let cases = [
+        (
+            "body_bounce",
+            mode(&body_bounce, &first, "body bounce"),
+            f(b1),
+            "M_c on 2k2 over 2M_b on 4k1: lower root",
+        ),
+        (
+            "body_pitch",
+            mode(&body_pitch, &first, "body pitch"),
+            f(p1),
+            "J_c on 2k2 l_c² over bogies in antiphase: lower root",
+        ),
+        (
+            "bogie_bounce_in_phase",
+            mode(&bogie_bounce, &near(f(b2)), "bogie bounce"),
+            f(b2),
+            "the same system: upper root",
+        ),
+        (
+            "bogie_bounce_antiphase",
+            mode(&bogie_bounce, &near(f(p2)), "bogie bounce"),
+            f(p2),
+            "the pitch system: upper root",
+        ),
+        (
+            "bogie_pitch",
+            mode(&bogie_pitches, &first, "bogie pitch"),
+            bogie_pitch,
+            "√(2 k1 l_w² / J_b): decoupled, the secondary acts at the bogie centre",
+        ),
+    ];
+    for (name, computed, expected, how) in cases {
+        let id = format!("train.single_car_{name}");
+        let what = format!("{name} frequency of one Table 1 passenger car on two bogies, wheels held");
+        out.push(or_failed(&id, &what, computed, |computed| {
             check(
-                id,
-                what,
-                "√((2k_H + k1)/M_w), a wheelset between the rail and a still bogie",
-                hop,
-                estimate,
+                &id,
+                &what,
+                &format!("closed form, two-level car: {how}"),
+                computed,
+                expected,
                 "Hz",
                 Measure::Relative,
-                5e-3,
-                "the bogie moves by about k1/2k_H = 5e-4 of the wheel: the estimate is good to that order",
+                1e-9,
+                "symmetric car: bounce and pitch decouple exactly into 2-DOF systems; eigen solver round-off",
             )
         }));
     }
-
-    // --- Transmissibility against the single-DOF closed form.
-    {
-        // A car whose primary is rigid (k1 huge) and bogies light: body bounce on 2k2, 2c2 over the wheels.
-        let stiff = BogieType {
-            k1: 1e13,
-            c1: 0.0,
-            mass: 1.0,
-            pitch_inertia: 1.0,
-            ..bogie.clone()
-        };
-        let mb = single_car(&stiff);
-        // The bogies ride with the wheels on the rigid primary: the sprung mass is the body's.
-        let (m, k, c) = (24000.0, 2.0 * stiff.k2, 2.0 * stiff.c2);
-        let sdof = |f: f64| {
-            let w = TWO_PI * f;
-            ((k * k + (c * w).powi(2)) / ((k - m * w * w).powi(2) + (c * w).powi(2))).sqrt()
-        };
-        let freqs = [0.3, 0.8, 0.9, 1.2, 2.0, 5.0, 20.0];
-        // A failed or short transmissibility fails with its reason (an empty one would give 0); a
-        // NaN value gives NaN ([`nan_max`]), which fails.
-        let id = "train.transmissibility_sdof";
-        let what = "body transmissibility of a car on a rigid primary at 0.3-20 Hz";
-        let err = dynamics::transmissibility(&mb, 0, 0, &freqs)
-            .step("the transmissibility")
-            .and_then(|t| {
-                if t.len() != freqs.len() {
-                    return Err(NotRun(format!(
-                        "the transmissibility has {} of {} frequencies",
-                        t.len(),
-                        freqs.len()
-                    )));
-                }
-                Ok(t.iter()
-                    .map(|x| (x.body - sdof(x.frequency)).abs() / sdof(x.frequency))
-                    .fold(0.0, nan_max))
-            });
-        out.push(or_failed(id, what, err, |err| check(
+    // Wheelset hop on the Hertz springs: √((2k_H + k1)/M_w), the bogie nearly still.
+    let hop = frequencies_of(
+        car,
+        Support::ContactSpring(2.0 * PAPER_HERTZ_STIFFNESS),
+        dynamics::ModeKind::Wheelset,
+    );
+    let estimate = ((2.0 * PAPER_HERTZ_STIFFNESS + k1) / bogie.wheelset_mass).sqrt() / TWO_PI;
+    let id = "train.single_car_wheelset_hop";
+    let what = "lowest wheelset-hop frequency of one car on contact springs 2k_H = 2.8e9 N/m per axle";
+    out.push(or_failed(id, what, mode(&hop, &first, "wheelset hop"), |hop| {
+        check(
             id,
             what,
-            "single-DOF base excitation, √((k² + (cω)²)/((k − mω²)² + (cω)²)), k = 2k2, c = 2c2, m = M_c",
-            err,
-            0.0,
-            "",
-            Measure::Absolute,
-            1e-6,
-            "max relative difference; the primary's flexibility (k2/k1 ≈ 1e-7) and the bogie pitch coupling are negligible",
-        )));
-        let fn_ = (k / m).sqrt() / TWO_PI;
-        let iso = dynamics::isolation_frequency(
-            |f| dynamics::transmissibility(&mb, 0, 0, &[f]).and_then(|v| v.first().map(|x| x.body)),
-            0.05,
-            50.0,
-        );
-        out.push(check(
-            "train.isolation_frequency_sdof",
-            "frequency above which the body is isolated (|T| < 1), rigid primary",
-            "√2 · f_n for a single DOF, at any damping",
-            iso.unwrap_or(f64::NAN),
-            2f64.sqrt() * fn_,
+            "√((2k_H + k1)/M_w), a wheelset between the rail and a still bogie",
+            hop,
+            estimate,
             "Hz",
             Measure::Relative,
-            1e-6,
-            "bisection to 1e-12 and the negligible primary flexibility",
-        ));
-    }
+            5e-3,
+            "the bogie moves by about k1/2k_H = 5e-4 of the wheel: the estimate is good to that order",
+        )
+    }));
+}
 
-    // --- Articulation: rigid motions of the whole train stretch no spring; L B = I.
-    {
-        let n = paper.dof_count();
-        let nb = paper.bogie_count();
-        let mut worst: f64 = 0.0;
-        for (a, b) in [(1.0, 0.0), (0.0, 1e-3)] {
-            // u(s) = a + b (s − 100 m): bounce and pitch of the whole train.
-            let mut q = DVector::zeros(n);
-            for (k, bog) in paper.layout.bogies.iter().enumerate() {
-                let u = |s: f64| a + b * (s - 100.0);
-                q[k] = u(bog.centre);
-                let xb = paper.bogie_index(k);
-                q[xb] = u(bog.centre);
-                q[xb + 1] = b;
-                let half = bog.kind.wheelbase / 2.0;
-                q[xb + 2] = u(bog.centre - half);
-                q[xb + 3] = u(bog.centre + half);
+/// The body transmissibility and isolation frequency of a car on a rigid primary against the
+/// single-degree-of-freedom closed form.
+fn transmissibility(out: &mut Vec<Check>, bogie: &BogieType) {
+    // A car whose primary is rigid (k1 huge) and bogies light: body bounce on 2k2, 2c2 over the wheels.
+    let stiff = BogieType {
+        k1: 1e13,
+        c1: 0.0,
+        mass: 1.0,
+        pitch_inertia: 1.0,
+        ..bogie.clone()
+    };
+    let mb = single_car(&stiff);
+    // The bogies ride with the wheels on the rigid primary: the sprung mass is the body's.
+    let (m, k, c) = (24000.0, 2.0 * stiff.k2, 2.0 * stiff.c2);
+    let sdof = |f: f64| {
+        let w = TWO_PI * f;
+        ((k * k + (c * w).powi(2)) / ((k - m * w * w).powi(2) + (c * w).powi(2))).sqrt()
+    };
+    let freqs = [0.3, 0.8, 0.9, 1.2, 2.0, 5.0, 20.0];
+    // A failed or short transmissibility fails with its reason (an empty one would give 0); a
+    // NaN value gives NaN ([`nan_max`]), which fails.
+    let id = "train.transmissibility_sdof";
+    let what = "body transmissibility of a car on a rigid primary at 0.3-20 Hz";
+    let err = dynamics::transmissibility(&mb, 0, 0, &freqs)
+        .step("the transmissibility")
+        .and_then(|t| {
+            if t.len() != freqs.len() {
+                return Err(NotRun(format!(
+                    "the transmissibility has {} of {} frequencies",
+                    t.len(),
+                    freqs.len()
+                )));
             }
-            let force = &paper.stiffness * &q;
-            let scale = max_abs_nan(paper.stiffness.iter()) * max_abs_nan(q.iter());
-            worst = nan_max(worst, max_abs_nan(force.iter()) / scale);
-        }
-        out.push(check(
-            "train.articulation_rigid_motion",
-            "a rigid bounce and pitch of the whole articulated train produce no spring force",
-            "kinematics: a rigid motion stretches no suspension (Eqs. 10-12)",
-            worst,
-            0.0,
-            "",
-            Measure::Absolute,
-            1e-14,
-            "max |K q| / (max |K| max |q|), round-off",
-        ));
-        let lb = paper.l_matrix() * paper.body_map();
-        let err = max_abs_nan((lb - DMatrix::identity(nb, nb)).iter());
-        out.push(check(
-            "train.articulation_l_matrix",
-            "the paper's L (attachment points from car coordinates, Eq. 12) inverts the body map B",
-            "each shared attachment point is the same seen from both cars (Eq. 10)",
-            err,
-            0.0,
-            "",
-            Measure::Absolute,
-            1e-14,
-            "round-off",
-        ));
-        // Both cars at each articulation see the same point: the rear of car i and the front
-        // of car i + 1, from c = B z with z random.
-        let z = DVector::from_fn(nb, |i, _| ((i * 7919) % 13) as f64 * 1e-3);
-        let c = paper.body_map() * &z;
-        let mut mismatch: f64 = 0.0;
-        for (i, car) in paper.layout.cars.iter().enumerate() {
-            let (x, phi, l) = (c[2 * i], c[2 * i + 1], car.half_bogie_distance);
-            mismatch = nan_max(
-                nan_max(mismatch, (x - l * phi - z[car.front_bogie]).abs()),
-                (x + l * phi - z[car.rear_bogie]).abs(),
-            );
-        }
-        out.push(check(
-            "train.articulation_shared_points",
-            "each car's two support points (Eq. 10 from its bounce and pitch) are the shared attachment points",
-            "Eq. 10: x_bc = x_c ∓ l_c φ_c",
-            mismatch,
-            0.0,
-            "m",
-            Measure::Absolute,
-            1e-15,
-            "round-off on millimetre displacements",
-        ));
-    }
+            Ok(t.iter()
+                .map(|x| (x.body - sdof(x.frequency)).abs() / sdof(x.frequency))
+                .fold(0.0, nan_max))
+        });
+    out.push(or_failed(id, what, err, |err| check(
+        id,
+        what,
+        "single-DOF base excitation, √((k² + (cω)²)/((k − mω²)² + (cω)²)), k = 2k2, c = 2c2, m = M_c",
+        err,
+        0.0,
+        "",
+        Measure::Absolute,
+        1e-6,
+        "max relative difference; the primary's flexibility (k2/k1 ≈ 1e-7) and the bogie pitch coupling are negligible",
+    )));
+    let fn_ = (k / m).sqrt() / TWO_PI;
+    let iso = dynamics::isolation_frequency(
+        |f| dynamics::transmissibility(&mb, 0, 0, &[f]).and_then(|v| v.first().map(|x| x.body)),
+        0.05,
+        50.0,
+    );
+    out.push(check(
+        "train.isolation_frequency_sdof",
+        "frequency above which the body is isolated (|T| < 1), rigid primary",
+        "√2 · f_n for a single DOF, at any damping",
+        iso.unwrap_or(f64::NAN),
+        2f64.sqrt() * fn_,
+        "Hz",
+        Measure::Relative,
+        1e-6,
+        "bisection to 1e-12 and the negligible primary flexibility",
+    ));
+}
 
-    // --- HSLM-A layouts against the Annex E rule.
+/// The articulation: rigid motions of the whole train stretch no spring, L B = I, and both cars
+/// at an articulation see the same point.
+fn articulation(out: &mut Vec<Check>, paper: &Multibody) {
+    let n = paper.dof_count();
+    let nb = paper.bogie_count();
+    let mut worst: f64 = 0.0;
+    for (a, b) in [(1.0, 0.0), (0.0, 1e-3)] {
+        // u(s) = a + b (s − 100 m): bounce and pitch of the whole train.
+        let mut q = DVector::zeros(n);
+        for (k, bog) in paper.layout.bogies.iter().enumerate() {
+            let u = |s: f64| a + b * (s - 100.0);
+            q[k] = u(bog.centre);
+            let xb = paper.bogie_index(k);
+            q[xb] = u(bog.centre);
+            q[xb + 1] = b;
+            let half = bog.kind.wheelbase / 2.0;
+            q[xb + 2] = u(bog.centre - half);
+            q[xb + 3] = u(bog.centre + half);
+        }
+        let force = &paper.stiffness * &q;
+        let scale = max_abs_nan(paper.stiffness.iter()) * max_abs_nan(q.iter());
+        worst = nan_max(worst, max_abs_nan(force.iter()) / scale);
+    }
+    out.push(check(
+        "train.articulation_rigid_motion",
+        "a rigid bounce and pitch of the whole articulated train produce no spring force",
+        "kinematics: a rigid motion stretches no suspension (Eqs. 10-12)",
+        worst,
+        0.0,
+        "",
+        Measure::Absolute,
+        1e-14,
+        "max |K q| / (max |K| max |q|), round-off",
+    ));
+    let lb = paper.l_matrix() * paper.body_map();
+    let err = max_abs_nan((lb - DMatrix::identity(nb, nb)).iter());
+    out.push(check(
+        "train.articulation_l_matrix",
+        "the paper's L (attachment points from car coordinates, Eq. 12) inverts the body map B",
+        "each shared attachment point is the same seen from both cars (Eq. 10)",
+        err,
+        0.0,
+        "",
+        Measure::Absolute,
+        1e-14,
+        "round-off",
+    ));
+    // Both cars at each articulation see the same point: the rear of car i and the front
+    // of car i + 1, from c = B z with z random.
+    let z = DVector::from_fn(nb, |i, _| ((i * 7919) % 13) as f64 * 1e-3);
+    let c = paper.body_map() * &z;
+    let mut mismatch: f64 = 0.0;
+    for (i, car) in paper.layout.cars.iter().enumerate() {
+        let (x, phi, l) = (c[2 * i], c[2 * i + 1], car.half_bogie_distance);
+        mismatch = nan_max(
+            nan_max(mismatch, (x - l * phi - z[car.front_bogie]).abs()),
+            (x + l * phi - z[car.rear_bogie]).abs(),
+        );
+    }
+    out.push(check(
+        "train.articulation_shared_points",
+        "each car's two support points (Eq. 10 from its bounce and pitch) are the shared attachment points",
+        "Eq. 10: x_bc = x_c ∓ l_c φ_c",
+        mismatch,
+        0.0,
+        "m",
+        Measure::Absolute,
+        1e-15,
+        "round-off on millimetre displacements",
+    ));
+}
+
+/// The HSLM-A axle layouts against the EN 1991-2 Annex E rule and the published length of A1.
+fn hslm_a_layouts(out: &mut Vec<Check>) {
     for (i, &(n, d_coach, d_axle, _)) in HSLM_A.iter().enumerate() {
         let name = format!("hslm_a{}", i + 1);
         let x = library::hslm_a_positions(i + 1);
@@ -548,35 +568,35 @@ fn all(out: &mut Vec<Check>) {
         1e-9,
         "round-off",
     ));
+}
 
-    // --- The paper's axle layout of shared/references.md §1.
-    {
-        let t = tr::build(&TrainSpec::Library("paper_hst".into())).expect("builds");
-        let s: Vec<f64> = t.axles.iter().map(|a| a.position).collect();
-        let expected = [0.0, 3.0, 14.0, 17.0, 21.215, 24.215];
-        let err = s.iter().zip(expected).map(|(a, b)| (a - b).abs()).fold(0.0, nan_max)
-            + (s.last().copied().unwrap_or(f64::NAN) - 195.03).abs();
-        out.push(check(
-            "train.paper_hst_layout",
-            "first six axles and the last one of paper_hst",
-            "shared/references.md §1: 0, 3, 14, 17, 21.215, 24.215 … 195.03 m",
-            err,
-            0.0,
-            "m",
-            Measure::Absolute,
-            1e-9,
-            "round-off of summed lengths",
-        ));
-        out.push(check(
-            "train.paper_hst_axle_count",
-            "axles of paper_hst",
-            "Thalys: 13 bogies, 26 axles (shared/references.md §1)",
-            s.len() as f64,
-            26.0,
-            "",
-            Measure::Exact,
-            0.0,
-            "a count",
-        ));
-    }
+/// The paper's axle layout of shared/references.md §1.
+fn paper_layout(out: &mut Vec<Check>) {
+    let t = tr::build(&TrainSpec::Library("paper_hst".into())).expect("builds");
+    let s: Vec<f64> = t.axles.iter().map(|a| a.position).collect();
+    let expected = [0.0, 3.0, 14.0, 17.0, 21.215, 24.215];
+    let err = s.iter().zip(expected).map(|(a, b)| (a - b).abs()).fold(0.0, nan_max)
+        + (s.last().copied().unwrap_or(f64::NAN) - 195.03).abs();
+    out.push(check(
+        "train.paper_hst_layout",
+        "first six axles and the last one of paper_hst",
+        "shared/references.md §1: 0, 3, 14, 17, 21.215, 24.215 … 195.03 m",
+        err,
+        0.0,
+        "m",
+        Measure::Absolute,
+        1e-9,
+        "round-off of summed lengths",
+    ));
+    out.push(check(
+        "train.paper_hst_axle_count",
+        "axles of paper_hst",
+        "Thalys: 13 bogies, 26 axles (shared/references.md §1)",
+        s.len() as f64,
+        26.0,
+        "",
+        Measure::Exact,
+        0.0,
+        "a count",
+    ));
 }
