@@ -952,6 +952,56 @@ fn bridge(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
     let modal = Prepared::new(&a, &modes, &fit, &tr, &options, Solver::Modal { cutoff: 100.0 })
         .step("the reduced path's set-up")?;
     let cutoff = acceleration_cutoff(&modes);
+    let on = OnBridge {
+        case: &case,
+        options: &options,
+        a: &a,
+        modes: &modes,
+        fit: &fit,
+        tr: &tr,
+        f1,
+        v12,
+        full: &full,
+        modal: &modal,
+        cutoff,
+    };
+    modal_against_full(out, &on);
+    hslm_modal_against_full(out, &on);
+    fig9_passing_frequencies(out, &on);
+    sweep_peak(out, &on);
+    Ok(())
+}
+
+/// The paper's track-bridge with both paths prepared: what the checks of [`bridge`] share.
+struct OnBridge<'a, 'p> {
+    case: &'a Case,
+    options: &'a PassageOptions,
+    a: &'a Assembled,
+    modes: &'a ModalSolution,
+    fit: &'a DampingFit,
+    tr: &'a Train,
+    /// The first deck mode's frequency, Hz.
+    f1: f64,
+    /// The paper's V_1,2 = f1 d / 2 (Eq. 19), m/s.
+    v12: f64,
+    full: &'a Prepared<'p>,
+    modal: &'a Prepared<'p>,
+    /// The upper frequency of the acceleration band, Hz.
+    cutoff: f64,
+}
+
+/// The reduced path against the full one, multibody train on a smooth track, at V_1,2 and at
+/// 0.8 V_1,2.
+fn modal_against_full(out: &mut Vec<Check>, on: &OnBridge) {
+    let OnBridge {
+        options,
+        a,
+        v12,
+        full,
+        modal,
+        cutoff,
+        ..
+    } = *on;
     for (name, v) in [("resonance", v12), ("away", 0.8 * v12)] {
         let id = format!("passage.modal_vs_full_{name}");
         let (rf, rm) = match (full.run(v, None), modal.run(v, None)) {
@@ -979,6 +1029,20 @@ fn bridge(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
             "the issue's requirement for the reduced path (2 %); measured 0.0-0.1 % on the paper case at 60, 80 and 87.9 m/s",
         ));
     }
+}
+
+/// The EN 1991-2 check's passages, an HSLM-A train as moving forces at resonance: the reduced
+/// path against the full one.
+fn hslm_modal_against_full(out: &mut Vec<Check>, on: &OnBridge) {
+    let OnBridge {
+        options,
+        a,
+        f1,
+        full,
+        modal,
+        cutoff,
+        ..
+    } = *on;
     // The EN 1991-2 check's passages: an HSLM-A train (400 m, 50 axles) as moving forces at
     // f1·D/2 on both paths, as `analysis eurocode` runs them (another vehicle on the prepared
     // model, its own number of steps).
@@ -1016,6 +1080,12 @@ fn bridge(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
         ));
         Ok(())
     });
+}
+
+/// Paper Fig. 9: the transmitted load of the moving forces against the multibody train at the
+/// bogie and axle passing frequencies, and their difference above 63 Hz.
+fn fig9_passing_frequencies(out: &mut Vec<Check>, on: &OnBridge) {
+    let OnBridge { case, a, tr, modal, .. } = *on;
     // Fig. 9: the load passing one sleeper bay at midspan, moving forces against the multibody
     // train, at 80 m/s with unevenness.
     let profile = case.unevenness.as_ref().map(Profile::new);
@@ -1023,7 +1093,7 @@ fn bridge(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
     recorded(out, &FIG9, |out| {
         let mb = modal.run(v, profile.as_ref()).step("the multibody passage")?;
         let (fv, fs) = modal
-            .other_level(&tr, VehicleModel::Force)
+            .other_level(tr, VehicleModel::Force)
             .step("the train's moving forces")?;
         let mf = modal
             .run_vehicle(&fv, &fs, &[], v, None)
@@ -1115,6 +1185,21 @@ fn bridge(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
         }
         Ok(())
     });
+}
+
+/// The speed of the sweep's peak near V_1,2 against modal superposition.
+fn sweep_peak(out: &mut Vec<Check>, on: &OnBridge) {
+    let OnBridge {
+        options,
+        a,
+        modes,
+        fit,
+        tr,
+        f1,
+        v12,
+        modal,
+        ..
+    } = *on;
     // The sweep's peak near V_1,2.
     let step = 0.5;
     let speeds: Vec<f64> = (-8..=8)
@@ -1124,7 +1209,7 @@ fn bridge(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
     // (by about 1.6 % on the small test case's coarse deck), which Eq. 19 leaves out.
     recorded(out, &[SWEEP], |out| {
         let (fv, fs) = modal
-            .other_level(&tr, VehicleModel::Force)
+            .other_level(tr, VehicleModel::Force)
             .step("the train's moving forces")?;
         let results: Vec<_> = {
             use rayon::prelude::*;
@@ -1138,14 +1223,12 @@ fn bridge(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
         // frequency, each an exact single degree of freedom under its own generalised force, over
         // the same speeds. Eq. 19's V_1,2 is the first-order estimate of the peak: the spectrum of
         // one crossing slopes across the resonance, and the higher modes add to the acceleration.
-        let cutoff = acceleration_cutoff(&modes);
+        let cutoff = acceleration_cutoff(modes);
         let point = options.points.first().step("finding the case's output point")?;
         let (mode_peak, band_modes) = {
             let band: Vec<(Vec<f64>, f64, f64, f64)> = (0..modes.omega.len())
                 .filter(|&j| modes.frequencies[j] <= cutoff)
-                .filter_map(|j| {
-                    mode_at(&a, &modes, &fit, j, point).map(|(phi, w, z, dof)| (phi.clone(), w, z, phi[dof]))
-                })
+                .filter_map(|j| mode_at(a, modes, fit, j, point).map(|(phi, w, z, dof)| (phi.clone(), w, z, phi[dof])))
                 .collect();
             let curve: Vec<(f64, f64)> = {
                 use rayon::prelude::*;
@@ -1153,7 +1236,7 @@ fn bridge(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
                     .par_iter()
                     .map(|&v| {
                         let samples = modal.steps_for(v, modal.train_length) + 1;
-                        let acc = modal_acceleration(&modal, v, samples, &band);
+                        let acc = modal_acceleration(modal, v, samples, &band);
                         (v, acc.iter().fold(0.0, |m, x| nan_max(m, x.abs())))
                     })
                     .collect()
@@ -1220,7 +1303,6 @@ fn bridge(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
         }
         Ok(())
     });
-    Ok(())
 }
 
 #[cfg(test)]
