@@ -355,282 +355,289 @@ fn periodogram(u: &[f64], dk: f64) -> Vec<f64> {
 pub fn checks(settings: Settings) -> Vec<Check> {
     let mut out = Vec::new();
     let quick = settings.quick;
+    timed(&mut out, |out| deterministic_period(out, quick));
+    timed(&mut out, |out| random_periodograms(out, quick));
+    timed(&mut out, |out| seed_ensembles(out, quick));
+    out
+}
 
-    // --- One deterministic realisation over one period.
-    timed(&mut out, |out| {
-        let grid = Grid::near_paper_band(if quick { 4 } else { 21 });
-        let profile = Profile::new(&grid.spec(7, Amplitudes::Deterministic));
-        let p = grid.samples_per_period();
-        let x0 = -13.7;
-        let u = profile.sample(x0, TAU / grid.dk / p as f64, p);
-        let mean = u.iter().sum::<f64>() / p as f64;
-        let variance = u.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / p as f64;
-        let discrete: f64 = grid.wavenumbers().map(|k| paper_s(k) * grid.dk).sum();
-        out.push(check(
-            "unevenness.deterministic_variance",
-            &format!(
-                "variance of one deterministic-amplitude profile (paper Eq. 18 spectrum, {} harmonics, \
+/// One deterministic realisation over one period: its variance against the discrete sum of the
+/// spectrum, and its mean.
+fn deterministic_period(out: &mut Vec<Check>, quick: bool) {
+    let grid = Grid::near_paper_band(if quick { 4 } else { 21 });
+    let profile = Profile::new(&grid.spec(7, Amplitudes::Deterministic));
+    let p = grid.samples_per_period();
+    let x0 = -13.7;
+    let u = profile.sample(x0, TAU / grid.dk / p as f64, p);
+    let mean = u.iter().sum::<f64>() / p as f64;
+    let variance = u.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / p as f64;
+    let discrete: f64 = grid.wavenumbers().map(|k| paper_s(k) * grid.dk).sum();
+    out.push(check(
+        "unevenness.deterministic_variance",
+        &format!(
+            "variance of one deterministic-amplitude profile (paper Eq. 18 spectrum, {} harmonics, \
                  λ = 50 … {:.4} m, commensurate grid) over exactly one period L = 2π/Δk = {:.2} m, \
                  {p} samples from x = {x0} m",
-                grid.harmonics,
-                TAU / grid.k_max(),
-                TAU / grid.dk
-            ),
-            "Σ S(k_m)Δk with S = S0(k/k0)^−w (paper Eq. 18) on k_m = k_min + (m − ½)Δk, summed here; \
+            grid.harmonics,
+            TAU / grid.k_max(),
+            TAU / grid.dk
+        ),
+        "Σ S(k_m)Δk with S = S0(k/k0)^−w (paper Eq. 18) on k_m = k_min + (m − ½)Δk, summed here; \
              A_m = √(2S(k_m)Δk) and discrete orthogonality of the harmonics over one period",
-            variance,
-            discrete,
-            "m²",
-            Measure::Relative,
-            1e-9,
-            "an exact identity on a commensurate grid sampled above twice the highest bin (no sum or \
+        variance,
+        discrete,
+        "m²",
+        Measure::Relative,
+        1e-9,
+        "an exact identity on a commensurate grid sampled above twice the highest bin (no sum or \
              difference of bins aliases); only round-off (~1e-15) remains",
-        ));
-        let sigma = discrete.sqrt();
-        out.push(check(
-            "unevenness.mean_zero",
-            "mean of the same profile over the same period, relative to σ",
-            "Eq. 17 has no k = 0 term: Σ_j cos(k_m x_j) = 0 over a period for every harmonic bin ≠ 0",
-            mean / sigma,
-            0.0,
-            "",
-            Measure::Absolute,
-            1e-12,
-            "exact zero up to round-off of the FFT synthesis and the sum (~1e-16 of σ)",
-        ));
-    });
+    ));
+    let sigma = discrete.sqrt();
+    out.push(check(
+        "unevenness.mean_zero",
+        "mean of the same profile over the same period, relative to σ",
+        "Eq. 17 has no k = 0 term: Σ_j cos(k_m x_j) = 0 over a period for every harmonic bin ≠ 0",
+        mean / sigma,
+        0.0,
+        "",
+        Measure::Absolute,
+        1e-12,
+        "exact zero up to round-off of the FFT synthesis and the sum (~1e-16 of σ)",
+    ));
+}
 
-    // --- Random amplitudes: averaged periodograms against the χ² law.
-    timed(&mut out, |out| {
-        let realisations: u64 = if quick { 8 } else { 16 };
-        let grid = Grid::near_paper_band(if quick { 11 } else { 41 });
-        let p = grid.samples_per_period();
-        let mut average = vec![0.0; p];
-        for r in 0..realisations {
-            let profile = Profile::new(&grid.spec(1000 + r, Amplitudes::Random));
-            let u = profile.sample(0.0, TAU / grid.dk / p as f64, p);
-            for (acc, e) in average.iter_mut().zip(periodogram(&u, grid.dk)) {
-                *acc += e / realisations as f64;
-            }
+/// Random amplitudes: averaged periodograms against the χ² law, the fraction of bins in its 95
+/// % band and the mean ratio.
+fn random_periodograms(out: &mut Vec<Check>, quick: bool) {
+    let realisations: u64 = if quick { 8 } else { 16 };
+    let grid = Grid::near_paper_band(if quick { 11 } else { 41 });
+    let p = grid.samples_per_period();
+    let mut average = vec![0.0; p];
+    for r in 0..realisations {
+        let profile = Profile::new(&grid.spec(1000 + r, Amplitudes::Random));
+        let u = profile.sample(0.0, TAU / grid.dk / p as f64, p);
+        for (acc, e) in average.iter_mut().zip(periodogram(&u, grid.dk)) {
+            *acc += e / realisations as f64;
         }
-        let nu = 2.0 * realisations as f64;
-        let (lo, hi) = (chi2_quantile(nu, 0.025), chi2_quantile(nu, 0.975));
-        let bins = grid.harmonics;
-        let ratios: Vec<f64> = (grid.first_bin..grid.first_bin + bins)
-            .map(|b| nu * average[b] / paper_s(b as f64 * grid.dk))
-            .collect();
-        let inside = ratios.iter().filter(|&&r| (lo..=hi).contains(&r)).count();
-        let k: Vec<f64> = (grid.first_bin..grid.first_bin + bins)
-            .map(|b| b as f64 * grid.dk)
-            .collect();
-        let target: Vec<f64> = k.iter().map(|&k| paper_s(k)).collect();
-        let mut plot = Plot::new(
-            format!("Unevenness PSD: average of {realisations} periodograms against the target, 95 % χ² band"),
-            "wavenumber k (rad/m)",
-            "one-sided PSD S(k) (m³/rad)",
-        );
-        plot.x_log = true;
-        plot.y_log = true;
+    }
+    let nu = 2.0 * realisations as f64;
+    let (lo, hi) = (chi2_quantile(nu, 0.025), chi2_quantile(nu, 0.975));
+    let bins = grid.harmonics;
+    let ratios: Vec<f64> = (grid.first_bin..grid.first_bin + bins)
+        .map(|b| nu * average[b] / paper_s(b as f64 * grid.dk))
+        .collect();
+    let inside = ratios.iter().filter(|&&r| (lo..=hi).contains(&r)).count();
+    let k: Vec<f64> = (grid.first_bin..grid.first_bin + bins)
+        .map(|b| b as f64 * grid.dk)
+        .collect();
+    let target: Vec<f64> = k.iter().map(|&k| paper_s(k)).collect();
+    let mut plot = Plot::new(
+        format!("Unevenness PSD: average of {realisations} periodograms against the target, 95 % χ² band"),
+        "wavenumber k (rad/m)",
+        "one-sided PSD S(k) (m³/rad)",
+    );
+    plot.x_log = true;
+    plot.y_log = true;
+    plot.series.push(Series {
+        label: format!("hst, random amplitudes ({bins} bins)"),
+        x: k.clone(),
+        y: (grid.first_bin..grid.first_bin + bins).map(|b| average[b]).collect(),
+        style: Style::Points,
+    });
+    plot.series
+        .push(Series::line("target, paper Eq. 18", k.clone(), target.clone()));
+    for (q, name) in [(lo, "2.5 %"), (hi, "97.5 %")] {
         plot.series.push(Series {
-            label: format!("hst, random amplitudes ({bins} bins)"),
+            label: format!("χ²_{nu} {name} quantile × S/ν"),
             x: k.clone(),
-            y: (grid.first_bin..grid.first_bin + bins).map(|b| average[b]).collect(),
-            style: Style::Points,
+            y: target.iter().map(|s| s * q / nu).collect(),
+            style: Style::Dashed,
         });
-        plot.series
-            .push(Series::line("target, paper Eq. 18", k.clone(), target.clone()));
-        for (q, name) in [(lo, "2.5 %"), (hi, "97.5 %")] {
-            plot.series.push(Series {
-                label: format!("χ²_{nu} {name} quantile × S/ν"),
-                x: k.clone(),
-                y: target.iter().map(|s| s * q / nu).collect(),
-                style: Style::Dashed,
-            });
-        }
-        let fraction = inside as f64 / bins as f64;
-        let binomial_sd = (0.95 * 0.05 / bins as f64).sqrt();
-        out.push(
-            check(
-                "unevenness.welch_chi2_rate",
-                &format!(
-                    "random amplitudes, average of {realisations} one-period periodograms (rectangular \
+    }
+    let fraction = inside as f64 / bins as f64;
+    let binomial_sd = (0.95 * 0.05 / bins as f64).sqrt();
+    out.push(
+        check(
+            "unevenness.welch_chi2_rate",
+            &format!(
+                "random amplitudes, average of {realisations} one-period periodograms (rectangular \
                  window, one realisation per seed, {bins} harmonic bins): fraction of bins with νŜ/S \
                  inside the 95 % χ²_ν band [{lo:.3}, {hi:.3}], ν = {nu}"
-                ),
-                "νŜ/S ~ χ²_ν, ν = 2R, on the synthesis grid (a_m, b_m independent N(0, SΔk), no leakage); \
+            ),
+            "νŜ/S ~ χ²_ν, ν = 2R, on the synthesis grid (a_m, b_m independent N(0, SΔk), no leakage); \
              quantiles from the regularized incomplete gamma function, here",
-                fraction,
-                0.95,
-                "",
-                Measure::Absolute,
-                3.0 * binomial_sd,
-                &format!("3 binomial sd √(0.95·0.05/{bins}) = {binomial_sd:.4}: the bins are independent"),
-            )
-            .with_plot(plot),
-        );
-        let mean_ratio = ratios.iter().sum::<f64>() / bins as f64;
-        let mut ratio_plot = Plot::new(
-            format!("Unevenness PSD: νŜ/S per bin against the χ²_{nu} law"),
-            "wavenumber k (rad/m)",
-            "νŜ/S",
-        );
-        ratio_plot.x_log = true;
-        ratio_plot.series.push(Series {
-            label: format!("hst, {bins} bins"),
-            x: k.clone(),
-            y: ratios.clone(),
-            style: Style::Points,
-        });
-        ratio_plot.hlines.push((lo, format!("2.5 % quantile {lo:.2}")));
-        ratio_plot.hlines.push((nu, format!("mean ν = {nu}")));
-        ratio_plot.hlines.push((hi, format!("97.5 % quantile {hi:.2}")));
-        let mean_sd = (2.0 * nu / bins as f64).sqrt();
-        out.push(
-            check(
-                "unevenness.welch_mean_ratio",
-                "same estimate: mean over the bins of νŜ/S (a level error the band fraction hardly sees)",
-                "E[χ²_ν] = ν",
-                mean_ratio,
-                nu,
-                "",
-                Measure::Absolute,
-                3.0 * mean_sd,
-                &format!(
-                    "3 sd of a mean of {bins} independent χ²_ν: 3√(2ν/{bins}) = {:.3}",
-                    3.0 * mean_sd
-                ),
-            )
-            .with_plot(ratio_plot),
-        );
+            fraction,
+            0.95,
+            "",
+            Measure::Absolute,
+            3.0 * binomial_sd,
+            &format!("3 binomial sd √(0.95·0.05/{bins}) = {binomial_sd:.4}: the bins are independent"),
+        )
+        .with_plot(plot),
+    );
+    let mean_ratio = ratios.iter().sum::<f64>() / bins as f64;
+    let mut ratio_plot = Plot::new(
+        format!("Unevenness PSD: νŜ/S per bin against the χ²_{nu} law"),
+        "wavenumber k (rad/m)",
+        "νŜ/S",
+    );
+    ratio_plot.x_log = true;
+    ratio_plot.series.push(Series {
+        label: format!("hst, {bins} bins"),
+        x: k.clone(),
+        y: ratios.clone(),
+        style: Style::Points,
     });
+    ratio_plot.hlines.push((lo, format!("2.5 % quantile {lo:.2}")));
+    ratio_plot.hlines.push((nu, format!("mean ν = {nu}")));
+    ratio_plot.hlines.push((hi, format!("97.5 % quantile {hi:.2}")));
+    let mean_sd = (2.0 * nu / bins as f64).sqrt();
+    out.push(
+        check(
+            "unevenness.welch_mean_ratio",
+            "same estimate: mean over the bins of νŜ/S (a level error the band fraction hardly sees)",
+            "E[χ²_ν] = ν",
+            mean_ratio,
+            nu,
+            "",
+            Measure::Absolute,
+            3.0 * mean_sd,
+            &format!(
+                "3 sd of a mean of {bins} independent χ²_ν: 3√(2ν/{bins}) = {:.3}",
+                3.0 * mean_sd
+            ),
+        )
+        .with_plot(ratio_plot),
+    );
+}
 
-    // --- Ensembles over seeds at one point: deterministic amplitudes, random phases.
-    timed(&mut out, |out| {
-        let count = if quick { 2000 } else { 20_000 };
-        let paper_band = [TAU / LONGEST_WAVELENGTH, TAU / SHORTEST_WAVELENGTH];
-        for (harmonics, seed0) in [(4usize, 100_000u64), (64, 200_000)] {
-            let u = ensemble(&paper_psd(), paper_band, harmonics, seed0, count);
-            let moments = cosine_sum_moments(&deterministic_amplitudes(paper_s, paper_band, harmonics));
-            let exact = moments[1] / (moments[0] * moments[0]);
-            let sd = kurtosis_sd(moments, count);
-            out.push(check(
-                &format!("unevenness.gaussian_kurtosis_m{harmonics}"),
-                &format!(
-                    "kurtosis of u({ENSEMBLE_POINT} m) over {count} seeds, {harmonics} deterministic-amplitude \
+/// Ensembles over seeds at one point (deterministic amplitudes, random phases): the kurtosis
+/// against its exact value, the approach to the Gaussian, and the Kolmogorov-Smirnov test that
+/// accepts it and one that must reject a single harmonic.
+fn seed_ensembles(out: &mut Vec<Check>, quick: bool) {
+    let count = if quick { 2000 } else { 20_000 };
+    let paper_band = [TAU / LONGEST_WAVELENGTH, TAU / SHORTEST_WAVELENGTH];
+    for (harmonics, seed0) in [(4usize, 100_000u64), (64, 200_000)] {
+        let u = ensemble(&paper_psd(), paper_band, harmonics, seed0, count);
+        let moments = cosine_sum_moments(&deterministic_amplitudes(paper_s, paper_band, harmonics));
+        let exact = moments[1] / (moments[0] * moments[0]);
+        let sd = kurtosis_sd(moments, count);
+        out.push(check(
+            &format!("unevenness.gaussian_kurtosis_m{harmonics}"),
+            &format!(
+                "kurtosis of u({ENSEMBLE_POINT} m) over {count} seeds, {harmonics} deterministic-amplitude \
                  harmonics of the paper Eq. 18 spectrum on λ = 50 … 0.5 m"
-                ),
-                "u = Σ A_m cos(φ_m), φ_m independent uniform: E[u⁴]/E[u²]² = 3 − (3/2)ΣA⁴/(ΣA²)², \
+            ),
+            "u = Σ A_m cos(φ_m), φ_m independent uniform: E[u⁴]/E[u²]² = 3 − (3/2)ΣA⁴/(ΣA²)², \
              A_m² = 2S(k_m)Δk from Eq. 18 here",
-                sample_kurtosis(&u),
-                exact,
-                "",
-                Measure::Absolute,
-                3.0 * sd,
-                &format!(
-                    "3 sd of the sample kurtosis, sd = {sd:.4} from the delta method with the exact \
+            sample_kurtosis(&u),
+            exact,
+            "",
+            Measure::Absolute,
+            3.0 * sd,
+            &format!(
+                "3 sd of the sample kurtosis, sd = {sd:.4} from the delta method with the exact \
                  moments μ2 … μ8 of the cosine sum (√(24/n) = {:.4} for a Gaussian)",
-                    (24.0 / count as f64).sqrt()
-                ),
-            ));
-        }
+                (24.0 / count as f64).sqrt()
+            ),
+        ));
+    }
 
-        // Equal amplitudes (w = 0, a flat spectrum): the paper spectrum concentrates its variance in
-        // the first few harmonics, so its sum is far from Gaussian at any affordable M (kurtosis
-        // 2.47 at M = 256, 2.85 at 1000); a flat one has kurtosis 3 − 3/(2M).
-        const FLAT_S0: f64 = 1e-6;
-        let flat = Psd::PowerLaw {
-            s0: FLAT_S0,
-            k0: 1.0,
-            w: 0.0,
+    // Equal amplitudes (w = 0, a flat spectrum): the paper spectrum concentrates its variance in
+    // the first few harmonics, so its sum is far from Gaussian at any affordable M (kurtosis
+    // 2.47 at M = 256, 2.85 at 1000); a flat one has kurtosis 3 − 3/(2M).
+    const FLAT_S0: f64 = 1e-6;
+    let flat = Psd::PowerLaw {
+        s0: FLAT_S0,
+        k0: 1.0,
+        w: 0.0,
+    };
+    let large = 256;
+    let sigma = (deterministic_amplitudes(|_| FLAT_S0, paper_band, large)
+        .iter()
+        .map(|a| a * a)
+        .sum::<f64>()
+        / 2.0)
+        .sqrt();
+    let z: Vec<f64> = ensemble(&flat, paper_band, large, 300_000, count)
+        .iter()
+        .map(|u| u / sigma)
+        .collect();
+    let critical = KS_CRITICAL_1PC / (count as f64).sqrt();
+    {
+        let exact = 3.0 - 1.5 / large as f64;
+        let sd = (24.0 / count as f64).sqrt();
+        let paper_kurtosis = |harmonics: usize| {
+            let m = cosine_sum_moments(&deterministic_amplitudes(paper_s, paper_band, harmonics));
+            m[1] / (m[0] * m[0])
         };
-        let large = 256;
-        let sigma = (deterministic_amplitudes(|_| FLAT_S0, paper_band, large)
-            .iter()
-            .map(|a| a * a)
-            .sum::<f64>()
-            / 2.0)
-            .sqrt();
-        let z: Vec<f64> = ensemble(&flat, paper_band, large, 300_000, count)
+        out.push(check(
+            "unevenness.kurtosis_approaches_gaussian",
+            &format!(
+                "kurtosis of u({ENSEMBLE_POINT} m) over {count} seeds, {large} equal-amplitude harmonics \
+                 (exact 3 − 3/(2M) = {exact:.5}; the paper spectrum on 50 … 0.5 m approaches 3 far \
+                 more slowly, exact {:.3} at M = 256, {:.3} at 1000, {:.3} at 4000)",
+                paper_kurtosis(256),
+                paper_kurtosis(1000),
+                paper_kurtosis(4000)
+            ),
+            "the Gaussian value 3 (central limit theorem)",
+            sample_kurtosis(&z),
+            3.0,
+            "",
+            Measure::Absolute,
+            3.0 * sd + (3.0 - exact),
+            &format!(
+                "3 sd of a Gaussian sample kurtosis, 3√(24/n) = {:.4}, plus the exact deficit 3/(2M)",
+                3.0 * sd
+            ),
+        ));
+    }
+    out.push(check(
+        "unevenness.gaussian_ks",
+        &format!(
+            "Kolmogorov-Smirnov D of u({ENSEMBLE_POINT} m)/σ over {count} seeds, {large} equal-amplitude \
+             harmonics, against Φ (σ² = ΣA²/2 from the PSD here)"
+        ),
+        "the standard normal law; Φ from the incomplete gamma function here",
+        ks_statistic(&z, normal_cdf),
+        0.0,
+        "",
+        Measure::Absolute,
+        critical,
+        &format!("1 % critical value of D, 1.628/√n = {critical:.4} (Kolmogorov)"),
+    ));
+    {
+        // M = 1: u/σ = √2 cos φ follows the arcsine law; D tends to its distance from Φ.
+        // D∞ − 1.628/√n > 1.628/√n needs n > 1124: keep n ≥ 2000 in every setting.
+        let ks_count = count.max(2000);
+        let band = paper_band;
+        let sigma = deterministic_amplitudes(paper_s, band, 1)[0] / SQRT_2;
+        let z: Vec<f64> = ensemble(&paper_psd(), band, 1, 400_000, ks_count)
             .iter()
             .map(|u| u / sigma)
             .collect();
-        let critical = KS_CRITICAL_1PC / (count as f64).sqrt();
-        {
-            let exact = 3.0 - 1.5 / large as f64;
-            let sd = (24.0 / count as f64).sqrt();
-            let paper_kurtosis = |harmonics: usize| {
-                let m = cosine_sum_moments(&deterministic_amplitudes(paper_s, paper_band, harmonics));
-                m[1] / (m[0] * m[0])
-            };
-            out.push(check(
-                "unevenness.kurtosis_approaches_gaussian",
-                &format!(
-                    "kurtosis of u({ENSEMBLE_POINT} m) over {count} seeds, {large} equal-amplitude harmonics \
-                 (exact 3 − 3/(2M) = {exact:.5}; the paper spectrum on 50 … 0.5 m approaches 3 far \
-                 more slowly, exact {:.3} at M = 256, {:.3} at 1000, {:.3} at 4000)",
-                    paper_kurtosis(256),
-                    paper_kurtosis(1000),
-                    paper_kurtosis(4000)
-                ),
-                "the Gaussian value 3 (central limit theorem)",
-                sample_kurtosis(&z),
-                3.0,
-                "",
-                Measure::Absolute,
-                3.0 * sd + (3.0 - exact),
-                &format!(
-                    "3 sd of a Gaussian sample kurtosis, 3√(24/n) = {:.4}, plus the exact deficit 3/(2M)",
-                    3.0 * sd
-                ),
-            ));
-        }
-        out.push(check(
-            "unevenness.gaussian_ks",
+        let d = ks_statistic(&z, normal_cdf);
+        let limit = arcsine_normal_distance();
+        let critical = KS_CRITICAL_1PC / (ks_count as f64).sqrt();
+        let mut c = check(
+            "unevenness.ks_detects_non_gaussian",
             &format!(
-                "Kolmogorov-Smirnov D of u({ENSEMBLE_POINT} m)/σ over {count} seeds, {large} equal-amplitude \
-             harmonics, against Φ (σ² = ΣA²/2 from the PSD here)"
+                "the same KS test with a single harmonic ({ks_count} seeds) must reject normality: \
+                 D = {d:.4} against the 1 % critical value {critical:.4}"
             ),
-            "the standard normal law; Φ from the incomplete gamma function here",
-            ks_statistic(&z, normal_cdf),
-            0.0,
+            "arcsine law of √2 cos φ: D → sup|F_arcsine − Φ| (computed here)",
+            d,
+            limit,
             "",
             Measure::Absolute,
             critical,
-            &format!("1 % critical value of D, 1.628/√n = {critical:.4} (Kolmogorov)"),
-        ));
-        {
-            // M = 1: u/σ = √2 cos φ follows the arcsine law; D tends to its distance from Φ.
-            // D∞ − 1.628/√n > 1.628/√n needs n > 1124: keep n ≥ 2000 in every setting.
-            let ks_count = count.max(2000);
-            let band = paper_band;
-            let sigma = deterministic_amplitudes(paper_s, band, 1)[0] / SQRT_2;
-            let z: Vec<f64> = ensemble(&paper_psd(), band, 1, 400_000, ks_count)
-                .iter()
-                .map(|u| u / sigma)
-                .collect();
-            let d = ks_statistic(&z, normal_cdf);
-            let limit = arcsine_normal_distance();
-            let critical = KS_CRITICAL_1PC / (ks_count as f64).sqrt();
-            let mut c = check(
-                "unevenness.ks_detects_non_gaussian",
-                &format!(
-                    "the same KS test with a single harmonic ({ks_count} seeds) must reject normality: \
-                 D = {d:.4} against the 1 % critical value {critical:.4}"
-                ),
-                "arcsine law of √2 cos φ: D → sup|F_arcsine − Φ| (computed here)",
-                d,
-                limit,
-                "",
-                Measure::Absolute,
-                critical,
-                "|D − D∞| ≤ sup|F_n − F_arcsine| ≤ 1.628/√n at 1 %; and D must exceed the 1 % critical value \
+            "|D − D∞| ≤ sup|F_n − F_arcsine| ≤ 1.628/√n at 1 %; and D must exceed the 1 % critical value \
              for Φ",
-            );
-            c.passed &= d > critical;
-            out.push(c);
-        }
-    });
-    out
+        );
+        c.passed &= d > critical;
+        out.push(c);
+    }
 }
 
 #[cfg(test)]
