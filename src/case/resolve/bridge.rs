@@ -23,9 +23,37 @@ pub(super) fn resolve_bridge(ctx: &mut Ctx, top: &Reader, material: &MaterialRef
     let q = |ctx: &mut Ctx, r: Option<&Reader>, key: &str| r.map_or(f64::NAN, |r| r.quantity(ctx, key));
     let span = q(ctx, r, "span");
     let overhang = q(ctx, r, "overhang");
+    let beams = resolve_beams(ctx, r, material);
+    let slab = resolve_slab(ctx, r, &beams, material);
+    let bearing = resolve_bearing(ctx, r);
+    let abutment = resolve_abutment(ctx, r, &beams, &slab, material);
+    let damping = resolve_damping(ctx, r);
 
+    let mesh = match r.and_then(|r| r.block(ctx, "mesh")) {
+        Some(m) => resolve_bridge_mesh(ctx, &m),
+        None => {
+            let path = r.map_or("bridge".to_string(), |r| r.child_path("mesh"));
+            let defaults = Reader::empty(&schema::BRIDGE_MESH, path);
+            resolve_bridge_mesh(ctx, &defaults)
+        }
+    };
+
+    Bridge {
+        span,
+        overhang,
+        slab,
+        beams,
+        bearing,
+        abutment,
+        damping,
+        mesh,
+    }
+}
+
+/// The `beams` block of `bridge`: NaN (and no beams) without it.
+fn resolve_beams(ctx: &mut Ctx, r: Option<&Reader>, material: &MaterialRef) -> Beams {
     let beams_r = r.and_then(|r| r.block(ctx, "beams"));
-    let beams = match &beams_r {
+    match &beams_r {
         Some(b) => Beams {
             count: b.integer(ctx, "count").max(0) as usize,
             width: b.quantity(ctx, "width"),
@@ -40,10 +68,13 @@ pub(super) fn resolve_bridge(ctx: &mut Ctx, top: &Reader, material: &MaterialRef
             spacing: f64::NAN,
             material: nan_material(),
         },
-    };
+    }
+}
 
+/// The `slab` block of `bridge`; its width is the beams' count times their spacing unless given.
+fn resolve_slab(ctx: &mut Ctx, r: Option<&Reader>, beams: &Beams, material: &MaterialRef) -> Slab {
     let slab_r = r.and_then(|r| r.block(ctx, "slab"));
-    let slab = match &slab_r {
+    match &slab_r {
         Some(s) => {
             let width = s.opt_quantity(ctx, "width").unwrap_or_else(|| {
                 let w = beams.count as f64 * beams.spacing;
@@ -61,9 +92,12 @@ pub(super) fn resolve_bridge(ctx: &mut Ctx, top: &Reader, material: &MaterialRef
             width: f64::NAN,
             material: nan_material(),
         },
-    };
+    }
+}
 
-    let bearing = match r.and_then(|r| r.block(ctx, "bearing")) {
+/// The `bearing` block of `bridge`; its horizontal stiffness is k / 100 unless given.
+fn resolve_bearing(ctx: &mut Ctx, r: Option<&Reader>) -> Bearing {
+    match r.and_then(|r| r.block(ctx, "bearing")) {
         Some(b) => {
             let k = b.quantity(ctx, "k");
             let k_horizontal = b.opt_quantity(ctx, "k_horizontal").unwrap_or_else(|| {
@@ -89,9 +123,13 @@ pub(super) fn resolve_bridge(ctx: &mut Ctx, top: &Reader, material: &MaterialRef
             thickness: f64::NAN,
             k_horizontal: f64::NAN,
         },
-    };
+    }
+}
 
-    let abutment = match r.and_then(|r| r.block(ctx, "abutment")) {
+/// The `abutment` block of `bridge`, with an error if its footing is shorter than its wall or it
+/// does not reach the outer bearings.
+fn resolve_abutment(ctx: &mut Ctx, r: Option<&Reader>, beams: &Beams, slab: &Slab, material: &MaterialRef) -> Abutment {
+    match r.and_then(|r| r.block(ctx, "abutment")) {
         Some(a) => {
             let width = a.opt_quantity(ctx, "width").unwrap_or_else(|| {
                 let w = slab.width + 1.0;
@@ -147,9 +185,12 @@ pub(super) fn resolve_bridge(ctx: &mut Ctx, top: &Reader, material: &MaterialRef
             footing_thickness: f64::NAN,
             width: f64::NAN,
         },
-    };
+    }
+}
 
-    let damping = match r.and_then(|r| r.block(ctx, "damping")) {
+/// The `damping` block of `bridge`: ζ and the two deck modes that fix the Rayleigh damping.
+fn resolve_damping(ctx: &mut Ctx, r: Option<&Reader>) -> Damping {
+    match r.and_then(|r| r.block(ctx, "damping")) {
         Some(d) => {
             let zeta = d.quantity(ctx, "zeta");
             let modes = d.integer_list(ctx, "modes").unwrap_or_else(|| vec![1, 2]);
@@ -171,26 +212,6 @@ pub(super) fn resolve_bridge(ctx: &mut Ctx, top: &Reader, material: &MaterialRef
             zeta: f64::NAN,
             modes: [1, 4],
         },
-    };
-
-    let mesh = match r.and_then(|r| r.block(ctx, "mesh")) {
-        Some(m) => resolve_bridge_mesh(ctx, &m),
-        None => {
-            let path = r.map_or("bridge".to_string(), |r| r.child_path("mesh"));
-            let defaults = Reader::empty(&schema::BRIDGE_MESH, path);
-            resolve_bridge_mesh(ctx, &defaults)
-        }
-    };
-
-    Bridge {
-        span,
-        overhang,
-        slab,
-        beams,
-        bearing,
-        abutment,
-        damping,
-        mesh,
     }
 }
 
