@@ -82,27 +82,8 @@ pub fn unstructured_grid(
 ) -> String {
     let point_count = mesh.points.len();
     let mut repairs = Repairs::default();
-    let exists = |node: &usize| *node < point_count;
-    // Cells that name only existing points, as (index in mesh order, VTK nodes, type).
-    let permutation = hex_permutation();
-    let hexes = mesh
-        .hexes
-        .iter()
-        .map(|hex| (permutation.map(|k| hex[k]).to_vec(), VTK_HEXAHEDRON));
-    let lines = mesh.lines.iter().map(|line| (line.to_vec(), VTK_LINE));
+    let cells = existing_cells(mesh, &mut repairs);
     let all_cells = mesh.hexes.len() + mesh.lines.len();
-    let cells: Vec<(usize, Vec<usize>, u8)> = hexes
-        .chain(lines)
-        .enumerate()
-        .filter(|(_, (nodes, _))| nodes.iter().all(exists))
-        .map(|(index, (nodes, kind))| (index, nodes, kind))
-        .collect();
-    if cells.len() < all_cells {
-        repairs.notes.push(format!(
-            "{} cells naming a point that does not exist left out",
-            all_cells - cells.len()
-        ));
-    }
 
     let mut body = String::with_capacity(64 * (point_count + cells.len()) + 1024);
     let _ = writeln!(body, r#"  <UnstructuredGrid>"#);
@@ -111,122 +92,14 @@ pub fn unstructured_grid(
         r#"    <Piece NumberOfPoints="{point_count}" NumberOfCells="{}">"#,
         cells.len()
     );
-
-    let name_of = |name: &str, index: usize| {
-        if name.is_empty() {
-            format!("array_{index}")
-        } else {
-            escape(name)
-        }
-    };
     if !point_vectors.is_empty() || !point_scalars.is_empty() {
-        let mut active = String::new();
-        if let Some((name, _)) = point_vectors.first() {
-            let _ = write!(active, r#" Vectors="{}""#, name_of(name, 0));
-        }
-        if let Some((name, _)) = point_scalars.first() {
-            let _ = write!(active, r#" Scalars="{}""#, name_of(name, point_vectors.len()));
-        }
-        let _ = writeln!(body, "      <PointData{active}>");
-        for (index, (name, values)) in point_vectors.iter().enumerate() {
-            let name = name_of(name, index);
-            if values.len() != point_count {
-                repairs.notes.push(format!(
-                    "point vectors {name}: {} for {point_count} points",
-                    values.len()
-                ));
-            }
-            open_array(&mut body, "Float64", &name, 3);
-            for point in 0..point_count {
-                let value = values.get(point).copied().unwrap_or([0.0; 3]);
-                body.push_str("          ");
-                for (k, component) in value.into_iter().enumerate() {
-                    if k > 0 {
-                        body.push(' ');
-                    }
-                    repairs.number(&mut body, component);
-                }
-                body.push('\n');
-            }
-            close_array(&mut body);
-        }
-        for (index, (name, values)) in point_scalars.iter().enumerate() {
-            let name = name_of(name, point_vectors.len() + index);
-            if values.len() != point_count {
-                repairs.notes.push(format!(
-                    "point scalars {name}: {} for {point_count} points",
-                    values.len()
-                ));
-            }
-            open_array(&mut body, "Float64", &name, 1);
-            let values = (0..point_count).map(|point| values.get(point).copied().unwrap_or(0.0));
-            write_rows(&mut body, values, &mut repairs);
-            close_array(&mut body);
-        }
-        let _ = writeln!(body, "      </PointData>");
+        point_data(&mut body, point_count, point_vectors, point_scalars, &mut repairs);
     }
     if !cell_scalars.is_empty() {
-        let _ = writeln!(body, r#"      <CellData Scalars="{}">"#, name_of(cell_scalars[0].0, 0));
-        for (index, (name, values)) in cell_scalars.iter().enumerate() {
-            let name = name_of(name, index);
-            if values.len() != all_cells {
-                repairs
-                    .notes
-                    .push(format!("cell scalars {name}: {} for {all_cells} cells", values.len()));
-            }
-            open_array(&mut body, "Float64", &name, 1);
-            let values = cells
-                .iter()
-                .map(|(cell, _, _)| values.get(*cell).copied().unwrap_or(0.0));
-            write_rows(&mut body, values, &mut repairs);
-            close_array(&mut body);
-        }
-        let _ = writeln!(body, "      </CellData>");
+        cell_data(&mut body, &cells, all_cells, cell_scalars, &mut repairs);
     }
-
-    let _ = writeln!(body, "      <Points>");
-    open_array(&mut body, "Float64", "", 3);
-    for point in mesh.points {
-        body.push_str("          ");
-        for (k, &component) in point.iter().enumerate() {
-            if k > 0 {
-                body.push(' ');
-            }
-            repairs.number(&mut body, component);
-        }
-        body.push('\n');
-    }
-    close_array(&mut body);
-    let _ = writeln!(body, "      </Points>");
-
-    let _ = writeln!(body, "      <Cells>");
-    open_array(&mut body, "Int64", "connectivity", 1);
-    for (_, nodes, _) in &cells {
-        body.push_str("          ");
-        for (k, node) in nodes.iter().enumerate() {
-            if k > 0 {
-                body.push(' ');
-            }
-            let _ = write!(body, "{node}");
-        }
-        body.push('\n');
-    }
-    close_array(&mut body);
-    open_array(&mut body, "Int64", "offsets", 1);
-    let offsets = cells.iter().scan(0, |end, (_, nodes, _)| {
-        *end += nodes.len();
-        Some(*end as f64)
-    });
-    write_rows(&mut body, offsets, &mut repairs);
-    close_array(&mut body);
-    open_array(&mut body, "UInt8", "types", 1);
-    write_rows(
-        &mut body,
-        cells.iter().map(|(_, _, kind)| f64::from(*kind)),
-        &mut repairs,
-    );
-    close_array(&mut body);
-    let _ = writeln!(body, "      </Cells>");
+    points(&mut body, mesh, &mut repairs);
+    cell_arrays(&mut body, &cells, &mut repairs);
     let _ = writeln!(body, "    </Piece>");
     let _ = writeln!(body, "  </UnstructuredGrid>");
     let _ = writeln!(body, "</VTKFile>");
@@ -248,6 +121,177 @@ pub fn unstructured_grid(
     );
     text.push_str(&body);
     text
+}
+
+/// A cell to write: its index in mesh order (hexahedra, then lines), its points in VTK's order,
+/// and its VTK type.
+type Cell = (usize, Vec<usize>, u8);
+
+/// The cells of `mesh` that name only existing points, hexahedra first; the others are left out
+/// and counted in `repairs`.
+fn existing_cells(mesh: &VtuMesh, repairs: &mut Repairs) -> Vec<Cell> {
+    let point_count = mesh.points.len();
+    let exists = |node: &usize| *node < point_count;
+    let permutation = hex_permutation();
+    let hexes = mesh
+        .hexes
+        .iter()
+        .map(|hex| (permutation.map(|k| hex[k]).to_vec(), VTK_HEXAHEDRON));
+    let lines = mesh.lines.iter().map(|line| (line.to_vec(), VTK_LINE));
+    let all_cells = mesh.hexes.len() + mesh.lines.len();
+    let cells: Vec<Cell> = hexes
+        .chain(lines)
+        .enumerate()
+        .filter(|(_, (nodes, _))| nodes.iter().all(exists))
+        .map(|(index, (nodes, kind))| (index, nodes, kind))
+        .collect();
+    if cells.len() < all_cells {
+        repairs.notes.push(format!(
+            "{} cells naming a point that does not exist left out",
+            all_cells - cells.len()
+        ));
+    }
+    cells
+}
+
+/// The name of data array `index` of its kind: `name` escaped for XML, or `array_<index>` if it is
+/// empty.
+fn array_name(name: &str, index: usize) -> String {
+    if name.is_empty() {
+        format!("array_{index}")
+    } else {
+        escape(name)
+    }
+}
+
+/// The `PointData` element: the vectors, then the scalars, each padded with zeros or cut to
+/// `point_count` values (counted in `repairs`).
+fn point_data(
+    body: &mut String,
+    point_count: usize,
+    point_vectors: &[(&str, &[[f64; 3]])],
+    point_scalars: &[(&str, &[f64])],
+    repairs: &mut Repairs,
+) {
+    let name_of = array_name;
+    let mut active = String::new();
+    if let Some((name, _)) = point_vectors.first() {
+        let _ = write!(active, r#" Vectors="{}""#, name_of(name, 0));
+    }
+    if let Some((name, _)) = point_scalars.first() {
+        let _ = write!(active, r#" Scalars="{}""#, name_of(name, point_vectors.len()));
+    }
+    let _ = writeln!(body, "      <PointData{active}>");
+    for (index, (name, values)) in point_vectors.iter().enumerate() {
+        let name = name_of(name, index);
+        if values.len() != point_count {
+            repairs.notes.push(format!(
+                "point vectors {name}: {} for {point_count} points",
+                values.len()
+            ));
+        }
+        open_array(body, "Float64", &name, 3);
+        for point in 0..point_count {
+            let value = values.get(point).copied().unwrap_or([0.0; 3]);
+            body.push_str("          ");
+            for (k, component) in value.into_iter().enumerate() {
+                if k > 0 {
+                    body.push(' ');
+                }
+                repairs.number(body, component);
+            }
+            body.push('\n');
+        }
+        close_array(body);
+    }
+    for (index, (name, values)) in point_scalars.iter().enumerate() {
+        let name = name_of(name, point_vectors.len() + index);
+        if values.len() != point_count {
+            repairs.notes.push(format!(
+                "point scalars {name}: {} for {point_count} points",
+                values.len()
+            ));
+        }
+        open_array(body, "Float64", &name, 1);
+        let values = (0..point_count).map(|point| values.get(point).copied().unwrap_or(0.0));
+        write_rows(body, values, repairs);
+        close_array(body);
+    }
+    let _ = writeln!(body, "      </PointData>");
+}
+
+/// The `CellData` element: each array's value of every cell written, padded with zeros or cut to
+/// `all_cells` values given (counted in `repairs`).
+fn cell_data(
+    body: &mut String,
+    cells: &[Cell],
+    all_cells: usize,
+    cell_scalars: &[(&str, &[f64])],
+    repairs: &mut Repairs,
+) {
+    let name_of = array_name;
+    let _ = writeln!(body, r#"      <CellData Scalars="{}">"#, name_of(cell_scalars[0].0, 0));
+    for (index, (name, values)) in cell_scalars.iter().enumerate() {
+        let name = name_of(name, index);
+        if values.len() != all_cells {
+            repairs
+                .notes
+                .push(format!("cell scalars {name}: {} for {all_cells} cells", values.len()));
+        }
+        open_array(body, "Float64", &name, 1);
+        let values = cells
+            .iter()
+            .map(|(cell, _, _)| values.get(*cell).copied().unwrap_or(0.0));
+        write_rows(body, values, repairs);
+        close_array(body);
+    }
+    let _ = writeln!(body, "      </CellData>");
+}
+
+/// The `Points` element: the positions, m.
+fn points(body: &mut String, mesh: &VtuMesh, repairs: &mut Repairs) {
+    let _ = writeln!(body, "      <Points>");
+    open_array(body, "Float64", "", 3);
+    for point in mesh.points {
+        body.push_str("          ");
+        for (k, &component) in point.iter().enumerate() {
+            if k > 0 {
+                body.push(' ');
+            }
+            repairs.number(body, component);
+        }
+        body.push('\n');
+    }
+    close_array(body);
+    let _ = writeln!(body, "      </Points>");
+}
+
+/// The `Cells` element: connectivity, offsets and types.
+fn cell_arrays(body: &mut String, cells: &[Cell], repairs: &mut Repairs) {
+    let _ = writeln!(body, "      <Cells>");
+    open_array(body, "Int64", "connectivity", 1);
+    for (_, nodes, _) in cells {
+        body.push_str("          ");
+        for (k, node) in nodes.iter().enumerate() {
+            if k > 0 {
+                body.push(' ');
+            }
+            let _ = write!(body, "{node}");
+        }
+        body.push('\n');
+    }
+    close_array(body);
+    open_array(body, "Int64", "offsets", 1);
+    let offsets = cells.iter().scan(0, |end, (_, nodes, _)| {
+        *end += nodes.len();
+        Some(*end as f64)
+    });
+    write_rows(body, offsets, repairs);
+    close_array(body);
+    open_array(body, "UInt8", "types", 1);
+    write_rows(body, cells.iter().map(|(_, _, kind)| f64::from(*kind)), repairs);
+    close_array(body);
+    let _ = writeln!(body, "      </Cells>");
 }
 
 fn open_array(text: &mut String, kind: &str, name: &str, components: usize) {
