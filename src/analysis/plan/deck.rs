@@ -2,6 +2,7 @@
 //! the model's size estimated before it is built.
 
 use super::*;
+use crate::case::TrainSpec;
 
 /// Plans a 3D deck case at check time (the band's lower bound), replacing inadmissible defaults.
 pub fn plan_deck(case: &mut Case, spans: &Spans, limits: &Limits) -> Plan {
@@ -21,109 +22,144 @@ pub fn plan_deck(case: &mut Case, spans: &Spans, limits: &Limits) -> Plan {
     }
     let model_memory = dofs * MEMORY_PER_ESTIMATED_DOF;
     soil_rules(case, spans, limits, &mut plan);
-    let element = case.bridge.mesh.element_size.min(case.track.sleeper.spacing);
-    let length = case.bridge.span + 2.0 * case.track.approach;
+    let deck = DeckSize {
+        dofs,
+        model_memory,
+        element: case.bridge.mesh.element_size.min(case.track.sleeper.spacing),
+        length: case.bridge.span + 2.0 * case.track.approach,
+    };
     let train = case.train.clone();
     for (index, analysis) in case.analyses.iter_mut().enumerate() {
         match analysis {
-            Analysis::Modes { label, count, .. } => {
-                // Subspace iteration on 2p vectors, a few blocks of them.
-                let memory = model_memory + 6.0 * 8.0 * dofs * 2.0 * (*count as f64);
-                if memory > limits.max_memory {
-                    plan.refusals.push(Refusal::budget(
-                        Place::Analysis(index),
-                        Some("count"),
-                        format!(
-                            "{count} modes of a model of up to about {dofs:.0} DOFs need about {}, more than --max-memory ({})",
-                            bytes_text(memory),
-                            bytes_text(limits.max_memory)
-                        ),
-                        "too many modes",
-                        "ask for fewer modes (the lowest dozens are what the analyses use), or raise --max-memory".into(),
-                    ));
-                } else if (*count as f64) > dofs {
-                    plan.refusals.push(Refusal::budget(
-                        Place::Analysis(index),
-                        Some("count"),
-                        format!("{count} modes are more than the model's degrees of freedom (at most about {dofs:.0})"),
-                        "more modes than DOFs",
-                        "ask for fewer modes".into(),
-                    ));
+            Analysis::Modes { label, count, .. } => plan_modes(&mut plan, index, label, *count, &deck, limits),
+            Analysis::Receptance { .. } => plan_receptance(&mut plan, index, analysis, &deck, spans),
+            _ => plan_passages(&mut plan, index, analysis, &deck, train.as_ref(), spans, limits),
+        }
+    }
+    soil_storage(case, limits, &mut plan);
+    plan
+}
+
+/// The model's size as estimated before it is built, and what the passages' step depends on.
+struct DeckSize {
+    /// Degrees of freedom, estimated.
+    dofs: f64,
+    /// Bytes the assembled and factorised model needs.
+    model_memory: f64,
+    /// The shortest element along the track (a rail element or a sleeper bay), m.
+    element: f64,
+    /// The length a train crosses, deck and approaches, m.
+    length: f64,
+}
+
+/// A `modes` analysis: its memory and its count against the model's degrees of freedom.
+fn plan_modes(plan: &mut Plan, index: usize, label: &str, count: usize, deck: &DeckSize, limits: &Limits) {
+    let DeckSize { dofs, model_memory, .. } = *deck;
+    // Subspace iteration on 2p vectors, a few blocks of them.
+    let memory = model_memory + 6.0 * 8.0 * dofs * 2.0 * (count as f64);
+    if memory > limits.max_memory {
+        plan.refusals.push(Refusal::budget(
+            Place::Analysis(index),
+            Some("count"),
+            format!(
+                "{count} modes of a model of up to about {dofs:.0} DOFs need about {}, more than --max-memory ({})",
+                bytes_text(memory),
+                bytes_text(limits.max_memory)
+            ),
+            "too many modes",
+            "ask for fewer modes (the lowest dozens are what the analyses use), or raise --max-memory".into(),
+        ));
+    } else if (count as f64) > dofs {
+        plan.refusals.push(Refusal::budget(
+            Place::Analysis(index),
+            Some("count"),
+            format!("{count} modes are more than the model's degrees of freedom (at most about {dofs:.0})"),
+            "more modes than DOFs",
+            "ask for fewer modes".into(),
+        ));
+    }
+    plan.estimates.push(Estimate {
+        label: label.to_string(),
+        passages: 0,
+        steps: 0.0,
+        longest: 0.0,
+        memory,
+        passage_memory: 0.0,
+        seconds: 0.0,
+        soil: false,
+        soil_counted: false,
+    });
+}
+
+/// A `receptance` analysis: its step against the pulse and the band, its duration against the
+/// pulse, and its number of steps. Called on a receptance analysis only.
+fn plan_receptance(plan: &mut Plan, index: usize, analysis: &mut Analysis, deck: &DeckSize, spans: &Spans) {
+    let Analysis::Receptance {
+        label,
+        pulse,
+        duration,
+        dt,
+        soil,
+        ..
+    } = analysis
+    else {
+        return;
+    };
+    let DeckSize { dofs, model_memory, .. } = *deck;
+    let block = spans.analysis(index);
+    let dt_given = block.is_some_and(|b| b.given("dt"));
+    let mut admissible = 1.0 / (STEPS_PER_PERIOD * LOWEST_BAND);
+    let whole = (*pulse / *dt - (*pulse / *dt).round()).abs() < 1e-6;
+    let pulse_steps = if whole { STEPS_PER_PULSE } else { STEPS_PER_UNEVEN_PULSE };
+    let reason_pulse = *pulse / pulse_steps < admissible;
+    admissible = admissible.min(*pulse / pulse_steps);
+    if *dt > admissible * (1.0 + 1e-9) {
+        let reason = if reason_pulse {
+            format!(
+                "the pulse of {} needs at least {pulse_steps:.0} steps{}",
+                seconds_text(*pulse),
+                if whole {
+                    ""
+                } else {
+                    " when it is not a whole number of steps"
                 }
-                plan.estimates.push(Estimate {
-                    label: label.clone(),
-                    passages: 0,
-                    steps: 0.0,
-                    longest: 0.0,
-                    memory,
-                    passage_memory: 0.0,
-                    seconds: 0.0,
-                    soil: false,
-                    soil_counted: false,
-                });
-            }
-            Analysis::Receptance {
-                label,
-                pulse,
-                duration,
-                dt,
-                soil,
-                ..
-            } => {
-                let block = spans.analysis(index);
-                let dt_given = block.is_some_and(|b| b.given("dt"));
-                let mut admissible = 1.0 / (STEPS_PER_PERIOD * LOWEST_BAND);
-                let whole = (*pulse / *dt - (*pulse / *dt).round()).abs() < 1e-6;
-                let pulse_steps = if whole { STEPS_PER_PULSE } else { STEPS_PER_UNEVEN_PULSE };
-                let reason_pulse = *pulse / pulse_steps < admissible;
-                admissible = admissible.min(*pulse / pulse_steps);
-                if *dt > admissible * (1.0 + 1e-9) {
-                    let reason = if reason_pulse {
-                        format!(
-                            "the pulse of {} needs at least {pulse_steps:.0} steps{}",
-                            seconds_text(*pulse),
-                            if whole {
-                                ""
-                            } else {
-                                " when it is not a whole number of steps"
-                            }
-                        )
-                    } else {
-                        format!("the band up to at least {LOWEST_BAND} Hz needs {STEPS_PER_PERIOD:.0} steps a period")
-                    };
-                    if dt_given {
-                        plan.refusals
-                            .push(Refusal::coarse_step(index, *dt, admissible, &reason));
-                    } else {
-                        let new = round_down(admissible);
-                        // A whole number of steps in the pulse if it can be.
-                        let k = (*pulse / new).ceil();
-                        let new = *pulse / k;
-                        plan.defaults
-                            .push(format!("{label}: dt = {} ({reason})", seconds_text(new)));
-                        *dt = new;
-                    }
-                }
-                if *duration < *pulse + 10.0 * *dt {
-                    plan.refusals.push(Refusal::resolution(
-                        Place::Analysis(index),
-                        "duration",
-                        format!(
-                            "duration = {} leaves no free vibration after the pulse of {}: the frequency and damping \
+            )
+        } else {
+            format!("the band up to at least {LOWEST_BAND} Hz needs {STEPS_PER_PERIOD:.0} steps a period")
+        };
+        if dt_given {
+            plan.refusals
+                .push(Refusal::coarse_step(index, *dt, admissible, &reason));
+        } else {
+            let new = round_down(admissible);
+            // A whole number of steps in the pulse if it can be.
+            let k = (*pulse / new).ceil();
+            let new = *pulse / k;
+            plan.defaults
+                .push(format!("{label}: dt = {} ({reason})", seconds_text(new)));
+            *dt = new;
+        }
+    }
+    if *duration < *pulse + 10.0 * *dt {
+        plan.refusals.push(Refusal::resolution(
+            Place::Analysis(index),
+            "duration",
+            format!(
+                "duration = {} leaves no free vibration after the pulse of {}: the frequency and damping \
                              are identified from it",
-                            seconds_text(*duration),
-                            seconds_text(*pulse)
-                        ),
-                        "too short",
-                        format!(
-                            "write `duration = {}` or more (1 s by default)",
-                            seconds_text(*pulse + 10.0 * *dt)
-                        ),
-                    ));
-                }
-                let steps = *duration / *dt;
-                if steps > MAX_PASSAGE_STEPS {
-                    plan.refusals.push(Refusal::budget(
+                seconds_text(*duration),
+                seconds_text(*pulse)
+            ),
+            "too short",
+            format!(
+                "write `duration = {}` or more (1 s by default)",
+                seconds_text(*pulse + 10.0 * *dt)
+            ),
+        ));
+    }
+    let steps = *duration / *dt;
+    if steps > MAX_PASSAGE_STEPS {
+        plan.refusals.push(Refusal::budget(
                         Place::Analysis(index),
                         Some("duration"),
                         format!(
@@ -134,50 +170,62 @@ pub fn plan_deck(case: &mut Case, spans: &Spans, limits: &Limits) -> Plan {
                         "too many steps",
                         "shorten `duration` or lengthen `dt`".into(),
                     ));
-                }
-                plan.estimates.push(Estimate {
-                    label: label.clone(),
-                    passages: 1,
-                    steps,
-                    longest: steps,
-                    memory: model_memory + steps * 8.0 * 8.0,
-                    passage_memory: steps * 8.0 * 8.0,
-                    seconds: steps * DECK_FULL_STEP * dofs / DECK_REFERENCE_DOFS,
-                    soil: *soil != crate::case::SoilSetting::Off,
-                    soil_counted: false,
-                });
-            }
-            _ => {
-                let Some(mut s) = stepping(index, analysis, train.as_ref(), &mut plan, spans) else {
-                    continue;
-                };
-                let model = Model {
-                    band: LOWEST_BAND,
-                    band_known: false,
-                    element: Some(element),
-                    length,
-                    memory: model_memory,
-                    element_word: "rail element or sleeper bay",
-                    step_seconds: match s.solver {
-                        SolverChoice::Modal => DECK_MODAL_STEP,
-                        SolverChoice::Full => DECK_FULL_STEP * dofs / DECK_REFERENCE_DOFS,
-                    },
-                };
-                if let Some(cutoff) = modal_cutoff_of(analysis)
-                    && cutoff < LOWEST_BAND
-                {
-                    let what = format!("the band the acceleration is counted in (at least {LOWEST_BAND} Hz)");
-                    plan.refusals
-                        .push(Refusal::cutoff_below(index, cutoff, LOWEST_BAND, &what));
-                }
-                if let Some(dt) = resolve_stepping(&mut s, &model, &mut plan, limits) {
-                    set_dt(analysis, dt);
-                }
-            }
-        }
     }
-    soil_storage(case, limits, &mut plan);
-    plan
+    plan.estimates.push(Estimate {
+        label: label.clone(),
+        passages: 1,
+        steps,
+        longest: steps,
+        memory: model_memory + steps * 8.0 * 8.0,
+        passage_memory: steps * 8.0 * 8.0,
+        seconds: steps * DECK_FULL_STEP * dofs / DECK_REFERENCE_DOFS,
+        soil: *soil != crate::case::SoilSetting::Off,
+        soil_counted: false,
+    });
+}
+
+/// A `passage`, `sweep` or `eurocode` analysis: its step and modal cutoff against the rules of
+/// a passage over the deck.
+fn plan_passages(
+    plan: &mut Plan,
+    index: usize,
+    analysis: &mut Analysis,
+    deck: &DeckSize,
+    train: Option<&TrainSpec>,
+    spans: &Spans,
+    limits: &Limits,
+) {
+    let DeckSize {
+        dofs,
+        model_memory,
+        element,
+        length,
+    } = *deck;
+    let Some(mut s) = stepping(index, analysis, train, plan, spans) else {
+        return;
+    };
+    let model = Model {
+        band: LOWEST_BAND,
+        band_known: false,
+        element: Some(element),
+        length,
+        memory: model_memory,
+        element_word: "rail element or sleeper bay",
+        step_seconds: match s.solver {
+            SolverChoice::Modal => DECK_MODAL_STEP,
+            SolverChoice::Full => DECK_FULL_STEP * dofs / DECK_REFERENCE_DOFS,
+        },
+    };
+    if let Some(cutoff) = modal_cutoff_of(analysis)
+        && cutoff < LOWEST_BAND
+    {
+        let what = format!("the band the acceleration is counted in (at least {LOWEST_BAND} Hz)");
+        plan.refusals
+            .push(Refusal::cutoff_below(index, cutoff, LOWEST_BAND, &what));
+    }
+    if let Some(dt) = resolve_stepping(&mut s, &model, plan, limits) {
+        set_dt(analysis, dt);
+    }
 }
 
 /// The rules the deck's own band sets once its modes are known (`run`): the step and the modal
