@@ -181,53 +181,7 @@ pub fn mesh_picture(
             a != b && undeformed.get(a).is_some_and(Option::is_some) && undeformed.get(b).is_some_and(Option::is_some)
         })
         .collect();
-
-    let mut extent_u = Extent::default();
-    let mut extent_v = Extent::default();
-    let mut include = |point: Option<(f64, f64)>| {
-        if let Some((u, v)) = point {
-            extent_u.include(u);
-            extent_v.include(v);
-        }
-    };
-    let layers = std::iter::once(&undeformed).chain(deformed.as_ref());
-    if edges.is_empty() {
-        layers.flat_map(|layer| layer.iter().copied()).for_each(&mut include);
-    } else {
-        for layer in layers {
-            for &(a, b) in &edges {
-                include(layer[a]);
-                include(layer[b]);
-            }
-        }
-    }
-
-    // The drawing area: below the title, above a strip for the triad and the scale.
-    let area = Area {
-        left: 25.0,
-        top: if title.is_empty() { 20.0 } else { 45.0 },
-        right: WIDTH - 25.0,
-        bottom: HEIGHT - 75.0,
-    };
-    let ((u_lo, u_hi), (v_lo, v_hi)) = (extent_u.0.unwrap_or((0.0, 0.0)), extent_v.0.unwrap_or((0.0, 0.0)));
-    let (du, dv) = (u_hi - u_lo, v_hi - v_lo);
-    let pixels_per_metre = [area.width() / du, area.height() / dv]
-        .into_iter()
-        .filter(|s| s.is_finite() && *s > 0.0)
-        .fold(f64::INFINITY, f64::min);
-    let pixels_per_metre = if pixels_per_metre.is_finite() {
-        pixels_per_metre
-    } else {
-        1.0
-    };
-    let (centre_u, centre_v) = (u_lo / 2.0 + u_hi / 2.0, v_lo / 2.0 + v_hi / 2.0);
-    let (centre_x, centre_y) = area.centre();
-    let to_page = |(u, v): (f64, f64)| {
-        (
-            centre_x + (u - centre_u) * pixels_per_metre,
-            centre_y - (v - centre_v) * pixels_per_metre,
-        )
-    };
+    let fit = PageFit::new(title, &undeformed, deformed.as_deref(), &edges);
 
     let mut svg = String::with_capacity(64 * 1024);
     open_document(&mut svg);
@@ -242,41 +196,154 @@ pub fn mesh_picture(
     let undeformed_colour = if deformed.is_some() { "#c0c0c0" } else { "#404040" };
     let deformed_colour = PALETTE[0];
     let layer = |svg: &mut String, class: &str, points: &[Option<(f64, f64)>], colour: &str, width: f64| {
-        let mut d = String::new();
-        for &(a, b) in &edges {
-            if let (Some(pa), Some(pb)) = (points[a], points[b]) {
-                let (pa, pb) = (to_page(pa), to_page(pb));
-                let _ = write!(
-                    d,
-                    "M{} {}L{} {}",
-                    fixed(pa.0, 1),
-                    fixed(pa.1, 1),
-                    fixed(pb.0, 1),
-                    fixed(pb.1, 1)
-                );
-            }
-        }
-        if !d.is_empty() {
-            let _ = writeln!(
-                svg,
-                r#"<path class="{class}" d="{d}" stroke="{colour}" stroke-width="{width}" stroke-linecap="round" fill="none"/>"#
-            );
-        }
-        if edges.is_empty() {
-            let _ = writeln!(svg, r#"<g class="{class}" fill="{colour}">"#);
-            for point in points.iter().flatten() {
-                let (x, y) = to_page(*point);
-                let _ = writeln!(svg, r#"<circle cx="{}" cy="{}" r="1.5"/>"#, fixed(x, 1), fixed(y, 1));
-            }
-            svg.push_str("</g>\n");
-        }
+        draw_layer(svg, class, points, &edges, &fit, (colour, width));
     };
     layer(&mut svg, "undeformed", &undeformed, undeformed_colour, 0.8);
     if let Some(deformed) = &deformed {
         layer(&mut svg, "deformed", deformed, deformed_colour, 1.0);
     }
+    draw_triad(&mut svg, view);
+    let caption = match &deformed {
+        Some(_) => format!(
+            "{} view; grey: undeformed, blue: deformed × {}",
+            view.name(),
+            general(scale)
+        ),
+        None => format!("{} view", view.name()),
+    };
+    let _ = writeln!(
+        svg,
+        r##"<text class="caption" x="120" y="{}" font-size="{TICK_FONT}" fill="#404040">{}</text>"##,
+        HEIGHT - 28.0,
+        escape(&caption)
+    );
+    svg.push_str("</svg>\n");
+    svg
+}
 
-    // The axis triad: the projected unit vectors, the longest 30 px.
+/// How a mesh picture's projected points (m) go onto the page: equal scales on both axes, the
+/// points' extent centred in the drawing area.
+struct PageFit {
+    /// The centre of the points' extent, m.
+    centre_u: f64,
+    centre_v: f64,
+    /// The centre of the drawing area, px.
+    centre_x: f64,
+    centre_y: f64,
+    pixels_per_metre: f64,
+}
+
+impl PageFit {
+    /// The fit of the points that are drawn (the ends of `edges`, or every point without edges)
+    /// of both layers into the area below the title (if any) and above the triad's strip.
+    fn new(
+        title: &str,
+        undeformed: &[Option<(f64, f64)>],
+        deformed: Option<&[Option<(f64, f64)>]>,
+        edges: &[(usize, usize)],
+    ) -> Self {
+        let mut extent_u = Extent::default();
+        let mut extent_v = Extent::default();
+        let mut include = |point: Option<(f64, f64)>| {
+            if let Some((u, v)) = point {
+                extent_u.include(u);
+                extent_v.include(v);
+            }
+        };
+        let layers = std::iter::once(undeformed).chain(deformed);
+        if edges.is_empty() {
+            layers.flat_map(|layer| layer.iter().copied()).for_each(&mut include);
+        } else {
+            for layer in layers {
+                for &(a, b) in edges {
+                    include(layer[a]);
+                    include(layer[b]);
+                }
+            }
+        }
+
+        // The drawing area: below the title, above a strip for the triad and the scale.
+        let area = Area {
+            left: 25.0,
+            top: if title.is_empty() { 20.0 } else { 45.0 },
+            right: WIDTH - 25.0,
+            bottom: HEIGHT - 75.0,
+        };
+        let ((u_lo, u_hi), (v_lo, v_hi)) = (extent_u.0.unwrap_or((0.0, 0.0)), extent_v.0.unwrap_or((0.0, 0.0)));
+        let (du, dv) = (u_hi - u_lo, v_hi - v_lo);
+        let pixels_per_metre = [area.width() / du, area.height() / dv]
+            .into_iter()
+            .filter(|s| s.is_finite() && *s > 0.0)
+            .fold(f64::INFINITY, f64::min);
+        let pixels_per_metre = if pixels_per_metre.is_finite() {
+            pixels_per_metre
+        } else {
+            1.0
+        };
+        let (centre_u, centre_v) = (u_lo / 2.0 + u_hi / 2.0, v_lo / 2.0 + v_hi / 2.0);
+        let (centre_x, centre_y) = area.centre();
+        PageFit {
+            centre_u,
+            centre_v,
+            centre_x,
+            centre_y,
+            pixels_per_metre,
+        }
+    }
+
+    /// The page position (px) of a projected point (m).
+    fn to_page(&self, (u, v): (f64, f64)) -> (f64, f64) {
+        (
+            self.centre_x + (u - self.centre_u) * self.pixels_per_metre,
+            self.centre_y - (v - self.centre_v) * self.pixels_per_metre,
+        )
+    }
+}
+
+/// One layer of a mesh picture: the `edges` between `points` as one path of class `class` in a
+/// colour and stroke width (px), or the points as dots when there are no edges.
+fn draw_layer(
+    svg: &mut String,
+    class: &str,
+    points: &[Option<(f64, f64)>],
+    edges: &[(usize, usize)],
+    fit: &PageFit,
+    (colour, width): (&str, f64),
+) {
+    let to_page = |p| fit.to_page(p);
+    let mut d = String::new();
+    for &(a, b) in edges {
+        if let (Some(pa), Some(pb)) = (points[a], points[b]) {
+            let (pa, pb) = (to_page(pa), to_page(pb));
+            let _ = write!(
+                d,
+                "M{} {}L{} {}",
+                fixed(pa.0, 1),
+                fixed(pa.1, 1),
+                fixed(pb.0, 1),
+                fixed(pb.1, 1)
+            );
+        }
+    }
+    if !d.is_empty() {
+        let _ = writeln!(
+            svg,
+            r#"<path class="{class}" d="{d}" stroke="{colour}" stroke-width="{width}" stroke-linecap="round" fill="none"/>"#
+        );
+    }
+    if edges.is_empty() {
+        let _ = writeln!(svg, r#"<g class="{class}" fill="{colour}">"#);
+        for point in points.iter().flatten() {
+            let (x, y) = to_page(*point);
+            let _ = writeln!(svg, r#"<circle cx="{}" cy="{}" r="1.5"/>"#, fixed(x, 1), fixed(y, 1));
+        }
+        svg.push_str("</g>\n");
+    }
+}
+
+/// The axis triad below a mesh picture: the projected unit vectors, the longest 30 px, each
+/// labelled; an axis seen end-on is left out.
+fn draw_triad(svg: &mut String, view: View) {
     let (origin_x, origin_y) = (60.0, HEIGHT - 32.0);
     let axes = [("x", [1.0, 0.0, 0.0]), ("y", [0.0, 1.0, 0.0]), ("z", [0.0, 0.0, 1.0])]
         .map(|(name, e)| (name, view.project(e)));
@@ -302,22 +369,6 @@ pub fn mesh_picture(
         );
     }
     svg.push_str("</g>\n");
-    let caption = match &deformed {
-        Some(_) => format!(
-            "{} view; grey: undeformed, blue: deformed × {}",
-            view.name(),
-            general(scale)
-        ),
-        None => format!("{} view", view.name()),
-    };
-    let _ = writeln!(
-        svg,
-        r##"<text class="caption" x="120" y="{}" font-size="{TICK_FONT}" fill="#404040">{}</text>"##,
-        HEIGHT - 28.0,
-        escape(&caption)
-    );
-    svg.push_str("</svg>\n");
-    svg
 }
 
 #[cfg(test)]
