@@ -54,106 +54,8 @@ pub(super) fn resolve_train(ctx: &mut Ctx, top: &Reader, file: &File) -> Option<
             );
             None
         }
-        (None, true) => {
-            if !r.given("axle_positions") || !r.given("axle_loads") {
-                let missing = if r.given("axle_positions") {
-                    "axle_loads"
-                } else {
-                    "axle_positions"
-                };
-                r.missing(ctx, missing);
-                return None;
-            }
-            let (positions, loads) = (positions?, loads?);
-            if positions.len() != loads.len() {
-                ctx.error(
-                    Diagnostic::new(
-                        Kind::Conflict,
-                        format!("{} axle positions but {} axle loads", positions.len(), loads.len()),
-                        r.key_span("axle_loads"),
-                        "one load per axle",
-                    )
-                    .with_label(r.key_span("axle_positions"), "positions")
-                    .with_help("give one load for every axle position"),
-                );
-                return None;
-            }
-            check_axle_positions(ctx, &r, &positions);
-            check_axle_count(ctx, &r, positions.len(), None);
-            Some(TrainSpec::PointForces { name, positions, loads })
-        }
-        (Some(consist), false) => {
-            let mut bogies = Defined::new();
-            for (bname, b) in r.named_blocks(ctx, "bogie") {
-                let bt = BogieType {
-                    name: bname.name.clone(),
-                    mass: b.quantity(ctx, "mass"),
-                    pitch_inertia: b.quantity(ctx, "pitch_inertia"),
-                    wheelset_mass: b.quantity(ctx, "wheelset_mass"),
-                    wheelbase: b.quantity(ctx, "wheelbase"),
-                    k1: b.quantity(ctx, "k1"),
-                    c1: b.quantity(ctx, "c1"),
-                    k2: b.quantity(ctx, "k2"),
-                    c2: b.quantity(ctx, "c2"),
-                };
-                bogies.insert(bname.name.clone(), bt, bname.span.clone());
-            }
-            let mut car_types = Defined::new();
-            for (cname, c) in r.named_blocks(ctx, "car") {
-                let end = |ctx: &mut Ctx, key: &str| -> CarEnd {
-                    match c.reference(ctx, key) {
-                        Some((w, _)) if w == "shared" => CarEnd::Shared,
-                        Some((w, span)) => bogies
-                            .get(
-                                ctx,
-                                RefKind::Bogie,
-                                &w,
-                                &span,
-                                "define one with `bogie NAME { … }` inside `train`, or write `shared`",
-                            )
-                            .map_or(CarEnd::Shared, CarEnd::Bogie),
-                        None => CarEnd::Shared,
-                    }
-                };
-                let car = Car {
-                    name: cname.name.clone(),
-                    mass: c.quantity(ctx, "mass"),
-                    pitch_inertia: c.quantity(ctx, "pitch_inertia"),
-                    length: c.quantity(ctx, "length"),
-                    bogie_distance: c.quantity(ctx, "bogie_distance"),
-                    front: end(ctx, "front"),
-                    rear: end(ctx, "rear"),
-                    front_overhang: c.opt_quantity(ctx, "front_overhang"),
-                };
-                car_types.insert(cname.name.clone(), car, cname.span.clone());
-            }
-            let mut cars = Vec::new();
-            for (cname, span) in &consist {
-                if let Some(car) = car_types.get(
-                    ctx,
-                    RefKind::Car,
-                    cname,
-                    span,
-                    "define one with `car NAME { … }` inside `train`",
-                ) {
-                    cars.push(car);
-                }
-            }
-            if consist.is_empty() {
-                ctx.error(
-                    Diagnostic::new(
-                        Kind::OutOfRange,
-                        "`consist` is an empty list",
-                        r.key_span("consist"),
-                        "no cars",
-                    )
-                    .with_help("list the cars from front to rear"),
-                );
-            } else if cars.len() == consist.len() && ctx.diags.is_empty() {
-                check_layout(ctx, &r, &cars, &consist);
-            }
-            Some(TrainSpec::Vehicles(CustomTrain { name, cars }))
-        }
+        (None, true) => point_force_train(ctx, &r, name, positions, loads),
+        (Some(consist), false) => vehicle_train(ctx, &r, name, &consist),
         (None, false) => {
             ctx.error(
                 Diagnostic::new(
@@ -169,6 +71,130 @@ pub(super) fn resolve_train(ctx: &mut Ctx, top: &Reader, file: &File) -> Option<
             None
         }
     }
+}
+
+/// A moving-force train from `axle_positions` and `axle_loads`: both given, one load per
+/// position, the positions checked.
+fn point_force_train(
+    ctx: &mut Ctx,
+    r: &Reader,
+    name: String,
+    positions: Option<Vec<f64>>,
+    loads: Option<Vec<f64>>,
+) -> Option<TrainSpec> {
+    if !r.given("axle_positions") || !r.given("axle_loads") {
+        let missing = if r.given("axle_positions") {
+            "axle_loads"
+        } else {
+            "axle_positions"
+        };
+        r.missing(ctx, missing);
+        return None;
+    }
+    let (positions, loads) = (positions?, loads?);
+    if positions.len() != loads.len() {
+        ctx.error(
+            Diagnostic::new(
+                Kind::Conflict,
+                format!("{} axle positions but {} axle loads", positions.len(), loads.len()),
+                r.key_span("axle_loads"),
+                "one load per axle",
+            )
+            .with_label(r.key_span("axle_positions"), "positions")
+            .with_help("give one load for every axle position"),
+        );
+        return None;
+    }
+    check_axle_positions(ctx, r, &positions);
+    check_axle_count(ctx, r, positions.len(), None);
+    Some(TrainSpec::PointForces { name, positions, loads })
+}
+
+/// A train of cars from its `bogie` and `car` blocks and its `consist`, the layout checked when
+/// every car is found.
+fn vehicle_train(ctx: &mut Ctx, r: &Reader, name: String, consist: &[(String, Span)]) -> Option<TrainSpec> {
+    let bogies = bogie_types(ctx, r);
+    let car_types = car_types(ctx, r, &bogies);
+    let mut cars = Vec::new();
+    for (cname, span) in consist {
+        if let Some(car) = car_types.get(
+            ctx,
+            RefKind::Car,
+            cname,
+            span,
+            "define one with `car NAME { … }` inside `train`",
+        ) {
+            cars.push(car);
+        }
+    }
+    if consist.is_empty() {
+        ctx.error(
+            Diagnostic::new(
+                Kind::OutOfRange,
+                "`consist` is an empty list",
+                r.key_span("consist"),
+                "no cars",
+            )
+            .with_help("list the cars from front to rear"),
+        );
+    } else if cars.len() == consist.len() && ctx.diags.is_empty() {
+        check_layout(ctx, r, &cars, consist);
+    }
+    Some(TrainSpec::Vehicles(CustomTrain { name, cars }))
+}
+
+/// The `bogie` blocks of a `train`, by name.
+fn bogie_types(ctx: &mut Ctx, r: &Reader) -> Defined<BogieType> {
+    let mut bogies = Defined::new();
+    for (bname, b) in r.named_blocks(ctx, "bogie") {
+        let bt = BogieType {
+            name: bname.name.clone(),
+            mass: b.quantity(ctx, "mass"),
+            pitch_inertia: b.quantity(ctx, "pitch_inertia"),
+            wheelset_mass: b.quantity(ctx, "wheelset_mass"),
+            wheelbase: b.quantity(ctx, "wheelbase"),
+            k1: b.quantity(ctx, "k1"),
+            c1: b.quantity(ctx, "c1"),
+            k2: b.quantity(ctx, "k2"),
+            c2: b.quantity(ctx, "c2"),
+        };
+        bogies.insert(bname.name.clone(), bt, bname.span.clone());
+    }
+    bogies
+}
+
+/// The `car` blocks of a `train`, by name, their ends referring to `bogies` (or `shared`).
+fn car_types(ctx: &mut Ctx, r: &Reader, bogies: &Defined<BogieType>) -> Defined<Car> {
+    let mut car_types = Defined::new();
+    for (cname, c) in r.named_blocks(ctx, "car") {
+        let end = |ctx: &mut Ctx, key: &str| -> CarEnd {
+            match c.reference(ctx, key) {
+                Some((w, _)) if w == "shared" => CarEnd::Shared,
+                Some((w, span)) => bogies
+                    .get(
+                        ctx,
+                        RefKind::Bogie,
+                        &w,
+                        &span,
+                        "define one with `bogie NAME { … }` inside `train`, or write `shared`",
+                    )
+                    .map_or(CarEnd::Shared, CarEnd::Bogie),
+                None => CarEnd::Shared,
+            }
+        };
+        let car = Car {
+            name: cname.name.clone(),
+            mass: c.quantity(ctx, "mass"),
+            pitch_inertia: c.quantity(ctx, "pitch_inertia"),
+            length: c.quantity(ctx, "length"),
+            bogie_distance: c.quantity(ctx, "bogie_distance"),
+            front: end(ctx, "front"),
+            rear: end(ctx, "rear"),
+            front_overhang: c.opt_quantity(ctx, "front_overhang"),
+        };
+        car_types.insert(cname.name.clone(), car, cname.span.clone());
+    }
+    car_types
 }
 
 /// Lays the consist out and reports what does not fit, at the consist entry of the car.
