@@ -15,7 +15,7 @@ use rayon::prelude::*;
 use crate::case::{Contact, PassageOptions, Point, VehicleModel};
 use crate::excitation::unevenness::Profile;
 use crate::fem::modes::SubspaceSettings;
-use crate::fem::sparse::{lowest_modes_sparse, rayleigh_sparse};
+use crate::fem::sparse::{SparseMatrix, lowest_modes_sparse, rayleigh_sparse};
 use crate::interaction::contact::Law;
 use crate::interaction::passage::{self, History, Rails, Setup};
 use crate::interaction::structure::{FullStructure, ModalStructure, Structure};
@@ -84,10 +84,13 @@ pub struct Prepared<'a> {
     /// f1, or on the soil's modal path that of the modes on the soil's static stiffness (None on
     /// the full path on the soil, which has no modes).
     pub first_deck_frequency: Option<f64>,
-    /// The modes of the reduced path on the fixed base (shapes, ω) and the cutoff they were
-    /// taken up to (Hz), for [`Prepared::refined`].
-    basis: Option<(faer::Mat<f64>, Vec<f64>, f64)>,
+    /// The modes of the reduced path on the fixed base, for [`Prepared::refined`].
+    basis: Option<Basis>,
 }
+
+/// Modes of the reduced path on the fixed base: their shapes, their ω (rad/s), and the cutoff
+/// they were taken up to (Hz).
+type Basis = (faer::Mat<f64>, Vec<f64>, f64);
 
 /// What a passage's structure stands on.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -189,7 +192,7 @@ impl<'a> Prepared<'a> {
         options: &PassageOptions,
         solver: Solver,
         soil: Option<SoilModel>,
-        basis: Option<&(faer::Mat<f64>, Vec<f64>, f64)>,
+        basis: Option<&Basis>,
     ) -> Result<Prepared<'a>, AnalysisError> {
         let mut options = options.clone();
         let ground = match &soil {
@@ -223,50 +226,20 @@ impl<'a> Prepared<'a> {
             what: "locating the rails in the model",
             source,
         })?;
-        let mut outputs = Vec::new();
-        for p in &options.points {
-            let node = bm
-                .locate(p)
-                .ok_or_else(|| AnalysisError::Other(format!("the point `{}` is not on the model", p.name)))?;
-            let dof = sys
-                .dofs
-                .index((node, 2))
-                .ok()
-                .flatten()
-                .ok_or_else(|| AnalysisError::Other(format!("the point `{}` does not move vertically", p.name)))?;
-            outputs.push(dof);
-        }
+        let outputs = output_dofs(a, &options.points)?;
         let c = rayleigh_sparse(&fit.rayleigh(), &sys.m, &sys.k, &sys.c);
         let rail_dofs = rails.dofs().to_vec();
         let fixed_f1 = modes.deck_mode(1).map(|i| modes.frequencies[i]);
         let mut first_deck_frequency = if soil.is_none() { fixed_f1 } else { None };
         let mut kept_basis = None;
+        let coupling = Coupling {
+            c,
+            dt: options.dt,
+            rail_dofs,
+            outputs,
+        };
         let (path, modal) = match solver {
-            Solver::Full => {
-                type Side = Box<dyn crate::foundation::Foundation>;
-                let soil = soil.map(|s| match s {
-                    SoilModel::BoundaryElements(mut s) => {
-                        let statics = s.static_stiffness();
-                        let step = s.stiffness.clone();
-                        (step, statics, Box::new(s) as Side)
-                    }
-                    SoilModel::Footings(r) => {
-                        let (step, statics) = r.interface();
-                        (step, statics, Box::new(ReducedFoundation::new(r)) as Side)
-                    }
-                });
-                (
-                    Path::Full(Box::new(
-                        FullStructure::with_soil(&sys.k, &sys.m, c, options.dt, rail_dofs, outputs, soil).map_err(
-                            |source| AnalysisError::Fem {
-                                what: "setting up the full path's time integration",
-                                source,
-                            },
-                        )?,
-                    )),
-                    None,
-                )
-            }
+            Solver::Full => (full_path(a, coupling, soil)?, None),
             Solver::Modal { cutoff } => {
                 let response = match soil {
                     None => None,
@@ -275,43 +248,16 @@ impl<'a> Prepared<'a> {
                 };
                 let m = match response {
                     None => {
-                        let (shapes, omega) = match basis {
-                            Some((shapes, omega, top)) if cutoff <= *top => {
-                                let n = omega
-                                    .iter()
-                                    .take_while(|w| **w / std::f64::consts::TAU <= cutoff)
-                                    .count();
-                                (shapes.subcols(0, n).to_owned(), omega[..n].to_vec())
-                            }
-                            _ => modes_below(a, modes, cutoff)?,
-                        };
-                        kept_basis = Some((shapes.clone(), omega.clone(), cutoff));
-                        ModalStructure::new(&sys.k, &c, shapes.as_ref(), &omega, options.dt, rail_dofs, outputs)
+                        let (m, kept) = modal_on_fixed_base(a, modes, coupling, basis, cutoff)?;
+                        kept_basis = Some(kept);
+                        m
                     }
                     Some(r) => {
-                        let k_soil = r.stiffness_on_soil(&sys.k);
-                        let (shapes, omega) = modes_up_to(&k_soil, &sys.m, cutoff, 64)?;
-                        let info = crate::bridge::classify::classify(bm, &sys.dofs, shapes.as_ref());
-                        first_deck_frequency = info
-                            .iter()
-                            .position(|i| i.deck_number == Some(1))
-                            .map(|i| omega[i] / std::f64::consts::TAU);
-                        ModalStructure::with_soil(
-                            &k_soil,
-                            &c,
-                            shapes.as_ref(),
-                            &omega,
-                            options.dt,
-                            rail_dofs,
-                            outputs,
-                            Some(r),
-                        )
+                        let (m, f1) = modal_on_footings(a, coupling, r, cutoff)?;
+                        first_deck_frequency = f1;
+                        m
                     }
-                }
-                .map_err(|source| AnalysisError::Fem {
-                    what: "setting up the modal path's time integration",
-                    source,
-                })?;
+                };
                 let info = (m.modes, m.highest);
                 (Path::Modal(m), Some(info))
             }
@@ -625,6 +571,133 @@ fn recorded_coordinates(vehicle: &Vehicle) -> Vec<(String, usize)> {
         }
     }
     out
+}
+
+/// The vertical degree of freedom of each output point.
+fn output_dofs(a: &Assembled, points: &[Point]) -> Result<Vec<usize>, AnalysisError> {
+    let (bm, sys) = (&a.bridge, &a.system);
+    let mut outputs = Vec::new();
+    for p in points {
+        let node = bm
+            .locate(p)
+            .ok_or_else(|| AnalysisError::Other(format!("the point `{}` is not on the model", p.name)))?;
+        let dof = sys
+            .dofs
+            .index((node, 2))
+            .ok()
+            .flatten()
+            .ok_or_else(|| AnalysisError::Other(format!("the point `{}` does not move vertically", p.name)))?;
+        outputs.push(dof);
+    }
+    Ok(outputs)
+}
+
+/// What either path's structure is set up with: the damping matrix, the step (s), the rails'
+/// and the output points' degrees of freedom.
+struct Coupling {
+    c: SparseMatrix,
+    dt: f64,
+    rail_dofs: Vec<usize>,
+    outputs: Vec<usize>,
+}
+
+/// The full path: the structure in physical coordinates, on the soil (the boundary elements or
+/// the reduced footings) if one is given.
+fn full_path(a: &Assembled, coupling: Coupling, soil: Option<SoilModel>) -> Result<Path<'_>, AnalysisError> {
+    type Side = Box<dyn crate::foundation::Foundation>;
+    let sys = &a.system;
+    let Coupling {
+        c,
+        dt,
+        rail_dofs,
+        outputs,
+    } = coupling;
+    let soil = soil.map(|s| match s {
+        SoilModel::BoundaryElements(mut s) => {
+            let statics = s.static_stiffness();
+            let step = s.stiffness.clone();
+            (step, statics, Box::new(s) as Side)
+        }
+        SoilModel::Footings(r) => {
+            let (step, statics) = r.interface();
+            (step, statics, Box::new(ReducedFoundation::new(r)) as Side)
+        }
+    });
+    Ok(Path::Full(Box::new(
+        FullStructure::with_soil(&sys.k, &sys.m, c, dt, rail_dofs, outputs, soil).map_err(|source| {
+            AnalysisError::Fem {
+                what: "setting up the full path's time integration",
+                source,
+            }
+        })?,
+    )))
+}
+
+/// The modal path on the fixed base: the modes up to `cutoff` (Hz), taken from `basis` when it
+/// reaches that far. Returns the structure and the modes it kept, for [`Prepared::refined`].
+fn modal_on_fixed_base(
+    a: &Assembled,
+    modes: &ModalSolution,
+    coupling: Coupling,
+    basis: Option<&Basis>,
+    cutoff: f64,
+) -> Result<(ModalStructure, Basis), AnalysisError> {
+    let sys = &a.system;
+    let Coupling {
+        c,
+        dt,
+        rail_dofs,
+        outputs,
+    } = coupling;
+    let (shapes, omega) = match basis {
+        Some((shapes, omega, top)) if cutoff <= *top => {
+            let n = omega
+                .iter()
+                .take_while(|w| **w / std::f64::consts::TAU <= cutoff)
+                .count();
+            (shapes.subcols(0, n).to_owned(), omega[..n].to_vec())
+        }
+        _ => modes_below(a, modes, cutoff)?,
+    };
+    let kept = (shapes.clone(), omega.clone(), cutoff);
+    let m =
+        ModalStructure::new(&sys.k, &c, shapes.as_ref(), &omega, dt, rail_dofs, outputs).map_err(modal_setup_error)?;
+    Ok((m, kept))
+}
+
+/// The modal path on the reduced footings: the modes up to `cutoff` (Hz) of the structure on the
+/// soil's static stiffness. Returns the structure and the first deck frequency of those modes (Hz).
+fn modal_on_footings(
+    a: &Assembled,
+    coupling: Coupling,
+    r: FootingResponse,
+    cutoff: f64,
+) -> Result<(ModalStructure, Option<f64>), AnalysisError> {
+    let (bm, sys) = (&a.bridge, &a.system);
+    let Coupling {
+        c,
+        dt,
+        rail_dofs,
+        outputs,
+    } = coupling;
+    let k_soil = r.stiffness_on_soil(&sys.k);
+    let (shapes, omega) = modes_up_to(&k_soil, &sys.m, cutoff, 64)?;
+    let info = crate::bridge::classify::classify(bm, &sys.dofs, shapes.as_ref());
+    let first_deck_frequency = info
+        .iter()
+        .position(|i| i.deck_number == Some(1))
+        .map(|i| omega[i] / std::f64::consts::TAU);
+    let m = ModalStructure::with_soil(&k_soil, &c, shapes.as_ref(), &omega, dt, rail_dofs, outputs, Some(r))
+        .map_err(modal_setup_error)?;
+    Ok((m, first_deck_frequency))
+}
+
+/// The error of setting up the modal path's time integration.
+fn modal_setup_error(source: crate::fem::model::FemError) -> AnalysisError {
+    AnalysisError::Fem {
+        what: "setting up the modal path's time integration",
+        source,
+    }
 }
 
 /// The modes of the fixed-base model up to `cutoff` Hz (solved anew if the case's solution stops
