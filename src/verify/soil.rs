@@ -73,15 +73,27 @@ pub fn checks(settings: Settings) -> Vec<Check> {
     let unit = shear_modulus() * 1.0 / (1.0 - nu());
     let (frictionless, _) = rigid_rectangle_vertical_extrapolated(shear_modulus(), nu(), 2.0, 2.0);
     let reference = frictionless * no_slip_factor(nu()) / unit;
+    timed(&mut out, |out| rigid_square_checks(out, settings, unit, reference));
+    timed(&mut out, |out| beta_stability(out, settings, unit));
+    group(&mut out, &["soil.coupled_block"], coupled_block_static);
+    group(
+        &mut out,
+        &["soil.coupled_block_frequency", "soil.coupled_block_damping"],
+        |out| coupled_block_vibration(out, settings),
+    );
+    out
+}
 
-    timed(&mut out, |out| {
-        // Rigid square, two meshes, Richardson at order 1.
-        let extent = if settings.quick { 1.0 } else { 2.0 };
-        let (coarse, _) = rigid_square(1.0, extent, 0.5);
-        let (fine, windows) = rigid_square(0.5, extent, 0.5);
-        let drift = windows[windows.len() - 1];
-        let extrapolated = 2.0 * fine - coarse;
-        out.push(check(
+/// The static stiffness of a rigid square on the soil, two meshes extrapolated (Richardson at
+/// order 1), against the collocation reference (`reference`, in units of `unit` = GB/(1 − ν))
+/// and Gazetas' formula, and the settling of its late-time value.
+fn rigid_square_checks(out: &mut Vec<Check>, settings: Settings, unit: f64, reference: f64) {
+    let extent = if settings.quick { 1.0 } else { 2.0 };
+    let (coarse, _) = rigid_square(1.0, extent, 0.5);
+    let (fine, windows) = rigid_square(0.5, extent, 0.5);
+    let drift = windows[windows.len() - 1];
+    let extrapolated = 2.0 * fine - coarse;
+    out.push(check(
         "soil.rigid_square_static",
         &format!(
             "static vertical stiffness K/(GB/(1 − ν)) of a rigid square (half-width B = 1 m) bonded to the soil, late time \
@@ -99,9 +111,8 @@ pub fn checks(settings: Settings) -> Vec<Check> {
          the truncated free surface (0.6 % between 2 and 4 m of extent); the order-1 extrapolation of an \
          unresolved edge singularity",
     ));
-        let gazetas =
-            super::rigid_footing::gazetas_vertical(shear_modulus(), nu(), 1.0, 1.0) * no_slip_factor(nu()) / unit;
-        out.push(check(
+    let gazetas = super::rigid_footing::gazetas_vertical(shear_modulus(), nu(), 1.0, 1.0) * no_slip_factor(nu()) / unit;
+    out.push(check(
         "soil.rigid_square_gazetas",
         "the same extrapolated stiffness against the engineering formula",
         "Gazetas 1991 (J. Geotech. Eng. 117), K_z = 2GL/(1 − ν)·(0.73 + 1.54χ^0.75) = 4.54·GB/(1 − ν) for the square, \
@@ -113,7 +124,7 @@ pub fn checks(settings: Settings) -> Vec<Check> {
         0.05,
         "Gazetas' and Pais & Kausel's fits differ by 3.5 % for the square (4.54 and 4.70) and each is quoted to a few per cent",
     ));
-        out.push(check(
+    out.push(check(
         "soil.rigid_square_settles",
         "largest relative distance of F/w from its late-time value during the sixth crossing of the mesh by the S wave, 4 elements per side",
         "a static limit (α = 0): constant",
@@ -124,24 +135,24 @@ pub fn checks(settings: Settings) -> Vec<Check> {
         1e-3,
         "the static value is reached once the waves have left the mesh; growth would mean instability",
     ));
-    });
+}
 
-    timed(&mut out, |out| {
-        // Stability over β.
-        let betas: &[f64] = if settings.quick {
-            &[0.3, 0.5, 0.8]
-        } else {
-            &[0.2, 0.3, 0.4, 0.5, 0.6, 0.8, 1.0]
-        };
-        let mut worst = 0.0f64;
-        let mut values = Vec::new();
-        for &beta in betas {
-            let (k, windows) = rigid_square(1.0, 1.0, beta);
-            let growth = windows[windows.len() - 1] / windows[0];
-            worst = nan_max(worst, growth);
-            values.push(format!("β {beta}: K {} decay {:.1e}", fmt4(k / unit), growth));
-        }
-        out.push(check(
+/// The stability of the marching over β = C_pΔt/l: the rigid square settles at every β.
+fn beta_stability(out: &mut Vec<Check>, settings: Settings, unit: f64) {
+    let betas: &[f64] = if settings.quick {
+        &[0.3, 0.5, 0.8]
+    } else {
+        &[0.2, 0.3, 0.4, 0.5, 0.6, 0.8, 1.0]
+    };
+    let mut worst = 0.0f64;
+    let mut values = Vec::new();
+    for &beta in betas {
+        let (k, windows) = rigid_square(1.0, 1.0, beta);
+        let growth = windows[windows.len() - 1] / windows[0];
+        worst = nan_max(worst, growth);
+        values.push(format!("β {beta}: K {} decay {:.1e}", fmt4(k / unit), growth));
+    }
+    out.push(check(
         "soil.beta_stability",
         &format!(
             "largest ratio, over β = C_pΔt/l, of the rigid square's distance from its static F/w during the sixth crossing \
@@ -156,12 +167,12 @@ pub fn checks(settings: Settings) -> Vec<Check> {
         1.0,
         "growth, not its rate, is the failure: at small β the approach to the static value is slow but monotone",
     ));
-    });
+}
 
-    group(&mut out, &["soil.coupled_block"], |out| {
-        // A stiff FE block on the BEM soil against the BEM's rigid footprint.
-        let (coupled, alone) = block_static()?;
-        out.push(check(
+/// A stiff FE block on the BEM soil against the BEM's rigid footprint: the static stiffness.
+fn coupled_block_static(out: &mut Vec<Check>) -> Result<(), NotRun> {
+    let (coupled, alone) = block_static()?;
+    out.push(check(
         "soil.coupled_block",
         "static vertical stiffness of a stiff 2 m × 2 m × 1 m FE block standing on the BEM soil (step load, late time), 1 m elements",
         "the same mesh's rigid footprint, prescribed in the BEM alone (soil.rigid_square_static's coarse mesh)",
@@ -173,27 +184,25 @@ pub fn checks(settings: Settings) -> Vec<Check> {
         "the block (E = 3e13 Pa) is 10⁴ times stiffer than the soil under it: its own compression is below 1e-4; \
          the rest is the late-time average",
     ));
-        Ok(())
-    });
+    Ok(())
+}
 
-    group(
-        &mut out,
-        &["soil.coupled_block_frequency", "soil.coupled_block_damping"],
-        |out| {
-            // The same block, heavy, in free vertical vibration on the soil after a short blow.
-            let density = 1e5;
-            let steps = if settings.quick { 800 } else { 1600 };
-            let (x, dt, m) = block_on_soil(density, steps, &|step| if step <= 2 { -1e6 } else { 0.0 })?;
-            {
-                let decay = crate::signal::identify::free_decay(&x, dt, 3);
-                let impedance = Impedance::rigid_square();
-                let start = decay
-                    .as_ref()
-                    .map_or(100.0, |d| 2.0 * std::f64::consts::PI * d.frequency);
-                let (omega, zeta) = impedance.sdof(m, start);
-                let a0 = omega * 1.0 / MEDIUM.cs;
-                let peaks = decay.as_ref().map_or(0, |d| d.peaks_used);
-                out.push(check(
+/// The same block, heavy, in free vertical vibration on the soil after a short blow: its
+/// frequency and radiation damping against the BEM's impedance of the rigid footprint.
+fn coupled_block_vibration(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
+    let density = 1e5;
+    let steps = if settings.quick { 800 } else { 1600 };
+    let (x, dt, m) = block_on_soil(density, steps, &|step| if step <= 2 { -1e6 } else { 0.0 })?;
+    {
+        let decay = crate::signal::identify::free_decay(&x, dt, 3);
+        let impedance = Impedance::rigid_square();
+        let start = decay
+            .as_ref()
+            .map_or(100.0, |d| 2.0 * std::f64::consts::PI * d.frequency);
+        let (omega, zeta) = impedance.sdof(m, start);
+        let a0 = omega * 1.0 / MEDIUM.cs;
+        let peaks = decay.as_ref().map_or(0, |d| d.peaks_used);
+        out.push(check(
             "soil.coupled_block_frequency",
             &format!(
                 "vertical natural frequency of a 400 t rigid block (2 m × 2 m) on the BEM soil, free decay of the coupled \
@@ -208,7 +217,7 @@ pub fn checks(settings: Settings) -> Vec<Check> {
             "the SDOF reading of a frequency-dependent impedance is exact to O(ζ²) ≈ 1 % of the damping's effect; the \
              free-decay fit",
         ));
-                out.push(check(
+        out.push(check(
             "soil.coupled_block_damping",
             "radiation damping ratio of the same block, free decay of the coupled march",
             "ζ = Im S(ω)/(2mω²), the BEM alone's impedance (the coupling's time alignment: read at t_n its force lags by \
@@ -220,12 +229,8 @@ pub fn checks(settings: Settings) -> Vec<Check> {
             0.03,
             "O(ζ²) of the SDOF reading at ζ ≈ 0.09 and the log-decrement fit over a decaying record",
         ));
-            }
-            Ok(())
-        },
-    );
-
-    out
+    }
+    Ok(())
 }
 
 fn fmt4(v: f64) -> String {
