@@ -469,61 +469,17 @@ pub fn run<S: Structure>(
     let mut axle_f = vec![0.0; axles];
     let scale = vehicle.axles.iter().fold(0.0f64, |m, a| m.max(a.static_load / 2.0));
 
-    let mut history = History::default();
-    let n_out = structure.output_count();
-    history.time = Vec::with_capacity(setup.steps + 1);
-    history.outputs = (0..n_out)
-        .map(|_| std::array::from_fn(|_| Vec::with_capacity(setup.steps + 1)))
-        .collect();
-    history.axle_forces = vec![Vec::with_capacity(setup.steps + 1); axles];
-    history.vehicle = vec![Vec::with_capacity(setup.steps + 1); setup.record.len()];
+    let mut history = History::with_capacity(structure.output_count(), axles, setup.record.len(), setup.steps + 1);
     let record = |history: &mut History, state: &S::State, vstate: &VehicleState, f: &[f64], t: f64| {
-        history.time.push(t);
-        for (k, o) in history.outputs.iter_mut().enumerate() {
-            let [u, v, a] = structure.output(state, k);
-            o[0].push(u);
-            o[1].push(v);
-            o[2].push(a);
-        }
-        for (a, h) in history.axle_forces.iter_mut().enumerate() {
-            h.push(f[2 * a] + f[2 * a + 1]);
-        }
-        for (h, &c) in history.vehicle.iter_mut().zip(&setup.record) {
-            h.push(vstate.z[c]);
-        }
+        history.record(structure, state, vstate, f, t, &setup.record);
     };
     record(&mut history, &state, &vstate, &f, 0.0);
 
     // Energy bookkeeping.
-    let vehicle_energy = |vs: &VehicleState| {
-        let kin = vs.zd.dot(&(&vehicle.mass * &vs.zd));
-        let strain = vs.z.dot(&(&vehicle.stiffness * &vs.z));
-        0.5 * (kin + strain) - vehicle.gravity.dot(&vs.z)
-    };
-    let contact_energy = |contacts: &Contacts, f: &[f64]| -> f64 {
-        (0..p).map(|j| 0.5 * contacts.beyond[j] * f[j] * f[j]).sum::<f64>()
-            + (0..p)
-                .map(|j| match &setup.law {
-                    Law::Linear { k } => 0.5 * f[j] * f[j] / k,
-                    Law::Hertz { c } => {
-                        // ∫ C δ^{3/2} dδ = 0.4 C δ^{5/2}, δ = (F/C)^{2/3}.
-                        if f[j] > 0.0 {
-                            0.4 * f[j] * (f[j] / c[j]).powf(2.0 / 3.0)
-                        } else {
-                            0.0
-                        }
-                    }
-                })
-                .sum::<f64>()
-    };
-    let slope_power = |contacts: &Contacts, state: &S::State, f: &[f64]| -> f64 {
-        (0..p)
-            .map(|j| {
-                let slope = at(&contacts.slopes[j], |r| structure.rail_displacement(state, r)) + contacts.profile[j][1];
-                f[j] * setup.speed * slope
-            })
-            .sum()
-    };
+    let vehicle_energy = |vs: &VehicleState| vehicle_energy(vehicle, vs);
+    let contact_energy = |contacts: &Contacts, f: &[f64]| contact_energy(contacts, f, &setup.law);
+    let slope_power =
+        |contacts: &Contacts, state: &S::State, f: &[f64]| slope_power(structure, contacts, state, f, setup.speed);
     let mut energy = setup.energy.then(|| {
         (
             [
@@ -599,6 +555,86 @@ pub fn run<S: Structure>(
         });
     }
     Ok(history)
+}
+
+impl History {
+    /// An empty history with room for `samples` samples of `outputs` output points, `axles`
+    /// axle forces and `vehicle` vehicle coordinates.
+    fn with_capacity(outputs: usize, axles: usize, vehicle: usize, samples: usize) -> History {
+        History {
+            time: Vec::with_capacity(samples),
+            outputs: (0..outputs)
+                .map(|_| std::array::from_fn(|_| Vec::with_capacity(samples)))
+                .collect(),
+            axle_forces: vec![Vec::with_capacity(samples); axles],
+            vehicle: vec![Vec::with_capacity(samples); vehicle],
+            ..History::default()
+        }
+    }
+
+    /// Records the sample at time `t` (s): the structure's outputs, the axle forces from the
+    /// wheel forces `f` (N), and the vehicle coordinates `coordinates`.
+    fn record<S: Structure>(
+        &mut self,
+        structure: &S,
+        state: &S::State,
+        vstate: &VehicleState,
+        f: &[f64],
+        t: f64,
+        coordinates: &[usize],
+    ) {
+        self.time.push(t);
+        for (k, o) in self.outputs.iter_mut().enumerate() {
+            let [u, v, a] = structure.output(state, k);
+            o[0].push(u);
+            o[1].push(v);
+            o[2].push(a);
+        }
+        for (a, h) in self.axle_forces.iter_mut().enumerate() {
+            h.push(f[2 * a] + f[2 * a + 1]);
+        }
+        for (h, &c) in self.vehicle.iter_mut().zip(coordinates) {
+            h.push(vstate.z[c]);
+        }
+    }
+}
+
+/// The vehicle's mechanical energy, J: kinetic and strain energy less the work of gravity.
+fn vehicle_energy(vehicle: &Vehicle, vs: &VehicleState) -> f64 {
+    let kin = vs.zd.dot(&(&vehicle.mass * &vs.zd));
+    let strain = vs.z.dot(&(&vehicle.stiffness * &vs.z));
+    0.5 * (kin + strain) - vehicle.gravity.dot(&vs.z)
+}
+
+/// The energy stored in the contacts under the wheel forces `f` (N), J: in the flexibility
+/// beyond the rails' ends and in the contact springs of `law`.
+fn contact_energy(contacts: &Contacts, f: &[f64], law: &Law) -> f64 {
+    let p = f.len();
+    (0..p).map(|j| 0.5 * contacts.beyond[j] * f[j] * f[j]).sum::<f64>()
+        + (0..p)
+            .map(|j| match law {
+                Law::Linear { k } => 0.5 * f[j] * f[j] / k,
+                Law::Hertz { c } => {
+                    // ∫ C δ^{3/2} dδ = 0.4 C δ^{5/2}, δ = (F/C)^{2/3}.
+                    if f[j] > 0.0 {
+                        0.4 * f[j] * (f[j] / c[j]).powf(2.0 / 3.0)
+                    } else {
+                        0.0
+                    }
+                }
+            })
+            .sum::<f64>()
+}
+
+/// The power the wheel forces `f` (N) put in through the slope under the moving wheels (the
+/// rail's and the profile's) at `speed` (m/s), W.
+fn slope_power<S: Structure>(structure: &S, contacts: &Contacts, state: &S::State, f: &[f64], speed: f64) -> f64 {
+    (0..f.len())
+        .map(|j| {
+            let slope = at(&contacts.slopes[j], |r| structure.rail_displacement(state, r)) + contacts.profile[j][1];
+            f[j] * speed * slope
+        })
+        .sum()
 }
 
 #[cfg(test)]
