@@ -882,7 +882,7 @@ fn energy(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
 /// [`NotRun`]: the checks fail with the reason rather than run quietly on another model.
 fn bridge_case(settings: Settings) -> Result<(Case, PassageOptions), NotRun> {
     let case = if settings.quick {
-        crate::case::load(include_str!("../../tests/cases/small-bridge.hst"))
+        crate::case::load(include_str!("../../../tests/cases/small-bridge.hst"))
             .step("loading tests/cases/small-bridge.hst")?
             .case
     } else {
@@ -1327,7 +1327,7 @@ mod tests {
     #[test]
     fn the_bridge_case_is_the_one_of_its_setting() {
         let (quick, _) = bridge_case(Settings { quick: true }).unwrap();
-        let small = crate::case::load(include_str!("../../tests/cases/small-bridge.hst"))
+        let small = crate::case::load(include_str!("../../../tests/cases/small-bridge.hst"))
             .unwrap()
             .case;
         assert_eq!(format!("{quick:?}"), format!("{small:?}"));
