@@ -2,8 +2,8 @@
 //! lower layer (or its own). The test reads every source file under `src/`, finds the top-level
 //! modules it names (`crate::x`, `use crate::{x, y}`, and `super::` paths that climb out of its
 //! own top-level module), leaves out its comments (doc links) and its `#[cfg(test)]` modules
-//! (tests may use the verification helpers of any layer), and fails on an edge that runs sideways
-//! or up.
+//! (tests may use the verification helpers of any layer), inline or in a file of their own (one
+//! its parent declares `#[cfg(test)] mod name;`), and fails on an edge that runs sideways or up.
 //!
 //! `KNOWN` lists the upward edges that are still there, each with what removes it; an edge not in
 //! it fails the test, and so does a listed edge that has gone (take it off the list). The list is
@@ -185,12 +185,49 @@ fn uses(text: &str, top: &str, depth: usize) -> BTreeSet<String> {
     found
 }
 
+/// The files that hold test modules declared as `#[cfg(test)] mod name;` in the file at `path`
+/// (its text without comments): `name.rs` and `name/mod.rs` beside it, in the folder of its own
+/// submodules.
+fn test_module_files(path: &Path, text: &str) -> Vec<PathBuf> {
+    let file_name = path.file_name().unwrap().to_string_lossy();
+    let dir = if file_name == "mod.rs" || file_name == "lib.rs" || file_name == "main.rs" {
+        path.parent().unwrap().to_path_buf()
+    } else {
+        path.with_extension("")
+    };
+    let mut out = Vec::new();
+    let mut rest = text;
+    while let Some(at) = rest.find("#[cfg(test)]") {
+        rest = &rest[at + "#[cfg(test)]".len()..];
+        // Other attributes may stand between (`#[allow(…)]`).
+        let mut item = rest.trim_start();
+        while item.starts_with("#[") {
+            item = item[item.find(']').map_or(item.len(), |e| e + 1)..].trim_start();
+        }
+        let item = item.strip_prefix("pub ").unwrap_or(item);
+        if let Some(decl) = item.strip_prefix("mod ")
+            && let Some(end) = decl.find(|c: char| c == ';' || c == '{')
+            && decl[end..].starts_with(';')
+        {
+            let name = decl[..end].trim();
+            out.push(dir.join(format!("{name}.rs")));
+            out.push(dir.join(name).join("mod.rs"));
+        }
+    }
+    out
+}
+
 #[test]
 fn no_module_uses_a_module_of_its_own_or_a_higher_layer() {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
     let mut files = Vec::new();
     rust_files(&src, &mut files);
     files.sort();
+    let test_files: BTreeSet<PathBuf> = files
+        .iter()
+        .flat_map(|p| test_module_files(p, &without_comments(&std::fs::read_to_string(p).unwrap())))
+        .collect();
+    files.retain(|p| !test_files.contains(p));
     // (from, to) → the files with the edge.
     let mut edges: BTreeMap<(String, String), Vec<String>> = BTreeMap::new();
     let mut unlayered = BTreeSet::new();
@@ -264,4 +301,20 @@ fn the_reader_of_imports_finds_every_form() {
     let found = uses(&without_tests(text), "bridge", 1);
     let want: BTreeSet<String> = ["bem", "case", "fem", "train"].iter().map(|s| s.to_string()).collect();
     assert_eq!(found, want);
+}
+
+/// A test module in a file of its own is found from its declaration, other attributes between,
+/// and an inline test module is not taken for one.
+#[test]
+fn test_modules_in_their_own_files_are_found() {
+    let text = "#[cfg(test)]\n#[allow(clippy::needless_range_loop)]\nmod tests;\n#[cfg(test)]\nmod inline {}\n";
+    let beside = |p: &str| vec![PathBuf::from(format!("{p}.rs")), PathBuf::from(format!("{p}/mod.rs"))];
+    assert_eq!(
+        test_module_files(Path::new("src/a/b.rs"), text),
+        beside("src/a/b/tests")
+    );
+    assert_eq!(
+        test_module_files(Path::new("src/a/mod.rs"), text),
+        beside("src/a/tests")
+    );
 }
