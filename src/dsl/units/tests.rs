@@ -1,3 +1,4 @@
+use super::table::{ALIASES, COMMON, PREFIXES, levenshtein, lookup};
 use super::*;
 
 /// All public Dim constants.
