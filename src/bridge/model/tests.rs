@@ -1,4 +1,5 @@
 use super::*;
+use crate::case::SleeperModel;
 use crate::fem::model::Dofs;
 
 /// Every variant reads as a sentence; a too wide ballast keeps the widths as data and the
