@@ -2,6 +2,9 @@
 //! frequencies and their convergence, the solid patch test, Frýba's moving force, a row of
 //! forces at resonance and cancellation, Rayleigh damping, Newmark's order and energy, and a
 //! moving load on a beam on a Winkler foundation.
+//!
+//! One file per subject: `elements.rs`, `moving.rs`, `dynamics.rs`, `sparse.rs`; this file holds
+//! the beams and helpers they share.
 
 use super::{Check, NotRun, Settings, Step, group};
 use crate::fem::assembly::System;
