@@ -15,7 +15,7 @@ use rayon::prelude::*;
 use crate::case::{Contact, PassageOptions, Point, VehicleModel};
 use crate::excitation::unevenness::Profile;
 use crate::fem::modes::SubspaceSettings;
-use crate::fem::sparse::{lowest_modes_sparse, rayleigh_sparse};
+use crate::fem::sparse::{SparseMatrix, lowest_modes_sparse, rayleigh_sparse};
 use crate::interaction::contact::Law;
 use crate::interaction::passage::{self, History, Rails, Setup};
 use crate::interaction::structure::{FullStructure, ModalStructure, Structure};
@@ -84,10 +84,13 @@ pub struct Prepared<'a> {
     /// f1, or on the soil's modal path that of the modes on the soil's static stiffness (None on
     /// the full path on the soil, which has no modes).
     pub first_deck_frequency: Option<f64>,
-    /// The modes of the reduced path on the fixed base (shapes, ω) and the cutoff they were
-    /// taken up to (Hz), for [`Prepared::refined`].
-    basis: Option<(faer::Mat<f64>, Vec<f64>, f64)>,
+    /// The modes of the reduced path on the fixed base, for [`Prepared::refined`].
+    basis: Option<Basis>,
 }
+
+/// Modes of the reduced path on the fixed base: their shapes, their ω (rad/s), and the cutoff
+/// they were taken up to (Hz).
+type Basis = (faer::Mat<f64>, Vec<f64>, f64);
 
 /// What a passage's structure stands on.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -189,7 +192,7 @@ impl<'a> Prepared<'a> {
         options: &PassageOptions,
         solver: Solver,
         soil: Option<SoilModel>,
-        basis: Option<&(faer::Mat<f64>, Vec<f64>, f64)>,
+        basis: Option<&Basis>,
     ) -> Result<Prepared<'a>, AnalysisError> {
         let mut options = options.clone();
         let ground = match &soil {
@@ -223,50 +226,20 @@ impl<'a> Prepared<'a> {
             what: "locating the rails in the model",
             source,
         })?;
-        let mut outputs = Vec::new();
-        for p in &options.points {
-            let node = bm
-                .locate(p)
-                .ok_or_else(|| AnalysisError::Other(format!("the point `{}` is not on the model", p.name)))?;
-            let dof = sys
-                .dofs
-                .index((node, 2))
-                .ok()
-                .flatten()
-                .ok_or_else(|| AnalysisError::Other(format!("the point `{}` does not move vertically", p.name)))?;
-            outputs.push(dof);
-        }
+        let outputs = output_dofs(a, &options.points)?;
         let c = rayleigh_sparse(&fit.rayleigh(), &sys.m, &sys.k, &sys.c);
         let rail_dofs = rails.dofs().to_vec();
         let fixed_f1 = modes.deck_mode(1).map(|i| modes.frequencies[i]);
         let mut first_deck_frequency = if soil.is_none() { fixed_f1 } else { None };
         let mut kept_basis = None;
+        let coupling = Coupling {
+            c,
+            dt: options.dt,
+            rail_dofs,
+            outputs,
+        };
         let (path, modal) = match solver {
-            Solver::Full => {
-                type Side = Box<dyn crate::foundation::Foundation>;
-                let soil = soil.map(|s| match s {
-                    SoilModel::BoundaryElements(mut s) => {
-                        let statics = s.static_stiffness();
-                        let step = s.stiffness.clone();
-                        (step, statics, Box::new(s) as Side)
-                    }
-                    SoilModel::Footings(r) => {
-                        let (step, statics) = r.interface();
-                        (step, statics, Box::new(ReducedFoundation::new(r)) as Side)
-                    }
-                });
-                (
-                    Path::Full(Box::new(
-                        FullStructure::with_soil(&sys.k, &sys.m, c, options.dt, rail_dofs, outputs, soil).map_err(
-                            |source| AnalysisError::Fem {
-                                what: "setting up the full path's time integration",
-                                source,
-                            },
-                        )?,
-                    )),
-                    None,
-                )
-            }
+            Solver::Full => (full_path(a, coupling, soil)?, None),
             Solver::Modal { cutoff } => {
                 let response = match soil {
                     None => None,
@@ -275,43 +248,16 @@ impl<'a> Prepared<'a> {
                 };
                 let m = match response {
                     None => {
-                        let (shapes, omega) = match basis {
-                            Some((shapes, omega, top)) if cutoff <= *top => {
-                                let n = omega
-                                    .iter()
-                                    .take_while(|w| **w / std::f64::consts::TAU <= cutoff)
-                                    .count();
-                                (shapes.subcols(0, n).to_owned(), omega[..n].to_vec())
-                            }
-                            _ => modes_below(a, modes, cutoff)?,
-                        };
-                        kept_basis = Some((shapes.clone(), omega.clone(), cutoff));
-                        ModalStructure::new(&sys.k, &c, shapes.as_ref(), &omega, options.dt, rail_dofs, outputs)
+                        let (m, kept) = modal_on_fixed_base(a, modes, coupling, basis, cutoff)?;
+                        kept_basis = Some(kept);
+                        m
                     }
                     Some(r) => {
-                        let k_soil = r.stiffness_on_soil(&sys.k);
-                        let (shapes, omega) = modes_up_to(&k_soil, &sys.m, cutoff, 64)?;
-                        let info = crate::bridge::classify::classify(bm, &sys.dofs, shapes.as_ref());
-                        first_deck_frequency = info
-                            .iter()
-                            .position(|i| i.deck_number == Some(1))
-                            .map(|i| omega[i] / std::f64::consts::TAU);
-                        ModalStructure::with_soil(
-                            &k_soil,
-                            &c,
-                            shapes.as_ref(),
-                            &omega,
-                            options.dt,
-                            rail_dofs,
-                            outputs,
-                            Some(r),
-                        )
+                        let (m, f1) = modal_on_footings(a, coupling, r, cutoff)?;
+                        first_deck_frequency = f1;
+                        m
                     }
-                }
-                .map_err(|source| AnalysisError::Fem {
-                    what: "setting up the modal path's time integration",
-                    source,
-                })?;
+                };
                 let info = (m.modes, m.highest);
                 (Path::Modal(m), Some(info))
             }
@@ -627,6 +573,133 @@ fn recorded_coordinates(vehicle: &Vehicle) -> Vec<(String, usize)> {
     out
 }
 
+/// The vertical degree of freedom of each output point.
+fn output_dofs(a: &Assembled, points: &[Point]) -> Result<Vec<usize>, AnalysisError> {
+    let (bm, sys) = (&a.bridge, &a.system);
+    let mut outputs = Vec::new();
+    for p in points {
+        let node = bm
+            .locate(p)
+            .ok_or_else(|| AnalysisError::Other(format!("the point `{}` is not on the model", p.name)))?;
+        let dof = sys
+            .dofs
+            .index((node, 2))
+            .ok()
+            .flatten()
+            .ok_or_else(|| AnalysisError::Other(format!("the point `{}` does not move vertically", p.name)))?;
+        outputs.push(dof);
+    }
+    Ok(outputs)
+}
+
+/// What either path's structure is set up with: the damping matrix, the step (s), the rails'
+/// and the output points' degrees of freedom.
+struct Coupling {
+    c: SparseMatrix,
+    dt: f64,
+    rail_dofs: Vec<usize>,
+    outputs: Vec<usize>,
+}
+
+/// The full path: the structure in physical coordinates, on the soil (the boundary elements or
+/// the reduced footings) if one is given.
+fn full_path(a: &Assembled, coupling: Coupling, soil: Option<SoilModel>) -> Result<Path<'_>, AnalysisError> {
+    type Side = Box<dyn crate::foundation::Foundation>;
+    let sys = &a.system;
+    let Coupling {
+        c,
+        dt,
+        rail_dofs,
+        outputs,
+    } = coupling;
+    let soil = soil.map(|s| match s {
+        SoilModel::BoundaryElements(mut s) => {
+            let statics = s.static_stiffness();
+            let step = s.stiffness.clone();
+            (step, statics, Box::new(s) as Side)
+        }
+        SoilModel::Footings(r) => {
+            let (step, statics) = r.interface();
+            (step, statics, Box::new(ReducedFoundation::new(r)) as Side)
+        }
+    });
+    Ok(Path::Full(Box::new(
+        FullStructure::with_soil(&sys.k, &sys.m, c, dt, rail_dofs, outputs, soil).map_err(|source| {
+            AnalysisError::Fem {
+                what: "setting up the full path's time integration",
+                source,
+            }
+        })?,
+    )))
+}
+
+/// The modal path on the fixed base: the modes up to `cutoff` (Hz), taken from `basis` when it
+/// reaches that far. Returns the structure and the modes it kept, for [`Prepared::refined`].
+fn modal_on_fixed_base(
+    a: &Assembled,
+    modes: &ModalSolution,
+    coupling: Coupling,
+    basis: Option<&Basis>,
+    cutoff: f64,
+) -> Result<(ModalStructure, Basis), AnalysisError> {
+    let sys = &a.system;
+    let Coupling {
+        c,
+        dt,
+        rail_dofs,
+        outputs,
+    } = coupling;
+    let (shapes, omega) = match basis {
+        Some((shapes, omega, top)) if cutoff <= *top => {
+            let n = omega
+                .iter()
+                .take_while(|w| **w / std::f64::consts::TAU <= cutoff)
+                .count();
+            (shapes.subcols(0, n).to_owned(), omega[..n].to_vec())
+        }
+        _ => modes_below(a, modes, cutoff)?,
+    };
+    let kept = (shapes.clone(), omega.clone(), cutoff);
+    let m =
+        ModalStructure::new(&sys.k, &c, shapes.as_ref(), &omega, dt, rail_dofs, outputs).map_err(modal_setup_error)?;
+    Ok((m, kept))
+}
+
+/// The modal path on the reduced footings: the modes up to `cutoff` (Hz) of the structure on the
+/// soil's static stiffness. Returns the structure and the first deck frequency of those modes (Hz).
+fn modal_on_footings(
+    a: &Assembled,
+    coupling: Coupling,
+    r: FootingResponse,
+    cutoff: f64,
+) -> Result<(ModalStructure, Option<f64>), AnalysisError> {
+    let (bm, sys) = (&a.bridge, &a.system);
+    let Coupling {
+        c,
+        dt,
+        rail_dofs,
+        outputs,
+    } = coupling;
+    let k_soil = r.stiffness_on_soil(&sys.k);
+    let (shapes, omega) = modes_up_to(&k_soil, &sys.m, cutoff, 64)?;
+    let info = crate::bridge::classify::classify(bm, &sys.dofs, shapes.as_ref());
+    let first_deck_frequency = info
+        .iter()
+        .position(|i| i.deck_number == Some(1))
+        .map(|i| omega[i] / std::f64::consts::TAU);
+    let m = ModalStructure::with_soil(&k_soil, &c, shapes.as_ref(), &omega, dt, rail_dofs, outputs, Some(r))
+        .map_err(modal_setup_error)?;
+    Ok((m, first_deck_frequency))
+}
+
+/// The error of setting up the modal path's time integration.
+fn modal_setup_error(source: crate::fem::model::FemError) -> AnalysisError {
+    AnalysisError::Fem {
+        what: "setting up the modal path's time integration",
+        source,
+    }
+}
+
 /// The modes of the fixed-base model up to `cutoff` Hz (solved anew if the case's solution stops
 /// below it).
 fn modes_below(a: &Assembled, modes: &ModalSolution, cutoff: f64) -> Result<(faer::Mat<f64>, Vec<f64>), AnalysisError> {
@@ -675,335 +748,7 @@ fn modes_up_to(
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn paper() -> crate::case::Case {
-        let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/cases/paper-12m.hst")).unwrap();
-        crate::case::load(&text).unwrap().case
-    }
-
-    fn small() -> crate::case::Case {
-        let text =
-            std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/cases/small-bridge.hst")).unwrap();
-        crate::case::load(&text).unwrap().case
-    }
-
-    /// A sweep gives the same numbers, bit for bit, on one thread and on two.
-    #[test]
-    fn sweep_is_the_same_on_one_and_two_threads() {
-        let case = small();
-        let (a, modes, fit) = modal_setup(&case).unwrap();
-        let train = crate::train::build(case.train.as_ref().unwrap()).unwrap();
-        let mut options = case_options(&case, true).unwrap();
-        options.free_vibration = 0.1;
-        let p = Prepared::new(&a, &modes, &fit, &train, &options, Solver::Modal { cutoff: 60.0 }).unwrap();
-        let profile = Profile::new(case.unevenness.as_ref().unwrap());
-        let speeds = [70.0, 85.0, 100.0, 115.0];
-        let on = |threads: usize| {
-            rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .unwrap()
-                .install(|| p.sweep(&speeds, Some(&profile), &|_| {}).unwrap())
-        };
-        let (one, two) = (on(1), on(2));
-        for (x, y) in one.iter().zip(&two) {
-            assert_eq!(x.speed, y.speed);
-            assert_eq!(x.peaks, y.peaks);
-            assert_eq!(x.history.axle_forces, y.history.axle_forces);
-        }
-        // And the speeds differ from each other (the comparison is not vacuous).
-        assert!(one[0].peaks[0].acceleration_filtered != one[1].peaks[0].acceleration_filtered);
-    }
-
-    /// A report run on the paper case (not a check): the modal path against the full path.
-    /// HST_SPEEDS="80,87.9", HST_CUTOFFS="100,150", HST_MODEL=force|mass|multibody, HST_UNEVEN=1.
-    #[test]
-    #[ignore = "a report run on the paper case (full against modal), minutes long"]
-    fn explore() {
-        let case = paper();
-        let t0 = std::time::Instant::now();
-        let (a, modes, fit) = modal_setup(&case).unwrap();
-        let train = crate::train::build(case.train.as_ref().unwrap()).unwrap();
-        let mut options = case_options(&case, false).unwrap();
-        let env = |k: &str, d: &str| std::env::var(k).unwrap_or(d.into());
-        options.model = match env("HST_MODEL", "multibody").as_str() {
-            "force" => VehicleModel::Force,
-            "mass" => VehicleModel::Mass,
-            _ => VehicleModel::Multibody,
-        };
-        let list = |s: String| -> Vec<f64> { s.split(',').map(|x| x.trim().parse().unwrap()).collect() };
-        let speeds = list(env("HST_SPEEDS", "80"));
-        let cutoffs = list(env("HST_CUTOFFS", "100"));
-        let profile = (env("HST_UNEVEN", "0") == "1").then(|| Profile::new(case.unevenness.as_ref().unwrap()));
-        println!(
-            "model {:.1} s, cutoff {:.1} Hz",
-            t0.elapsed().as_secs_f64(),
-            acceleration_cutoff(&modes)
-        );
-        let mut solvers: Vec<Solver> = cutoffs.iter().map(|&c| Solver::Modal { cutoff: c }).collect();
-        solvers.push(Solver::Full);
-        let mut table: Vec<(String, Vec<[f64; 4]>)> = Vec::new();
-        for solver in solvers {
-            let t = std::time::Instant::now();
-            let p = Prepared::new(&a, &modes, &fit, &train, &options, solver).unwrap();
-            let prep = t.elapsed().as_secs_f64();
-            let t = std::time::Instant::now();
-            let rows: Vec<[f64; 4]> = speeds
-                .iter()
-                .map(|&v| {
-                    let r = p.run(v, profile.as_ref()).unwrap();
-                    let fmax = r.history.axle_forces.iter().flatten().fold(0.0f64, |m, x| m.max(*x));
-                    [
-                        r.peaks[0].acceleration_filtered,
-                        r.peaks[0].acceleration,
-                        r.peaks[0].displacement,
-                        fmax,
-                    ]
-                })
-                .collect();
-            println!(
-                "{}: prepare {prep:.1} s, {:.2} s per passage",
-                p.solver_name(),
-                t.elapsed().as_secs_f64() / speeds.len() as f64
-            );
-            table.push((p.solver_name(), rows));
-        }
-        let reference = table.last().unwrap().1.clone();
-        for (name, rows) in &table {
-            for (v, (r, f)) in speeds.iter().zip(rows.iter().zip(&reference)) {
-                println!(
-                    "{name:<60} v {v:6.1}: a_f {:.4} ({:+.2} %)  a {:.3}  u {:.4e}  F {:.0}",
-                    r[0],
-                    100.0 * (r[0] / f[0] - 1.0),
-                    r[1],
-                    r[2],
-                    r[3]
-                );
-            }
-        }
-    }
-}
+mod tests;
 
 #[cfg(test)]
-mod soil_tests {
-    use super::*;
-
-    fn load(path: &str) -> crate::case::Case {
-        let text = std::fs::read_to_string(format!("{}/{path}", env!("CARGO_MANIFEST_DIR"))).unwrap();
-        crate::case::load(&text).unwrap().case
-    }
-
-    /// A report run, not a check (ignored: it prints timings and peaks for a person to read, and
-    /// takes minutes): passages on the soil's boundary elements (full path) against the soil
-    /// reduced to the footings (full and modal paths) and the fixed base.
-    /// HST_CASE=paper for the paper case, HST_SPEEDS="80,88", HST_BEM=0 to skip the boundary
-    /// elements' passages, HST_UNEVEN=1.
-    #[test]
-    #[ignore = "a report run on the soil (boundary elements against the reduced soil), minutes long"]
-    fn soil_probe() {
-        let env = |k: &str, d: &str| std::env::var(k).unwrap_or(d.into());
-        let case = if env("HST_CASE", "small") == "paper" {
-            load("cases/paper-12m.hst")
-        } else {
-            load("tests/cases/small-bridge.hst")
-        };
-        let mut case = case;
-        if let Some(soil) = case.soil.as_mut() {
-            soil.element_size = env("HST_SOIL_L", &soil.element_size.to_string()).parse().unwrap();
-            soil.extent = env("HST_SOIL_EXTENT", &soil.extent.to_string()).parse().unwrap();
-        }
-        let speeds: Vec<f64> = env("HST_SPEEDS", "80")
-            .split(',')
-            .map(|x| x.trim().parse().unwrap())
-            .collect();
-        let (a, modes, fit) = modal_setup(&case).unwrap();
-        let a_soil = super::super::modal::assemble_case(
-            &case,
-            crate::bridge::model::Parts {
-                soil: true,
-                ..Default::default()
-            },
-        )
-        .unwrap();
-        let train = crate::train::build(case.train.as_ref().unwrap()).unwrap();
-        let mut options = case_options(&case, false).unwrap();
-        options.free_vibration = 0.3;
-        options.model = match env("HST_MODEL", "multibody").as_str() {
-            "force" => VehicleModel::Force,
-            "mass" => VehicleModel::Mass,
-            _ => VehicleModel::Multibody,
-        };
-        let profile = (env("HST_UNEVEN", "0") == "1").then(|| Profile::new(case.unevenness.as_ref().unwrap()));
-        let t = std::time::Instant::now();
-        let couple = || {
-            crate::foundation::soil::couple(
-                &a_soil.bridge,
-                &a_soil.system.dofs,
-                case.soil.as_ref().unwrap(),
-                options.dt,
-            )
-            .unwrap()
-        };
-        let mut coupling = couple();
-        println!("soil: {:.1} s, dt {}", t.elapsed().as_secs_f64(), coupling.dt);
-        let t = std::time::Instant::now();
-        let max_steps: usize = env("HST_STEPS", "3000").parse().unwrap();
-        let response = FootingResponse::new(
-            &mut coupling,
-            &a_soil.bridge.foundations,
-            &a_soil.system.dofs,
-            crate::foundation::footings::Settings {
-                max_steps,
-                ..Default::default()
-            },
-            &|n| {
-                if n % 100 == 0 {
-                    println!("  response step {n}");
-                }
-            },
-        )
-        .unwrap();
-        println!(
-            "footing response: {:.1} s, {} steps, settled {:.2e}, skew {:.2e}",
-            t.elapsed().as_secs_f64(),
-            response.length(),
-            response.settled,
-            response.skew
-        );
-        if env("HST_KDUMP", "0") == "1" {
-            let r = response.motions();
-            let mut e = response.kernel[0].clone();
-            let mut marks = vec![0usize];
-            for k in 1..response.length() {
-                e = &e + &response.kernel[k];
-                if [
-                    1, 2, 3, 5, 10, 20, 30, 50, 75, 100, 150, 200, 300, 400, 600, 800, 1200, 1600, 2000, 2500, 2999,
-                ]
-                .contains(&k)
-                {
-                    marks.push(k);
-                    let row: Vec<String> = (0..r)
-                        .map(|i| format!("{:7.3}", e[(i, i)] / response.statics[(i, i)]))
-                        .collect();
-                    println!("E_{k:4}/E_inf: {}", row.join(" "));
-                }
-            }
-            let row: Vec<String> = (0..r).map(|i| format!("{:9.3e}", response.statics[(i, i)])).collect();
-            println!("E_inf diag: {}", row.join(" "));
-            let row: Vec<String> = (0..r)
-                .map(|i| format!("{:7.3}", response.kernel[0][(i, i)] / response.statics[(i, i)]))
-                .collect();
-            println!("E_0/E_inf: {}", row.join(" "));
-            // Transfer function S(ω) = (1.5 − 0.5 z⁻¹) Σ D_k z⁻ᵏ, diagonal, relative to E_∞.
-            let dt = response.dt;
-            for f in [
-                0.5, 1.0, 2.0, 3.0, 4.0, 5.0, 7.0, 10.0, 15.0, 20.0, 30.0, 50.0, 75.0, 100.0, 150.0, 200.0, 300.0,
-                400.0, 499.0,
-            ] {
-                let w = std::f64::consts::TAU * f * dt;
-                let row: Vec<String> = (0..r)
-                    .map(|i| {
-                        let (mut re, mut im) = (0.0, 0.0);
-                        for (k, d) in response.kernel.iter().enumerate() {
-                            re += d[(i, i)] * (w * k as f64).cos();
-                            im -= d[(i, i)] * (w * k as f64).sin();
-                        }
-                        let (er, ei) = (1.5 - 0.5 * w.cos(), 0.5 * w.sin());
-                        let (sr, si) = (re * er - im * ei, re * ei + im * er);
-                        format!(
-                            "{:6.2}{:+6.2}i",
-                            sr / response.statics[(i, i)],
-                            si / response.statics[(i, i)]
-                        )
-                    })
-                    .take(6)
-                    .collect();
-                println!("S({f:5.1} Hz)/E_inf: {}", row.join(" "));
-            }
-        }
-        let mut runs: Vec<(String, Vec<Vec<Peaks>>)> = Vec::new();
-        let mut run = |p: &Prepared| {
-            let t = std::time::Instant::now();
-            let peaks: Vec<Vec<Peaks>> = speeds
-                .iter()
-                .map(|&v| p.run(v, profile.as_ref()).unwrap().peaks)
-                .collect();
-            println!(
-                "{}: {:.2} s per passage",
-                p.solver_name(),
-                t.elapsed().as_secs_f64() / speeds.len() as f64
-            );
-            runs.push((p.solver_name(), peaks));
-        };
-        let cutoffs: Vec<f64> = env("HST_CUTOFFS", "100")
-            .split(",")
-            .filter(|x| !x.is_empty())
-            .map(|x| x.trim().parse().unwrap())
-            .collect();
-        let mut solvers: Vec<Solver> = cutoffs.iter().map(|&cutoff| Solver::Modal { cutoff }).collect();
-        if env("HST_FULL", "1") == "1" {
-            solvers.push(Solver::Full);
-        }
-        for solver in solvers {
-            let t = std::time::Instant::now();
-            let p = Prepared::new_on_soil(
-                &a_soil,
-                &modes,
-                &fit,
-                &train,
-                &options,
-                SoilModel::Footings(response.clone()),
-                solver,
-            )
-            .unwrap();
-            println!("prepare {}: {:.1} s", p.solver_name(), t.elapsed().as_secs_f64());
-            if env("HST_STAND", "0") == "1" {
-                let r = p.run_steps(0.0, 1500, None).unwrap();
-                let u = &r.history.outputs[0][0];
-                let d: Vec<f64> = [1usize, 10, 100, 500, 1000, 1499]
-                    .iter()
-                    .map(|&k| u[k] - u[0])
-                    .collect();
-                println!("  standing: u0 {:.4e}, drift {d:?}", u[0]);
-                let r = p.run_steps(speeds[0], 3000, None).unwrap();
-                let a = &r.history.outputs[0][2];
-                let first = a.iter().position(|x| x.abs() > 100.0);
-                println!(
-                    "  first |a| > 100 at step {first:?}; a at 100-step marks {:?}",
-                    (0..a.len()).step_by(200).map(|k| a[k]).collect::<Vec<_>>()
-                );
-            }
-            run(&p);
-        }
-        if env("HST_BEM", "1") == "1" {
-            let p = Prepared::new_on_soil(
-                &a_soil,
-                &modes,
-                &fit,
-                &train,
-                &options,
-                SoilModel::BoundaryElements(coupling),
-                Solver::Full,
-            )
-            .unwrap();
-            run(&p);
-        }
-        run(&Prepared::new(&a, &modes, &fit, &train, &options, Solver::Full).unwrap());
-        for (name, peaks) in &runs {
-            for (v, p) in speeds.iter().zip(peaks) {
-                let show: Vec<String> = p
-                    .iter()
-                    .map(|x| {
-                        format!(
-                            "{:.4} ({:.4}) {:.4e}",
-                            x.acceleration_filtered, x.acceleration, x.displacement
-                        )
-                    })
-                    .collect();
-                println!("{v:6.1} m/s  {name}: {}", show.join(" | "));
-            }
-        }
-    }
-}
+mod soil_tests;

@@ -1,66 +1,21 @@
-//! The reader: [`Ctx`] collects diagnostics, provenance and spans; [`Reader`] sees a block (or
-//! the file) through its schema; [`Defined`] holds the names a case defines.
+//! The reader's typed values: each key of a block read as its schema's type (a quantity in SI,
+//! a whole number, a choice, a reference, a list, a range), checked, with its provenance
+//! recorded and a located error for a value of the wrong type or out of range.
 
-use std::collections::{BTreeMap, HashMap};
-
-use super::value::{
-    UNKNOWN_FIELD, Unknown, ast_text, below_minimum, check_value, convert, dim_expectation, dim_unit_text,
-    field_doc_hint, integer_of, on_off, single_word, too_large_integer, unknown_item,
-};
-use super::{BlockSpans, Provenance, Source, Spans};
+use super::{Ctx, Reader};
 use crate::case::library;
-use crate::case::schema::{BlockSchema, Fallback, Field, LibKind, NameRule, RefKind, Ty};
+use crate::case::resolve::Source;
+use crate::case::resolve::value::{
+    ast_text, below_minimum, check_value, convert, dim_expectation, dim_unit_text, integer_of, on_off, single_word,
+    too_large_integer,
+};
+use crate::case::schema::{Fallback, LibKind, Ty};
 use crate::case::*;
-use crate::dsl::ast::{self, Assignment, Block, Item, ItemKind, Span, Value, ValueKind};
-use crate::dsl::diagnostic::{Diagnostic, Kind, did_you_mean, list_names, suggestion_help};
-use crate::dsl::units::{Dim, format_si};
+use crate::dsl::ast::{self, Span, Value, ValueKind};
+use crate::dsl::diagnostic::{Diagnostic, Kind, list_names, suggestion_help};
+use crate::dsl::units::format_si;
 
-pub(super) struct Ctx {
-    pub(super) diags: Vec<Diagnostic>,
-    pub(super) prov: Vec<Provenance>,
-    pub(super) spans: Spans,
-    /// (path, anchor start) of the blocks in `spans`: a block read twice is listed once.
-    pub(super) seen_blocks: std::collections::HashSet<(String, usize)>,
-}
-
-impl Ctx {
-    pub(super) fn error(&mut self, d: Diagnostic) {
-        self.diags.push(d);
-    }
-
-    pub(super) fn record(&mut self, path: String, value: String, source: Source) {
-        self.prov.push(Provenance { path, value, source });
-    }
-
-    /// Replaces the recorded value of `path` (or records it).
-    pub(super) fn replace(&mut self, path: String, value: String, source: Source) {
-        match self.prov.iter_mut().find(|p| p.path == path) {
-            Some(p) => {
-                p.value = value;
-                p.source = source;
-            }
-            None => self.record(path, value, source),
-        }
-    }
-
-    pub(super) fn derived(&mut self, path: String, value: f64, dim: Dim, how: &str) {
-        self.record(path, format_si(value, dim), Source::Derived(how.to_string()));
-    }
-}
-
-/// A block (or the file) seen through its schema.
-pub(super) struct Reader<'a> {
-    schema: &'static BlockSchema,
-    path: String,
-    assigns: BTreeMap<&'a str, &'a Assignment>,
-    pub(super) blocks: Vec<&'a Block>,
-    /// Where "missing key" errors point: the block's kind (or the file's start).
-    pub(super) anchor: Span,
-    /// Keys and block kinds that a did-you-mean has already pointed to: their absence is not
-    /// reported again.
-    suggested: Vec<&'static str>,
-}
-
+/// The words a boolean key takes, and their values.
 const BOOL_WORDS: &[(&str, bool)] = &[
     ("on", true),
     ("off", false),
@@ -71,273 +26,13 @@ const BOOL_WORDS: &[(&str, bool)] = &[
 ];
 
 impl<'a> Reader<'a> {
-    pub(super) fn new(
-        ctx: &mut Ctx,
-        items: &'a [Item],
-        schema: &'static BlockSchema,
-        path: String,
-        anchor: Span,
-    ) -> Self {
-        let mut assigns: BTreeMap<&'a str, &'a Assignment> = BTreeMap::new();
-        let mut suggested: Vec<&'static str> = Vec::new();
-        let mut blocks: Vec<&'a Block> = Vec::new();
-        // The first block of each kind, for "appears twice" (a map: files may hold many blocks).
-        let mut first_of_kind: BTreeMap<&'a str, &'a Block> = BTreeMap::new();
-        let field_keys: Vec<&str> = schema.fields.iter().map(|f| f.key).collect();
-        let mut block_kinds: Vec<&str> = schema.blocks.iter().map(|b| b.kind).collect();
-        block_kinds.dedup();
-        let place = if path.is_empty() {
-            "at the top level".to_string()
-        } else {
-            format!("in `{path}`")
-        };
-        for item in items {
-            match &item.kind {
-                ItemKind::Header(s) => {
-                    if !path.is_empty() {
-                        ctx.error(Diagnostic::new(
-                            Kind::Syntax,
-                            "`case` belongs at the top of the file",
-                            s.span.clone(),
-                            "here",
-                        ));
-                    }
-                }
-                ItemKind::Assign(a) => {
-                    let key = a.key.name.as_str();
-                    if schema.field(key).is_none() {
-                        let d = unknown_item(
-                            Unknown::Key,
-                            key,
-                            &a.key.span,
-                            &place,
-                            &path,
-                            &field_keys,
-                            &block_kinds,
-                            &mut suggested,
-                        );
-                        ctx.error(d);
-                        continue;
-                    }
-                    if let Some(first) = assigns.get(key) {
-                        ctx.error(
-                            Diagnostic::new(
-                                Kind::DuplicateKey,
-                                format!("`{key}` is given twice {place}"),
-                                a.key.span.clone(),
-                                "second value",
-                            )
-                            .with_label(first.key.span.clone(), "first value")
-                            .with_help("remove one of them"),
-                        );
-                        continue;
-                    }
-                    assigns.insert(key, a);
-                }
-                ItemKind::Block(b) => {
-                    let kind = b.kind.name.as_str();
-                    let mut candidates = schema.children(kind).peekable();
-                    if candidates.peek().is_none() {
-                        let d = unknown_item(
-                            Unknown::Block,
-                            kind,
-                            &b.kind.span,
-                            &place,
-                            &path,
-                            &block_kinds,
-                            &field_keys,
-                            &mut suggested,
-                        );
-                        ctx.error(d);
-                        continue;
-                    }
-                    let variants: Vec<&'static BlockSchema> = candidates.collect();
-                    let child = variants[0];
-                    if child.variant.is_some() {
-                        let names: Vec<&str> = variants.iter().filter_map(|v| v.variant).collect();
-                        match &b.name {
-                            None => {
-                                ctx.error(
-                                    Diagnostic::new(
-                                        Kind::BlockName,
-                                        format!("`{kind}` needs its kind"),
-                                        b.kind.span.clone(),
-                                        "which analysis?",
-                                    )
-                                    .with_help(format!(
-                                        "write `{kind} KIND {{ … }}` with KIND one of {}",
-                                        list_names(&names)
-                                    )),
-                                );
-                                continue;
-                            }
-                            Some(n) if !names.contains(&n.name.as_str()) => {
-                                ctx.error(
-                                    Diagnostic::new(
-                                        Kind::UnknownBlock,
-                                        format!("unknown {kind} kind `{}`", n.name),
-                                        n.span.clone(),
-                                        "unknown kind",
-                                    )
-                                    .with_help(suggestion_help(&n.name, &names)),
-                                );
-                                continue;
-                            }
-                            _ => {}
-                        }
-                    } else {
-                        match (&b.name, child.name) {
-                            (None, NameRule::Required) => {
-                                ctx.error(
-                                    Diagnostic::new(
-                                        Kind::BlockName,
-                                        format!("`{kind}` needs a name"),
-                                        b.kind.span.clone(),
-                                        "name missing",
-                                    )
-                                    .with_help(format!("write `{kind} NAME {{ … }}`; other items refer to it by NAME")),
-                                );
-                                continue;
-                            }
-                            (Some(n), NameRule::None) => {
-                                ctx.error(
-                                    Diagnostic::new(
-                                        Kind::BlockName,
-                                        format!("`{kind}` takes no name"),
-                                        n.span.clone(),
-                                        "unexpected name",
-                                    )
-                                    .with_help(format!("write `{kind} {{ … }}`")),
-                                );
-                                // The block is still read, so its contents are checked too.
-                            }
-                            _ => {}
-                        }
-                        if !child.repeat
-                            && let Some(first) = first_of_kind.get(kind)
-                        {
-                            ctx.error(
-                                Diagnostic::new(
-                                    Kind::DuplicateBlock,
-                                    format!("block `{kind}` appears twice {place}"),
-                                    b.kind.span.clone(),
-                                    "second block",
-                                )
-                                .with_label(first.kind.span.clone(), "first block")
-                                .with_help("merge the two blocks into one"),
-                            );
-                            continue;
-                        }
-                    }
-                    first_of_kind.entry(kind).or_insert(b);
-                    blocks.push(b);
-                }
-            }
-        }
-        if ctx.seen_blocks.insert((path.clone(), anchor.start)) {
-            ctx.spans.blocks.push(BlockSpans {
-                path: path.clone(),
-                anchor: anchor.clone(),
-                keys: assigns
-                    .iter()
-                    .map(|(k, a)| (k.to_string(), a.value.span.clone()))
-                    .collect(),
-            });
-        }
-        Reader {
-            schema,
-            path,
-            assigns,
-            blocks,
-            anchor,
-            suggested,
-        }
-    }
-
-    /// A reader of an absent block: every key takes its default.
-    pub(super) fn empty(schema: &'static BlockSchema, path: String) -> Reader<'static> {
-        Reader {
-            schema,
-            path,
-            assigns: BTreeMap::new(),
-            blocks: Vec::new(),
-            anchor: 0..0,
-            suggested: Vec::new(),
-        }
-    }
-
-    pub(super) fn child_path(&self, name: &str) -> String {
-        if self.path.is_empty() {
-            name.to_string()
-        } else {
-            format!("{}.{name}", self.path)
-        }
-    }
-
-    fn field(&self, key: &str) -> &'static Field {
-        match self.schema.field(key) {
-            Some(f) => f,
-            None => {
-                debug_assert!(false, "schema of `{}` has no key `{key}`", self.schema.kind);
-                &UNKNOWN_FIELD
-            }
-        }
-    }
-
-    pub(super) fn value(&self, key: &str) -> Option<&'a Value> {
-        self.assigns.get(key).map(|a| &a.value)
-    }
-
-    pub(super) fn given(&self, key: &str) -> bool {
-        self.assigns.contains_key(key)
-    }
-
-    pub(super) fn key_span(&self, key: &str) -> Span {
-        self.assigns
-            .get(key)
-            .map_or(self.anchor.clone(), |a| a.key.span.clone())
-    }
-
-    pub(super) fn missing(&self, ctx: &mut Ctx, key: &str) {
-        if self.suggested.contains(&key) {
-            return;
-        }
-        let field = self.field(key);
-        let place = if self.path.is_empty() {
-            "the case".to_string()
-        } else {
-            format!("`{}`", self.path)
-        };
-        ctx.error(
-            Diagnostic::new(
-                Kind::MissingKey,
-                format!("{place} needs `{key}`"),
-                self.anchor.clone(),
-                format!("`{key}` missing here"),
-            )
-            .with_help(format!("add `{key} = …` ({})", field.doc.trim_end_matches('.'))),
-        );
-    }
-
-    fn wrong_type(&self, ctx: &mut Ctx, key: &str, v: &Value, expected: &str) {
-        ctx.error(
-            Diagnostic::new(
-                Kind::WrongType,
-                format!("`{key}` expects {expected}, found {}", v.kind.describe()),
-                v.span.clone(),
-                format!("expected {expected}"),
-            )
-            .with_help(field_doc_hint(self.field(key))),
-        );
-    }
-
     /// A quantity field in SI; NaN if it is absent without a default, or wrong.
-    pub(super) fn quantity(&self, ctx: &mut Ctx, key: &str) -> f64 {
+    pub(in crate::case::resolve) fn quantity(&self, ctx: &mut Ctx, key: &str) -> f64 {
         self.opt_quantity(ctx, key).unwrap_or(f64::NAN)
     }
 
     /// A quantity field if given (or defaulted); reports a missing required one.
-    pub(super) fn opt_quantity(&self, ctx: &mut Ctx, key: &str) -> Option<f64> {
+    pub(in crate::case::resolve) fn opt_quantity(&self, ctx: &mut Ctx, key: &str) -> Option<f64> {
         let field = self.field(key);
         let Ty::Quantity(dim) = field.ty else {
             debug_assert!(false, "`{key}` is not a quantity");
@@ -372,7 +67,7 @@ impl<'a> Reader<'a> {
     }
 
     /// A whole number.
-    pub(super) fn integer(&self, ctx: &mut Ctx, key: &str) -> i64 {
+    pub(in crate::case::resolve) fn integer(&self, ctx: &mut Ctx, key: &str) -> i64 {
         let field = self.field(key);
         let path = self.child_path(key);
         match self.value(key) {
@@ -405,7 +100,7 @@ impl<'a> Reader<'a> {
     }
 
     /// The word of a `Choice` field, one of the schema's words.
-    pub(super) fn choice(&self, ctx: &mut Ctx, key: &str) -> &'static str {
+    pub(in crate::case::resolve) fn choice(&self, ctx: &mut Ctx, key: &str) -> &'static str {
         let field = self.field(key);
         let (Ty::Choice(words) | Ty::TrainSet(words)) = field.ty else {
             debug_assert!(false, "`{key}` is not a choice");
@@ -448,7 +143,7 @@ impl<'a> Reader<'a> {
         }
     }
 
-    pub(super) fn boolean(&self, ctx: &mut Ctx, key: &str) -> bool {
+    pub(in crate::case::resolve) fn boolean(&self, ctx: &mut Ctx, key: &str) -> bool {
         let field = self.field(key);
         let default = matches!(field.default, Fallback::Word("on"));
         let path = self.child_path(key);
@@ -471,7 +166,7 @@ impl<'a> Reader<'a> {
     }
 
     /// A plain name (reference) with its span.
-    pub(super) fn reference(&self, ctx: &mut Ctx, key: &str) -> Option<(String, Span)> {
+    pub(in crate::case::resolve) fn reference(&self, ctx: &mut Ctx, key: &str) -> Option<(String, Span)> {
         match self.value(key) {
             Some(v) => match (&v.kind, v.as_path()) {
                 (ValueKind::Reference(parts), Some(p)) if parts.len() == 1 => Some((p, v.span.clone())),
@@ -490,7 +185,7 @@ impl<'a> Reader<'a> {
     }
 
     /// A `library.NAME` value checked against the library; the name without `library.`.
-    pub(super) fn library(&self, ctx: &mut Ctx, key: &str) -> Option<(String, Span)> {
+    pub(in crate::case::resolve) fn library(&self, ctx: &mut Ctx, key: &str) -> Option<(String, Span)> {
         let field = self.field(key);
         let Ty::Library(lib) = field.ty else {
             debug_assert!(false, "`{key}` is not a library field");
@@ -558,7 +253,7 @@ impl<'a> Reader<'a> {
 
     /// A set of trains: one word of the field's set, or a list of `library.NAME` trains and the
     /// word `case`.
-    pub(super) fn train_set(&self, ctx: &mut Ctx, key: &str) -> EurocodeTrains {
+    pub(in crate::case::resolve) fn train_set(&self, ctx: &mut Ctx, key: &str) -> EurocodeTrains {
         let Some(ValueKind::List(items)) = self.value(key).map(|v| &v.kind) else {
             return match self.choice(ctx, key) {
                 "case" => EurocodeTrains::Case,
@@ -625,7 +320,7 @@ impl<'a> Reader<'a> {
         EurocodeTrains::Listed { library: listed, case }
     }
 
-    pub(super) fn text(&self, ctx: &mut Ctx, key: &str) -> Option<String> {
+    pub(in crate::case::resolve) fn text(&self, ctx: &mut Ctx, key: &str) -> Option<String> {
         let path = self.child_path(key);
         match self.value(key) {
             Some(v) => match &v.kind {
@@ -662,7 +357,7 @@ impl<'a> Reader<'a> {
         }
     }
 
-    pub(super) fn quantity_list(&self, ctx: &mut Ctx, key: &str) -> Option<Vec<f64>> {
+    pub(in crate::case::resolve) fn quantity_list(&self, ctx: &mut Ctx, key: &str) -> Option<Vec<f64>> {
         let field = self.field(key);
         let Ty::QuantityList(dim) = field.ty else {
             debug_assert!(false);
@@ -719,7 +414,7 @@ impl<'a> Reader<'a> {
         Some(out)
     }
 
-    pub(super) fn integer_list(&self, ctx: &mut Ctx, key: &str) -> Option<Vec<i64>> {
+    pub(in crate::case::resolve) fn integer_list(&self, ctx: &mut Ctx, key: &str) -> Option<Vec<i64>> {
         let field = self.field(key);
         let path = self.child_path(key);
         let Some(items) = self.list(ctx, key, "a list of whole numbers") else {
@@ -751,7 +446,7 @@ impl<'a> Reader<'a> {
         Some(out)
     }
 
-    pub(super) fn ref_list(&self, ctx: &mut Ctx, key: &str) -> Option<Vec<(String, Span)>> {
+    pub(in crate::case::resolve) fn ref_list(&self, ctx: &mut Ctx, key: &str) -> Option<Vec<(String, Span)>> {
         let items = self.list(ctx, key, "a list of names")?;
         let mut out = Vec::new();
         for item in items {
@@ -767,7 +462,7 @@ impl<'a> Reader<'a> {
     }
 
     /// `start .. end [step s]` in SI; `stepped` demands the step.
-    pub(super) fn range(&self, ctx: &mut Ctx, key: &str) -> Option<Vec<f64>> {
+    pub(in crate::case::resolve) fn range(&self, ctx: &mut Ctx, key: &str) -> Option<Vec<f64>> {
         let field = self.field(key);
         let (dim, stepped) = match field.ty {
             Ty::SteppedRange(d) => (d, true),
@@ -898,121 +593,5 @@ impl<'a> Reader<'a> {
         };
         ctx.record(path, si, Source::Given(text));
         Some(out)
-    }
-
-    /// The child block of this kind, if present; reports a required one that is missing.
-    pub(super) fn block(&self, ctx: &mut Ctx, kind: &str) -> Option<Reader<'a>> {
-        let found = self.blocks.iter().find(|b| b.kind.name == kind);
-        let schema = self.schema.children(kind).next()?;
-        match found {
-            Some(b) => Some(Reader::new(
-                ctx,
-                &b.items,
-                schema,
-                self.child_path(kind),
-                b.kind.span.clone(),
-            )),
-            None => {
-                if schema.required && !self.suggested.contains(&kind) {
-                    let help = format!("add `{kind} {{ … }}`: {}", schema.doc);
-                    // At the top level there is no place to point at: the file lacks the block.
-                    let d = if self.path.is_empty() {
-                        Diagnostic::unlocated(Kind::MissingBlock, format!("the case needs a `{kind}` block"))
-                    } else {
-                        Diagnostic::new(
-                            Kind::MissingBlock,
-                            format!("`{}` needs a `{kind}` block", self.path),
-                            self.anchor.clone(),
-                            format!("`{kind}` missing"),
-                        )
-                    };
-                    ctx.error(d.with_help(help));
-                }
-                None
-            }
-        }
-    }
-
-    /// The named child blocks of this kind, with their names.
-    pub(super) fn named_blocks(&self, ctx: &mut Ctx, kind: &str) -> Vec<(ast::Ident, Reader<'a>)> {
-        let mut out: Vec<(ast::Ident, Reader<'a>)> = Vec::new();
-        // Where each name is in `out`.
-        let mut seen: HashMap<&'a str, usize> = HashMap::new();
-        for b in self.blocks.iter().filter(|b| b.kind.name == kind) {
-            let Some(name) = &b.name else { continue };
-            let schema = match self
-                .schema
-                .children(kind)
-                .find(|s| s.variant.is_none_or(|v| v == name.name))
-            {
-                Some(s) => s,
-                None => continue,
-            };
-            if schema.variant.is_none()
-                && let Some((first, _)) = seen.get(name.name.as_str()).map(|&i| &out[i])
-            {
-                ctx.error(
-                    Diagnostic::new(
-                        Kind::DuplicateName,
-                        format!("two {kind}s are named `{}`", name.name),
-                        name.span.clone(),
-                        "second definition",
-                    )
-                    .with_label(first.span.clone(), "first definition")
-                    .with_help("rename one of them"),
-                );
-                continue;
-            }
-            seen.entry(name.name.as_str()).or_insert(out.len());
-            let path = format!("{}.{}", self.child_path(kind), name.name);
-            out.push((
-                name.clone(),
-                Reader::new(ctx, &b.items, schema, path, b.kind.span.clone()),
-            ));
-        }
-        out
-    }
-}
-
-/// A defined name and where it was defined.
-pub(super) struct Defined<T> {
-    items: HashMap<String, (T, Span)>,
-    order: Vec<String>,
-}
-
-impl<T: Clone> Defined<T> {
-    pub(super) fn new() -> Self {
-        Defined {
-            items: HashMap::new(),
-            order: Vec::new(),
-        }
-    }
-
-    pub(super) fn insert(&mut self, name: String, value: T, span: Span) {
-        self.order.push(name.clone());
-        self.items.insert(name, (value, span));
-    }
-
-    /// Looks a reference up; reports an unresolved one with the closest name.
-    pub(super) fn get(&self, ctx: &mut Ctx, kind: RefKind, name: &str, span: &Span, hint: &str) -> Option<T> {
-        if let Some((v, _)) = self.items.get(name) {
-            return Some(v.clone());
-        }
-        let names: Vec<&str> = self.order.iter().map(String::as_str).collect();
-        let help = match did_you_mean(name, names.iter().copied()) {
-            Some(c) => format!("did you mean `{c}`?"),
-            None if names.is_empty() => hint.to_string(),
-            None => format!("defined {}s: {}", kind.describe(), list_names(&names)),
-        };
-        ctx.error(
-            Diagnostic::new(
-                Kind::UnresolvedReference,
-                format!("no {} named `{name}` is defined", kind.describe()),
-                span.clone(),
-                format!("unknown {}", kind.describe()),
-            )
-            .with_help(help),
-        );
-        None
     }
 }
