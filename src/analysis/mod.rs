@@ -9,10 +9,18 @@ pub mod beam;
 pub mod eurocode;
 pub mod modal;
 pub mod passage;
-mod passage_output;
+mod passage_run;
 pub mod plan;
 pub mod receptance;
 pub mod results;
+mod sweep;
+
+/// The helpers of the passage drivers that the eurocode and beam drivers use, under the name of
+/// the module they came from.
+mod passage_output {
+    pub(super) use super::passage_run::{build_train, case_train, refinements, speed_tag};
+    pub(super) use super::sweep::resonance_speeds;
+}
 
 use crate::foundation::soil;
 
@@ -315,7 +323,7 @@ pub fn run_case_with(
                 let a = get_model(case, &mut assembled, log)?;
                 let (s, fit) = damping_modes(case, a, &mut modal_cache, "passage", log)?;
                 let mut out = RunOutput::default();
-                passage_output::passage_analysis(
+                passage_run::passage_analysis(
                     case,
                     label,
                     speeds,
@@ -338,7 +346,7 @@ pub fn run_case_with(
                 let a = get_model(case, &mut assembled, log)?;
                 let (s, fit) = damping_modes(case, a, &mut modal_cache, "sweep", log)?;
                 let mut out = RunOutput::default();
-                passage_output::sweep_analysis(
+                sweep::sweep_analysis(
                     case,
                     label,
                     *speeds,
