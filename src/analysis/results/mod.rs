@@ -6,6 +6,10 @@
 //! The entries are in the order the analyses ran, with the run's own lines (the resolution chosen
 //! for the deck's band) where they were decided.
 
+mod passage;
+
+pub use passage::*;
+
 use serde::Serialize;
 
 use super::modal::{Counts, DampingFit, Level};
