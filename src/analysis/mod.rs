@@ -1,9 +1,9 @@
 //! The analyses a case declares, run on the models built from it. [`run_case`] returns their
 //! results ([`results::CaseResults`]) and writes nothing: `output::report::render` makes the
 //! files (CSV, JSON, SVG, VTU) and the printed summary from them, so everything is computed before
-//! a single file is written and a failing analysis leaves no partial output. The passage, sweep
-//! and eurocode analyses and the beam's still write their own bytes ([`results::Written`]) until
-//! they are on the results layer.
+//! a single file is written and a failing analysis leaves no partial output. The sweep and
+//! eurocode analyses and the beam's still write their own bytes ([`results::Written`]) until they
+//! are on the results layer.
 
 pub mod beam;
 pub mod eurocode;
@@ -18,8 +18,10 @@ mod sweep;
 /// The helpers of the passage drivers that the eurocode and beam drivers use, under the name of
 /// the module they came from.
 mod passage_output {
-    pub(super) use super::passage_run::{build_train, case_train, refinements, speed_tag};
+    pub(super) use super::passage_run::{build_train, case_train, refinements};
     pub(super) use super::sweep::resonance_speeds;
+    // A speed in a file name belongs to the output; the beam's drivers still write their files.
+    pub(super) use crate::output::report::speed_tag;
 }
 
 use crate::foundation::soil;
@@ -322,20 +324,8 @@ pub fn run_case_with(
             Analysis::Passage { label, speeds, options } => {
                 let a = get_model(case, &mut assembled, log)?;
                 let (s, fit) = damping_modes(case, a, &mut modal_cache, "passage", log)?;
-                let mut out = RunOutput::default();
-                passage_run::passage_analysis(
-                    case,
-                    label,
-                    speeds,
-                    options,
-                    a,
-                    s,
-                    &fit,
-                    &mut soil_cache,
-                    log,
-                    &mut out,
-                )?;
-                Entry::Written(out)
+                let r = passage_run::passage_analysis(case, label, speeds, options, a, s, &fit, &mut soil_cache, log)?;
+                Entry::Passage(Box::new(r))
             }
             Analysis::Sweep {
                 label,

@@ -122,9 +122,10 @@ fn curve_error<'a>(
     let Some(k) = (0..a0.len()).max_by(|&x, &y| a0[x].total_cmp(&a0[y])) else {
         return Ok(());
     };
-    let (error, parts, seconds) = governing_error_of(speeds[k], a0[k], curve.cutoff, profile, options, make, log)?;
-    curve.error = Some((error, parts));
-    curve.error_seconds = seconds;
+    let e = governing_error_of(speeds[k], a0[k], curve.cutoff, profile, options, make, log)?;
+    let parts = e.parts.into_iter().map(|p| (p.refinement, p.error_m_s2)).collect();
+    curve.error = Some((e.error_m_s2, parts));
+    curve.error_seconds = e.seconds;
     Ok(())
 }
 

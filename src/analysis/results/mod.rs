@@ -36,6 +36,7 @@ pub enum Entry {
     Note(String),
     Modes(Box<ModesResult>),
     Receptance(Box<ReceptanceResult>),
+    Passage(Box<PassageResult>),
     /// An analysis whose result is not typed yet: its text, files and summary entries as it wrote
     /// them (the results layer is being built analysis by analysis).
     Written(Written),

@@ -3,6 +3,9 @@
 //! else, so what the files say is exactly what the analyses computed.
 
 mod modes;
+mod passage;
+
+pub(crate) use passage::speed_tag;
 
 use std::fmt::Write as _;
 
@@ -36,6 +39,7 @@ pub fn render(results: &CaseResults) -> RunOutput {
             }
             Entry::Modes(r) => modes::modes(r, &mut out),
             Entry::Receptance(r) => modes::receptance(r, &mut out),
+            Entry::Passage(r) => passage::passage(r, &mut out),
             Entry::Written(w) => {
                 out.text.push_str(&w.text);
                 out.files.extend(w.files.iter().cloned());
