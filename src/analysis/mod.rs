@@ -1,9 +1,9 @@
 //! The analyses a case declares, run on the models built from it. [`run_case`] returns their
 //! results ([`results::CaseResults`]) and writes nothing: `output::report::render` makes the
 //! files (CSV, JSON, SVG, VTU) and the printed summary from them, so everything is computed before
-//! a single file is written and a failing analysis leaves no partial output. The sweep and
-//! eurocode analyses and the beam's still write their own bytes ([`results::Written`]) until they
-//! are on the results layer.
+//! a single file is written and a failing analysis leaves no partial output. The eurocode
+//! analysis and the beam's still write their own bytes ([`results::Written`]) until they are on
+//! the results layer.
 
 pub mod beam;
 pub mod eurocode;
@@ -335,21 +335,8 @@ pub fn run_case_with(
             } => {
                 let a = get_model(case, &mut assembled, log)?;
                 let (s, fit) = damping_modes(case, a, &mut modal_cache, "sweep", log)?;
-                let mut out = RunOutput::default();
-                sweep::sweep_analysis(
-                    case,
-                    label,
-                    *speeds,
-                    options,
-                    *limit,
-                    a,
-                    s,
-                    &fit,
-                    &mut soil_cache,
-                    log,
-                    &mut out,
-                )?;
-                Entry::Written(out)
+                let r = sweep::sweep_analysis(case, label, *speeds, options, *limit, a, s, &fit, &mut soil_cache, log)?;
+                Entry::Sweep(Box::new(r))
             }
             Analysis::Eurocode(check) => {
                 let a = get_model(case, &mut assembled, log)?;

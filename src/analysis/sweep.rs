@@ -1,19 +1,16 @@
 //! `analysis sweep`: max |a| (raw and in the EN 1990 A2 band) and max |u| at each point against
 //! speed; the resonance speeds V_{n,i} = f_n d / i of the model's deck modes and the train's
-//! characteristic distance, against the observed peaks; the speeds above the limit (Fig. 12).
-
-use std::fmt::Write as _;
-
-use serde_json::json;
+//! characteristic distance, against the observed peaks; the speeds above the limit (Fig. 12). It
+//! returns a [`SweepResult`] and writes nothing (`output::report` renders it).
 
 use crate::case::{Case, PassageOptions, SoilSetting};
 use crate::excitation::unevenness::Profile;
-use crate::output::{csv, svg};
 
+use super::AnalysisError;
 use super::modal::{Assembled, DampingFit, ModalSolution};
 use super::passage::{Prepared, SoilModel, Solver};
 use super::passage_run::{governing_error_of, path_word, train_of};
-use super::{AnalysisError, RunOutput};
+use super::results::{PeakError, Resonance, SweepCurve, SweepFootings, SweepGround, SweepResult};
 
 /// Local maxima of `y` above `floor`, as indices.
 fn local_peaks(y: &[f64], floor: f64) -> Vec<usize> {
@@ -38,8 +35,7 @@ pub fn resonance_speeds(f: f64, d: f64, lo: f64, hi: f64) -> Vec<(usize, f64)> {
 
 /// One sweep's curve: the passages at every speed on one ground.
 struct Curve {
-    /// "fixed base" or "on the soil".
-    ground: &'static str,
+    ground: SweepGround,
     solver: String,
     results: Vec<super::passage::Passage>,
     /// The first deck frequency the resonance speeds are drawn from, Hz, and where it comes from.
@@ -48,11 +44,9 @@ struct Curve {
     cutoff: f64,
     prepare_seconds: f64,
     sweep_seconds: f64,
-    /// The largest band-limited acceleration's numerical error at the first point, m/s², and its
-    /// parts (what was refined, the difference times its factor); `None` where not estimated.
-    error: Option<(f64, Vec<(String, f64)>)>,
-    /// Seconds the error estimate took (its prepared paths and passages).
-    error_seconds: f64,
+    /// The largest band-limited acceleration's numerical error at the first point; `None` where
+    /// not estimated.
+    error: Option<PeakError>,
 }
 
 impl Curve {
@@ -66,13 +60,14 @@ fn sweep_curve(
     prepared: &Prepared<'_>,
     speeds: &[f64],
     profile: Option<&Profile>,
-    ground: &'static str,
+    ground: SweepGround,
     prepare_seconds: f64,
     fallback_f1: f64,
     log: &mut dyn FnMut(&str),
 ) -> Result<Curve, AnalysisError> {
+    let ground_words = ground.words();
     log(&format!(
-        "sweep: {} passages {ground} on {} threads",
+        "sweep: {} passages {ground_words} on {} threads",
         speeds.len(),
         rayon::current_num_threads()
     ));
@@ -80,7 +75,7 @@ fn sweep_curve(
     let terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
     let progress = move |done: usize| {
         if terminal {
-            eprint!("\r  sweep {ground}: {done}/{total} passages");
+            eprint!("\r  sweep {ground_words}: {done}/{total} passages");
             if done == total {
                 eprintln!();
             }
@@ -103,7 +98,6 @@ fn sweep_curve(
         prepare_seconds,
         sweep_seconds: started.elapsed().as_secs_f64(),
         error: None,
-        error_seconds: 0.0,
     })
 }
 
@@ -122,10 +116,15 @@ fn curve_error<'a>(
     let Some(k) = (0..a0.len()).max_by(|&x, &y| a0[x].total_cmp(&a0[y])) else {
         return Ok(());
     };
-    let e = governing_error_of(speeds[k], a0[k], curve.cutoff, profile, options, make, log)?;
-    let parts = e.parts.into_iter().map(|p| (p.refinement, p.error_m_s2)).collect();
-    curve.error = Some((e.error_m_s2, parts));
-    curve.error_seconds = e.seconds;
+    curve.error = Some(governing_error_of(
+        speeds[k],
+        a0[k],
+        curve.cutoff,
+        profile,
+        options,
+        make,
+        log,
+    )?);
     Ok(())
 }
 
@@ -188,103 +187,63 @@ fn soil_for_sweep(
     })
 }
 
-/// The table of one curve: V_1,i against the nearest peak, the largest value, the limit.
-fn report_curve(
-    out: &mut RunOutput,
-    curve: &Curve,
-    point: &str,
-    speeds: &[f64],
-    d: f64,
-    range: [f64; 3],
-    limit: f64,
-) -> Vec<f64> {
+/// The largest response within ±4 % of the speed `v` (m/s) on the curve `a0` at `speeds`, as
+/// (speed, value), if it is a peak of the curve there (not at either end, and not below a
+/// neighbour).
+fn nearest_peak(speeds: &[f64], a0: &[f64], v: f64) -> Option<(f64, f64)> {
+    let window: Vec<usize> = (0..speeds.len())
+        .filter(|&k| (speeds[k] - v).abs() <= 0.04 * v)
+        .collect();
+    window
+        .iter()
+        .copied()
+        .max_by(|&x, &y| a0[x].total_cmp(&a0[y]))
+        .filter(|&k| k > 0 && k + 1 < a0.len() && a0[k] >= a0[k - 1] && a0[k] >= a0[k + 1])
+        .map(|k| (speeds[k], a0[k]))
+}
+
+/// A curve's result: its peaks per speed, and at the first point the resonance speeds of the
+/// first deck mode (`d` the train's characteristic distance, m) against the peaks near them, the
+/// observed peaks, the largest and the speeds over `limit` (m/s²).
+fn curve_result(curve: Curve, speeds: &[f64], d: f64, range: [f64; 3], limit: f64) -> SweepCurve {
     let (lo, hi) = (range[0], range[1]);
     let a0 = curve.column(0, |p| p.acceleration_filtered);
-    let v1 = resonance_speeds(curve.f1, d, lo, hi);
-    let _ = writeln!(
-        out.text,
-        "  {}: solver {}; {:.1} s to prepare, {:.1} s for the passages ({:.2} s each on {} threads)",
-        curve.ground,
-        curve.solver,
-        curve.prepare_seconds,
-        curve.sweep_seconds,
-        curve.sweep_seconds * rayon::current_num_threads() as f64 / speeds.len().max(1) as f64,
-        rayon::current_num_threads()
-    );
-    let _ = writeln!(
-        out.text,
-        "    f1 = {:.3} Hz (from {}); acceleration band up to {:.1} Hz",
-        curve.f1, curve.f1_source, curve.cutoff
-    );
-    let _ = writeln!(
-        out.text,
-        "    {:<10} {:>10}  {:>16}",
-        "resonance", "V (m/s)", "nearest peak"
-    );
-    for &(i, v) in &v1 {
-        // The largest response within ±4 % of V, if it is a peak of the curve there.
-        let window: Vec<usize> = (0..speeds.len())
-            .filter(|&k| (speeds[k] - v).abs() <= 0.04 * v)
-            .collect();
-        let near = window
-            .iter()
-            .copied()
-            .max_by(|&x, &y| a0[x].total_cmp(&a0[y]))
-            .filter(|&k| k > 0 && k + 1 < a0.len() && a0[k] >= a0[k - 1] && a0[k] >= a0[k + 1]);
-        let text = near.map_or("no peak within 4 %".to_string(), |k| {
-            format!("{:.1} m/s: {:.3} m/s²", speeds[k], a0[k])
-        });
-        let _ = writeln!(out.text, "    V_1,{i:<5} {v:>10.2}  {text:>16}");
-    }
-    let peak_index = (0..a0.len()).max_by(|&x, &y| a0[x].total_cmp(&a0[y]));
-    if let Some(k) = peak_index {
-        let _ = writeln!(
-            out.text,
-            "    largest: {:.3}{} m/s² at {:.1} m/s ({} in the band up to {:.1} Hz)",
-            a0[k],
-            curve.error.as_ref().map_or(String::new(), |e| format!(" ± {:.3}", e.0)),
-            speeds[k],
-            point,
-            curve.cutoff
-        );
-        match &curve.error {
-            Some((_, parts)) => {
-                let _ = writeln!(
-                    out.text,
-                    "    numerical error of the largest, by re-running its passage ({:.1} s): {}",
-                    curve.error_seconds,
-                    parts
-                        .iter()
-                        .map(|(name, e)| format!("{name}: {e:.2e} m/s²"))
-                        .collect::<Vec<_>>()
-                        .join("; ")
-                );
-            }
-            None => {
-                let _ = writeln!(
-                    out.text,
-                    "    numerical error: not estimated on the soil (a re-run at dt/2 would march the soil's response again)"
-                );
-            }
-        }
-    }
-    let over: Vec<f64> = speeds
+    let resonances = resonance_speeds(curve.f1, d, lo, hi)
+        .into_iter()
+        .map(|(i, v)| Resonance {
+            i,
+            speed_m_s: v,
+            nearest_peak: nearest_peak(speeds, &a0, v),
+        })
+        .collect();
+    let observed_peaks_m_s = local_peaks(&a0, 0.05 * a0.iter().cloned().fold(0.0, f64::max))
+        .iter()
+        .map(|&k| speeds[k])
+        .collect();
+    let largest = (0..a0.len())
+        .max_by(|&x, &y| a0[x].total_cmp(&a0[y]))
+        .map(|k| (speeds[k], a0[k]));
+    let exceeded_at_m_s = speeds
         .iter()
         .zip(&a0)
         .filter(|(_, a)| **a > limit)
         .map(|(v, _)| *v)
         .collect();
-    if over.is_empty() {
-        let _ = writeln!(out.text, "    the limit {limit} m/s² is not exceeded at any speed");
-    } else {
-        let _ = writeln!(
-            out.text,
-            "    the limit {limit} m/s² is exceeded at {} speed(s): {}",
-            over.len(),
-            ranges(&over, range[2])
-        );
+    SweepCurve {
+        ground: curve.ground,
+        solver: curve.solver,
+        peaks: curve.results.into_iter().map(|r| r.peaks).collect(),
+        f1_hz: curve.f1,
+        f1_source: curve.f1_source.to_string(),
+        acceleration_band_hz: curve.cutoff,
+        prepare_seconds: curve.prepare_seconds,
+        sweep_seconds: curve.sweep_seconds,
+        resonances,
+        observed_peaks_m_s,
+        largest,
+        error: curve.error,
+        exceeded_at_m_s,
     }
-    over
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -299,8 +258,7 @@ pub(super) fn sweep_analysis(
     fit: &DampingFit,
     cache: &mut crate::foundation::soil::SoilCache,
     log: &mut dyn FnMut(&str),
-    out: &mut RunOutput,
-) -> Result<(), AnalysisError> {
+) -> Result<SweepResult, AnalysisError> {
     let train = train_of(case)?;
     let speeds = crate::case::sweep_speeds(range);
     let profile = match (&case.unevenness, options.unevenness) {
@@ -318,7 +276,7 @@ pub(super) fn sweep_analysis(
             &prepared,
             &speeds,
             profile.as_ref(),
-            "fixed base",
+            SweepGround::FixedBase,
             prepare,
             fixed_f1,
             log,
@@ -348,181 +306,39 @@ pub(super) fn sweep_analysis(
             &prepared,
             &speeds,
             profile.as_ref(),
-            "on the soil",
+            SweepGround::Soil,
             prepare,
             fixed_f1,
             log,
         )?);
     }
-    let points = &options.points;
     let d = train.characteristic_distance();
-    let (lo, hi) = (range[0], range[1]);
-    let _ = writeln!(
-        out.text,
-        "\nanalysis {label}: {} from {lo} to {hi} m/s every {} m/s ({} passages{}), {:?} train model{}",
-        train.name,
-        range[2],
-        speeds.len(),
-        if curves.len() > 1 { " on each ground" } else { "" },
-        options.model,
-        if profile.is_some() {
-            ", with unevenness"
-        } else {
-            ", smooth track"
-        },
-    );
-    let _ = writeln!(out.text, "  characteristic distance d = {d:.2} m");
-    if let Some(s) = &soil {
-        let r = &s.response;
-        let _ = writeln!(
-            out.text,
-            "  the soil reduced to the footings' rigid motions ({} motions): the boundary elements ({:.0} MB of lags, \
-             ready in {:.1} s: assembled, or shared with an earlier analysis), their step response over {} steps of {} s (ready in {:.1} s: marched, or shared with an earlier analysis; settled to {:.1e}; \
-             skew part {:.1e} of the static stiffness dropped)",
-            r.motions(),
-            s.lag_bytes as f64 / 1e6,
-            s.assemble_seconds,
-            r.length(),
-            r.dt,
-            s.response_seconds,
-            r.settled,
-            r.skew
-        );
-    }
-    let mut summaries = Vec::new();
-    for curve in &curves {
-        let over = report_curve(out, curve, &points[0].name, &speeds, d, range, limit);
-        let a0 = curve.column(0, |p| p.acceleration_filtered);
-        let observed: Vec<f64> = local_peaks(&a0, 0.05 * a0.iter().cloned().fold(0.0, f64::max))
-            .iter()
-            .map(|&k| speeds[k])
-            .collect();
-        let v1 = resonance_speeds(curve.f1, d, lo, hi);
-        summaries.push((
-            curve.ground,
-            json!({
-                "solver": curve.solver,
-                "first_deck_frequency_hz": curve.f1,
-                "first_deck_frequency_from": curve.f1_source,
-                "resonance_speeds_mode_1": v1.iter().map(|(i, v)| json!({"i": i, "speed_m_s": v})).collect::<Vec<_>>(),
-                "observed_peaks_m_s": observed,
-                "exceeded_at_m_s": over,
-                "acceleration_band_hz": curve.cutoff,
-                "max_az_band_m_s2": a0,
-                "largest_error_m_s2": curve.error.as_ref().map(|e| json!({"error": e.0, "parts": e.1})),
-                "seconds": {"prepare": curve.prepare_seconds, "passages": curve.sweep_seconds, "error_estimate": curve.error_seconds},
-            }),
-        ));
-    }
-    if curves.len() == 2 {
-        let (f, s) = (
-            curves[0].column(0, |p| p.acceleration_filtered),
-            curves[1].column(0, |p| p.acceleration_filtered),
-        );
-        let (kf, ks) = (argmax(&f), argmax(&s));
-        let _ = writeln!(
-            out.text,
-            "  soil against fixed base at {}: largest {:.3} m/s² at {:.1} m/s against {:.3} m/s² at {:.1} m/s ({:+.1} %)",
-            points[0].name,
-            s[ks],
-            speeds[ks],
-            f[kf],
-            speeds[kf],
-            100.0 * (s[ks] / f[kf] - 1.0)
-        );
-    }
-    // Files.
-    let mut headers = vec!["speed_m_s".to_string()];
-    let mut cols: Vec<Vec<f64>> = vec![speeds.clone()];
-    for curve in &curves {
-        let tag = if curve.ground == "on the soil" { "_soil" } else { "" };
-        for (k, p) in points.iter().enumerate() {
-            headers.push(format!("{}{tag}_max_az_band_m_s2", p.name));
-            cols.push(curve.column(k, |x| x.acceleration_filtered));
-            headers.push(format!("{}{tag}_max_az_raw_m_s2", p.name));
-            cols.push(curve.column(k, |x| x.acceleration));
-            headers.push(format!("{}{tag}_max_uz_m", p.name));
-            cols.push(curve.column(k, |x| x.displacement));
-        }
-    }
-    let h_refs: Vec<&str> = headers.iter().map(String::as_str).collect();
-    let c_refs: Vec<&[f64]> = cols.iter().map(Vec::as_slice).collect();
-    out.file(format!("{label}.csv"), csv::table(&h_refs, &c_refs));
-    let mut plot = svg::Plot::new(
-        format!("Maximum deck acceleration against speed ({})", train.name),
-        "train speed (m/s)",
-        "max |a| (m/s²)",
-    );
-    for curve in &curves {
-        for (k, p) in points.iter().enumerate() {
-            let mut series = svg::Series::line(
-                format!("{}, {} (band up to {:.0} Hz)", p.name, curve.ground, curve.cutoff),
-                speeds.clone(),
-                curve.column(k, |x| x.acceleration_filtered),
-            );
-            if curve.ground == "on the soil" {
-                series.style = svg::Style::Dashed;
-            }
-            plot.series.push(series);
-        }
-    }
-    plot.hlines.push((limit, format!("limit {limit} m/s²")));
-    for curve in &curves {
-        let mark = if curve.ground == "on the soil" { " (soil)" } else { "" };
-        for &(i, v) in &resonance_speeds(curve.f1, d, lo, hi) {
-            plot.vlines.push((v, format!("V1,{i}{mark}")));
-        }
-    }
-    out.file(format!("{label}.svg"), svg::render(&plot));
-    let mut summary = json!({
-        "kind": "sweep",
-        "train": train.name,
-        "model": format!("{:?}", options.model),
-        "unevenness": profile.is_some(),
-        "speeds_m_s": speeds,
-        "characteristic_distance_m": d,
-        "limit_m_s2": limit,
-    });
-    for (ground, s) in summaries {
-        let key = if ground == "on the soil" { "soil" } else { "fixed_base" };
-        summary[key] = s;
-    }
-    if let Some(s) = &soil {
-        summary["soil"]["footings"] = json!({
-            "motions": s.response.motions(),
-            "steps": s.response.length(),
-            "settled": s.response.settled,
-            "skew": s.response.skew,
-            "seconds": {"assemble": s.assemble_seconds, "response": s.response_seconds},
-        });
-    }
-    out.summary.insert(label.to_string(), summary);
-    Ok(())
-}
-
-fn argmax(x: &[f64]) -> usize {
-    (0..x.len()).max_by(|&a, &b| x[a].total_cmp(&x[b])).unwrap_or(0)
-}
-
-/// Speeds as ranges: "80-85, 90 m/s".
-fn ranges(v: &[f64], step: f64) -> String {
-    let mut parts = Vec::new();
-    let mut start = v[0];
-    let mut last = v[0];
-    for &x in &v[1..] {
-        if x - last > 1.5 * step {
-            parts.push((start, last));
-            start = x;
-        }
-        last = x;
-    }
-    parts.push((start, last));
-    parts
-        .iter()
-        .map(|(a, b)| if a == b { format!("{a}") } else { format!("{a}-{b}") })
-        .collect::<Vec<_>>()
-        .join(", ")
-        + " m/s"
+    Ok(SweepResult {
+        label: label.to_string(),
+        train: train.name.clone(),
+        model: format!("{:?}", options.model),
+        unevenness: profile.is_some(),
+        range_m_s: range,
+        points: options.points.iter().map(|p| p.name.clone()).collect(),
+        characteristic_distance_m: d,
+        limit_m_s2: limit,
+        threads: rayon::current_num_threads(),
+        curves: curves
+            .into_iter()
+            .map(|c| curve_result(c, &speeds, d, range, limit))
+            .collect(),
+        speeds_m_s: speeds,
+        footings: soil.map(|s| SweepFootings {
+            motions: s.response.motions(),
+            steps: s.response.length(),
+            dt_s: s.response.dt,
+            settled: s.response.settled,
+            skew: s.response.skew,
+            lag_bytes: s.lag_bytes,
+            assemble_seconds: s.assemble_seconds,
+            response_seconds: s.response_seconds,
+        }),
+    })
 }
 
 #[cfg(test)]
@@ -540,10 +356,77 @@ mod tests {
         assert_eq!(v.len(), 7);
     }
 
+    /// Local maxima of a curve (the speeds over the limit as ranges, this test's other half, are
+    /// written by `output::report::passage` and tested there).
     #[test]
     fn peaks_and_ranges() {
         let y = [0.0, 1.0, 3.0, 2.0, 2.5, 2.4, 0.1];
         assert_eq!(local_peaks(&y, 0.5), vec![2, 4]);
-        assert_eq!(ranges(&[80.0, 80.5, 81.0, 90.0], 0.5), "80-81, 90 m/s");
+    }
+
+    /// The nearest peak of a resonance speed: the largest value within ±4 % of it, kept only where
+    /// it is a peak of the curve (not at an end of the range, not below a neighbour).
+    #[test]
+    fn the_nearest_peak_is_a_peak_within_four_percent() {
+        let speeds = [80.0, 85.0, 90.0, 95.0, 100.0];
+        let a0 = [1.0, 2.0, 3.0, 2.5, 2.6];
+        // 88 m/s: 85 and 90 are within 3.52 m/s; 90 is the larger and a peak.
+        assert_eq!(nearest_peak(&speeds, &a0, 88.0), Some((90.0, 3.0)));
+        // 86 m/s: only 85 is within 3.44 m/s, and it is not a peak.
+        assert_eq!(nearest_peak(&speeds, &a0, 86.0), None);
+        // 99 m/s: the largest near it is at the end of the range.
+        assert_eq!(nearest_peak(&speeds, &a0, 99.0), None);
+        // Nothing within 4 %.
+        assert_eq!(nearest_peak(&speeds, &a0, 60.0), None);
+    }
+
+    fn passage(speed: f64, a: f64) -> super::super::passage::Passage {
+        super::super::passage::Passage {
+            speed,
+            history: crate::interaction::passage::History {
+                time: vec![0.0],
+                outputs: vec![[vec![0.0], vec![0.0], vec![a]]],
+                axle_forces: vec![],
+                vehicle: vec![],
+                lost_steps: 0,
+                first_loss: None,
+                unconverged_steps: 0,
+                energy: None,
+            },
+            peaks: vec![super::super::passage::Peaks {
+                acceleration: 2.0 * a,
+                acceleration_filtered: a,
+                displacement: 1e-3,
+            }],
+        }
+    }
+
+    /// A curve's result: the resonance speeds V_1,i = f1 d / i in the range with their nearest
+    /// peaks, the observed peaks, the largest, the speeds over the limit.
+    #[test]
+    fn a_curve_result_from_its_passages() {
+        let speeds = [80.0, 85.0, 90.0, 95.0, 100.0];
+        let a0 = [1.0, 2.0, 3.0, 2.5, 2.6];
+        let curve = Curve {
+            ground: SweepGround::FixedBase,
+            solver: "modal".into(),
+            results: speeds.iter().zip(a0).map(|(&v, a)| passage(v, a)).collect(),
+            f1: 9.4,
+            f1_source: "the fixed-base modes",
+            cutoff: 30.0,
+            prepare_seconds: 1.0,
+            sweep_seconds: 2.0,
+            error: None,
+        };
+        // f1 d = 9.4 × 18.7 = 175.78 m/s: only V_1,2 = 87.89 m/s is in [80, 100].
+        let r = curve_result(curve, &speeds, 18.7, [80.0, 100.0, 5.0], 2.4);
+        assert_eq!(r.resonances.len(), 1);
+        assert_eq!(r.resonances[0].i, 2);
+        assert!((r.resonances[0].speed_m_s - 87.886).abs() < 1e-9);
+        assert_eq!(r.resonances[0].nearest_peak, Some((90.0, 3.0)));
+        assert_eq!(r.observed_peaks_m_s, [90.0]);
+        assert_eq!(r.largest, Some((90.0, 3.0)));
+        assert_eq!(r.exceeded_at_m_s, [90.0, 95.0, 100.0]);
+        assert_eq!(r.column(0, |p| p.acceleration), [2.0, 4.0, 6.0, 5.0, 5.2]);
     }
 }

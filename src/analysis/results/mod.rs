@@ -37,6 +37,7 @@ pub enum Entry {
     Modes(Box<ModesResult>),
     Receptance(Box<ReceptanceResult>),
     Passage(Box<PassageResult>),
+    Sweep(Box<SweepResult>),
     /// An analysis whose result is not typed yet: its text, files and summary entries as it wrote
     /// them (the results layer is being built analysis by analysis).
     Written(Written),

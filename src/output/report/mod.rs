@@ -40,6 +40,7 @@ pub fn render(results: &CaseResults) -> RunOutput {
             Entry::Modes(r) => modes::modes(r, &mut out),
             Entry::Receptance(r) => modes::receptance(r, &mut out),
             Entry::Passage(r) => passage::passage(r, &mut out),
+            Entry::Sweep(r) => passage::sweep(r, &mut out),
             Entry::Written(w) => {
                 out.text.push_str(&w.text);
                 out.files.extend(w.files.iter().cloned());

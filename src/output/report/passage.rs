@@ -1,6 +1,8 @@
 //! The text, files and summary entries of `analysis passage` (per speed: the histories at the
 //! points, the axle forces, the vehicle, the one-third octave bands and their plots, the
-//! transmitted load against the moving forces, the soil run and its plots).
+//! transmitted load against the moving forces, the soil run and its plots) and of
+//! `analysis sweep` (the curves against speed, the resonance speeds against the peaks near them,
+//! the limit).
 //!
 //! The SSI plots' band-limited accelerations (`signal::filter::lowpass_zero_phase`, order 8, at
 //! the acceleration band) and their Fourier amplitude spectra (`signal::spectrum`, up to 100 Hz)
@@ -11,7 +13,10 @@ use std::fmt::Write as _;
 use serde_json::json;
 
 use super::RunOutput;
-use crate::analysis::results::{ContactLaw, FootingReduction, PassageRecord, PassageResult, PassageSpeed, PeakError};
+use crate::analysis::results::{
+    ContactLaw, FootingReduction, PassageRecord, PassageResult, PassageSpeed, PeakError, SweepCurve, SweepGround,
+    SweepResult,
+};
 use crate::output::{csv, svg};
 
 /// A speed in a file name: `80ms`, `87p5ms`.
@@ -423,4 +428,272 @@ fn speed_summary(r: &PassageResult, s: &PassageSpeed) -> serde_json::Value {
         "axle_force_max_n": s.axle_force_max_n,
         "lost_contact_steps": s.lost_contact_steps,
     })
+}
+
+/// `analysis sweep`.
+pub(super) fn sweep(r: &SweepResult, out: &mut RunOutput) {
+    sweep_header(r, out);
+    for curve in &r.curves {
+        curve_text(r, curve, out);
+    }
+    if let [f, s] = &r.curves[..]
+        && let (Some((vf, af)), Some((vs, a_s))) = (f.largest, s.largest)
+    {
+        let _ = writeln!(
+            out.text,
+            "  soil against fixed base at {}: largest {:.3} m/s² at {:.1} m/s against {:.3} m/s² at {:.1} m/s ({:+.1} %)",
+            r.points[0],
+            a_s,
+            vs,
+            af,
+            vf,
+            100.0 * (a_s / af - 1.0)
+        );
+    }
+    sweep_files(r, out);
+    sweep_summary(r, out);
+}
+
+/// The sweep's first lines: the train, the speeds, the ground, the soil's reduction.
+fn sweep_header(r: &SweepResult, out: &mut RunOutput) {
+    let [lo, hi, step] = r.range_m_s;
+    let _ = writeln!(
+        out.text,
+        "\nanalysis {}: {} from {lo} to {hi} m/s every {} m/s ({} passages{}), {} train model{}",
+        r.label,
+        r.train,
+        step,
+        r.speeds_m_s.len(),
+        if r.curves.len() > 1 { " on each ground" } else { "" },
+        r.model,
+        if r.unevenness {
+            ", with unevenness"
+        } else {
+            ", smooth track"
+        },
+    );
+    let _ = writeln!(
+        out.text,
+        "  characteristic distance d = {:.2} m",
+        r.characteristic_distance_m
+    );
+    if let Some(f) = &r.footings {
+        let _ = writeln!(
+            out.text,
+            "  the soil reduced to the footings' rigid motions ({} motions): the boundary elements ({:.0} MB of lags, \
+             ready in {:.1} s: assembled, or shared with an earlier analysis), their step response over {} steps of {} s (ready in {:.1} s: marched, or shared with an earlier analysis; settled to {:.1e}; \
+             skew part {:.1e} of the static stiffness dropped)",
+            f.motions,
+            f.lag_bytes as f64 / 1e6,
+            f.assemble_seconds,
+            f.steps,
+            f.dt_s,
+            f.response_seconds,
+            f.settled,
+            f.skew
+        );
+    }
+}
+
+/// The table of one curve: V_1,i against the nearest peak, the largest value, the limit.
+fn curve_text(r: &SweepResult, curve: &SweepCurve, out: &mut RunOutput) {
+    let _ = writeln!(
+        out.text,
+        "  {}: solver {}; {:.1} s to prepare, {:.1} s for the passages ({:.2} s each on {} threads)",
+        curve.ground.words(),
+        curve.solver,
+        curve.prepare_seconds,
+        curve.sweep_seconds,
+        curve.sweep_seconds * r.threads as f64 / r.speeds_m_s.len().max(1) as f64,
+        r.threads
+    );
+    let _ = writeln!(
+        out.text,
+        "    f1 = {:.3} Hz (from {}); acceleration band up to {:.1} Hz",
+        curve.f1_hz, curve.f1_source, curve.acceleration_band_hz
+    );
+    let _ = writeln!(
+        out.text,
+        "    {:<10} {:>10}  {:>16}",
+        "resonance", "V (m/s)", "nearest peak"
+    );
+    for res in &curve.resonances {
+        let (i, v) = (res.i, res.speed_m_s);
+        let text = res.nearest_peak.map_or("no peak within 4 %".to_string(), |(speed, a)| {
+            format!("{speed:.1} m/s: {a:.3} m/s²")
+        });
+        let _ = writeln!(out.text, "    V_1,{i:<5} {v:>10.2}  {text:>16}");
+    }
+    if let Some((speed, a)) = curve.largest {
+        let _ = writeln!(
+            out.text,
+            "    largest: {:.3}{} m/s² at {:.1} m/s ({} in the band up to {:.1} Hz)",
+            a,
+            curve
+                .error
+                .as_ref()
+                .map_or(String::new(), |e| format!(" ± {:.3}", e.error_m_s2)),
+            speed,
+            r.points[0],
+            curve.acceleration_band_hz
+        );
+        match &curve.error {
+            Some(e) => {
+                let _ = writeln!(
+                    out.text,
+                    "    numerical error of the largest, by re-running its passage ({:.1} s): {}",
+                    e.seconds,
+                    error_parts(e)
+                );
+            }
+            None => {
+                let _ = writeln!(
+                    out.text,
+                    "    numerical error: not estimated on the soil (a re-run at dt/2 would march the soil's response again)"
+                );
+            }
+        }
+    }
+    let (over, limit) = (&curve.exceeded_at_m_s, r.limit_m_s2);
+    if over.is_empty() {
+        let _ = writeln!(out.text, "    the limit {limit} m/s² is not exceeded at any speed");
+    } else {
+        let _ = writeln!(
+            out.text,
+            "    the limit {limit} m/s² is exceeded at {} speed(s): {}",
+            over.len(),
+            ranges(over, r.range_m_s[2])
+        );
+    }
+}
+
+/// The curves' table (CSV) and their plot against the limit and the resonance speeds.
+fn sweep_files(r: &SweepResult, out: &mut RunOutput) {
+    let label = &r.label;
+    let speeds = &r.speeds_m_s;
+    let mut headers = vec!["speed_m_s".to_string()];
+    let mut cols: Vec<Vec<f64>> = vec![speeds.clone()];
+    for curve in &r.curves {
+        let tag = if curve.ground == SweepGround::Soil { "_soil" } else { "" };
+        for (k, p) in r.points.iter().enumerate() {
+            headers.push(format!("{p}{tag}_max_az_band_m_s2"));
+            cols.push(curve.column(k, |x| x.acceleration_filtered));
+            headers.push(format!("{p}{tag}_max_az_raw_m_s2"));
+            cols.push(curve.column(k, |x| x.acceleration));
+            headers.push(format!("{p}{tag}_max_uz_m"));
+            cols.push(curve.column(k, |x| x.displacement));
+        }
+    }
+    let h_refs: Vec<&str> = headers.iter().map(String::as_str).collect();
+    let c_refs: Vec<&[f64]> = cols.iter().map(Vec::as_slice).collect();
+    out.file(format!("{label}.csv"), csv::table(&h_refs, &c_refs));
+    let mut plot = svg::Plot::new(
+        format!("Maximum deck acceleration against speed ({})", r.train),
+        "train speed (m/s)",
+        "max |a| (m/s²)",
+    );
+    for curve in &r.curves {
+        for (k, p) in r.points.iter().enumerate() {
+            let mut series = svg::Series::line(
+                format!(
+                    "{p}, {} (band up to {:.0} Hz)",
+                    curve.ground.words(),
+                    curve.acceleration_band_hz
+                ),
+                speeds.clone(),
+                curve.column(k, |x| x.acceleration_filtered),
+            );
+            if curve.ground == SweepGround::Soil {
+                series.style = svg::Style::Dashed;
+            }
+            plot.series.push(series);
+        }
+    }
+    let limit = r.limit_m_s2;
+    plot.hlines.push((limit, format!("limit {limit} m/s²")));
+    for curve in &r.curves {
+        let mark = if curve.ground == SweepGround::Soil {
+            " (soil)"
+        } else {
+            ""
+        };
+        for res in &curve.resonances {
+            plot.vlines.push((res.speed_m_s, format!("V1,{}{mark}", res.i)));
+        }
+    }
+    out.file(format!("{label}.svg"), svg::render(&plot));
+}
+
+/// The sweep's summary entry: per ground its curve at the first point, the resonance speeds, the
+/// observed peaks, the speeds over the limit; the soil's reduction.
+fn sweep_summary(r: &SweepResult, out: &mut RunOutput) {
+    let mut summary = json!({
+        "kind": "sweep",
+        "train": r.train,
+        "model": r.model,
+        "unevenness": r.unevenness,
+        "speeds_m_s": r.speeds_m_s,
+        "characteristic_distance_m": r.characteristic_distance_m,
+        "limit_m_s2": r.limit_m_s2,
+    });
+    for curve in &r.curves {
+        let key = if curve.ground == SweepGround::Soil {
+            "soil"
+        } else {
+            "fixed_base"
+        };
+        summary[key] = json!({
+            "solver": curve.solver,
+            "first_deck_frequency_hz": curve.f1_hz,
+            "first_deck_frequency_from": curve.f1_source,
+            "resonance_speeds_mode_1": curve.resonances.iter().map(|x| json!({"i": x.i, "speed_m_s": x.speed_m_s})).collect::<Vec<_>>(),
+            "observed_peaks_m_s": curve.observed_peaks_m_s,
+            "exceeded_at_m_s": curve.exceeded_at_m_s,
+            "acceleration_band_hz": curve.acceleration_band_hz,
+            "max_az_band_m_s2": curve.column(0, |p| p.acceleration_filtered),
+            "largest_error_m_s2": curve.error.as_ref().map(|e| json!({"error": e.error_m_s2, "parts": parts_json(e)})),
+            "seconds": {"prepare": curve.prepare_seconds, "passages": curve.sweep_seconds, "error_estimate": curve.error.as_ref().map_or(0.0, |e| e.seconds)},
+        });
+    }
+    if let Some(f) = &r.footings {
+        summary["soil"]["footings"] = json!({
+            "motions": f.motions,
+            "steps": f.steps,
+            "settled": f.settled,
+            "skew": f.skew,
+            "seconds": {"assemble": f.assemble_seconds, "response": f.response_seconds},
+        });
+    }
+    out.summary.insert(r.label.clone(), summary);
+}
+
+/// Speeds as ranges: "80-85, 90 m/s".
+fn ranges(v: &[f64], step: f64) -> String {
+    let mut parts = Vec::new();
+    let mut start = v[0];
+    let mut last = v[0];
+    for &x in &v[1..] {
+        if x - last > 1.5 * step {
+            parts.push((start, last));
+            start = x;
+        }
+        last = x;
+    }
+    parts.push((start, last));
+    parts
+        .iter()
+        .map(|(a, b)| if a == b { format!("{a}") } else { format!("{a}-{b}") })
+        .collect::<Vec<_>>()
+        .join(", ")
+        + " m/s"
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn speeds_as_ranges() {
+        assert_eq!(ranges(&[80.0, 80.5, 81.0, 90.0], 0.5), "80-81, 90 m/s");
+    }
 }
