@@ -15,10 +15,10 @@ use std::fmt::Write as _;
 use rayon::prelude::*;
 use serde_json::json;
 
-use super::eurocode::{Report, TrainPeaks, trains, write_report};
+use super::eurocode::{Report, TrainPeaks, check_result, trains};
 use super::passage::max_abs;
 use super::passage_output::{case_train, speed_tag};
-use super::results::{CaseResults, Entry};
+use super::results::{CaseResults, Entry, EurocodeResult, SimplifiedBeam};
 use super::{AnalysisError, RunOutput};
 use crate::case::{Analysis, BeamCase, BeamSpec, EurocodeCheck, EurocodeDamping, Point, SolverChoice, sweep_speeds};
 use crate::eurocode::beam::{BeamBridge, Response, static_maximum};
@@ -307,7 +307,12 @@ pub fn run_beam_case(case: &BeamCase, log: &mut dyn FnMut(&str)) -> Result<CaseR
                 options,
                 limit,
             } => sweep_output(case, &beam, own, label, *speeds, options, *limit, log, &mut out)?,
-            Analysis::Eurocode(check) => eurocode_output(case, &beam, check, log, &mut out)?,
+            Analysis::Eurocode(check) => {
+                results
+                    .entries
+                    .push(Entry::Eurocode(Box::new(eurocode_result(case, &beam, check, log)?)));
+                continue;
+            }
             Analysis::Receptance { .. } => {
                 return Err(AnalysisError::Other(
                     "a receptance needs the 3D bridge and its track".into(),
@@ -600,14 +605,14 @@ pub(crate) fn train_peaks(
     Ok(results)
 }
 
-/// `analysis eurocode` on a beam.
-fn eurocode_output(
+/// `analysis eurocode` on a beam: every train at every speed, and the governing cases again at
+/// dt/2 for their errors.
+fn eurocode_result(
     case: &BeamCase,
     beam: &BeamModel,
     check: &EurocodeCheck,
     log: &mut dyn FnMut(&str),
-    out: &mut RunOutput,
-) -> Result<(), AnalysisError> {
+) -> Result<EurocodeResult, AnalysisError> {
     let f1 = beam.frequency(1);
     let counted = beam.counted();
     // Table 6.6 by the longest span (the least damping of the spans: on the safe side for a
@@ -673,16 +678,21 @@ fn eurocode_output(
         log,
     )?;
     let seconds = started.elapsed().as_secs_f64();
-    let simplified = beam.closed.as_ref().map(|b| (b.span, b.mass_per_length, zeta));
+    let simplified = beam.closed.as_ref().map(|b| SimplifiedBeam {
+        span: b.span,
+        mass_per_length: b.mass_per_length,
+        zeta1: zeta,
+    });
     // The error estimate: the governing cases again at dt/2 (the modal path marches exactly for
     // a force linear between samples and reads peaks at samples, both of order 2; the FE path is
     // Newmark's average acceleration, of order 2). The beam's modal path carries exactly the
     // band's modes, so there is no cutoff to raise.
-    let rerun = |t: usize, v: f64| -> Result<Vec<(f64, f64)>, AnalysisError> {
+    let axles: Vec<Vec<(f64, f64)>> = results.iter().map(|r| r.axles.clone()).collect();
+    let rerun = move |t: usize, v: f64| -> Result<Vec<(f64, f64)>, AnalysisError> {
         beam.passage(
             check.solver,
             damping,
-            &results[t].axles,
+            &axles[t],
             v,
             &xs,
             check.dt / 2.0,
@@ -720,7 +730,7 @@ fn eurocode_output(
         }],
         error_seconds: 0.0,
     };
-    write_report(&report, &speeds, &results, out)
+    check_result(report, &speeds, results)
 }
 
 #[cfg(test)]

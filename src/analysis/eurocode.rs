@@ -6,11 +6,11 @@
 //! DER and LIR (ERRI D214) on the beam with the deck's first mode (its frequency, its modal mass
 //! at midspan and its damping) are shown beside as the simplified first look.
 
-use std::fmt::Write;
-
+use super::AnalysisError;
 use super::modal::{Assembled, DampingFit, ModalSolution};
 use super::passage::{Prepared, Solver};
-use super::{AnalysisError, RunOutput};
+pub(crate) use super::results::{ErrorEstimate, TrainPeaks};
+use super::results::{EurocodeResult, Governing, PointCheck, SimplifiedBeam, TrainRow};
 use crate::case::TrainSpec;
 use crate::case::{
     Case, Contact, EurocodeCheck, EurocodeDamping, EurocodeTrains, PassageOptions, SoilSetting, SolverChoice,
@@ -19,23 +19,7 @@ use crate::case::{
 use crate::eurocode::simplified::{Method, der, lir};
 use crate::eurocode::{acceleration_limit, additional_damping, check_speeds, counted_frequency, table_6_6};
 use crate::fem::damping::Rayleigh;
-use crate::output::csv;
-use crate::output::svg::{self, Plot, Series, Style};
 use crate::train::Train;
-
-/// One train's peaks at every speed and output point: (acceleration in the band, displacement),
-/// and the largest static displacement at each point as it crosses.
-pub(crate) struct TrainPeaks {
-    pub name: String,
-    /// The distance f1·D/i is built on, m.
-    pub coach: f64,
-    /// [speed][point]
-    pub peaks: Vec<Vec<(f64, f64)>>,
-    /// [point], m; None where not computed.
-    pub static_max: Vec<Option<f64>>,
-    /// The axles as (distance behind the first, load N), for DER and LIR.
-    pub axles: Vec<(f64, f64)>,
-}
 
 /// One refinement of the resolution for a result's error estimate (issue 18): the governing
 /// train and speed run again with it, and the difference, times `factor`, is its part of the
@@ -53,13 +37,6 @@ pub(crate) struct Refinement<'a> {
     /// The peaks (band-limited acceleration, displacement) at each point of train `t` at `speed`.
     #[allow(clippy::type_complexity)]
     pub run: Box<dyn Fn(usize, f64) -> Result<Vec<(f64, f64)>, AnalysisError> + Sync + 'a>,
-}
-
-/// The error estimate of one governing value: its parts by refinement, and their sum.
-#[derive(Clone, Debug, serde::Serialize)]
-pub(crate) struct ErrorEstimate {
-    pub error: f64,
-    pub parts: Vec<(String, f64)>,
 }
 
 /// The modal cutoff a truncation estimate runs with: two thirds of `cutoff`, not below the band
@@ -89,14 +66,14 @@ pub(crate) struct Report<'a> {
     pub damping_text: String,
     /// How the structure was solved: "the reduced path (…)".
     pub path_text: String,
-    /// DER and LIR on a simply supported beam (span, mass per length, ζ1), when they apply.
-    pub simplified: Option<(f64, f64, f64)>,
+    /// The beam of DER and LIR, when they apply.
+    pub simplified: Option<SimplifiedBeam>,
     /// The closing paragraph.
     pub assumptions: String,
     pub seconds: f64,
     /// The refinements the governing values are re-run with, for their error estimates.
     pub refinements: Vec<Refinement<'a>>,
-    /// Seconds spent preparing the refinements (their runs are timed in `write_report`).
+    /// Seconds spent preparing the refinements (their runs are timed in `check_result`).
     pub error_seconds: f64,
 }
 
@@ -151,9 +128,8 @@ pub(crate) fn trains(
     Ok(out)
 }
 
-/// Runs the check and writes `LABEL.md` (the one-page summary), `LABEL.svg`, `LABEL.csv` and its
-/// entry in `summary.json`.
-#[allow(clippy::too_many_arguments)]
+/// Runs the check on the deck: every train at every speed, and the governing cases again for
+/// their errors.
 pub(super) fn eurocode_analysis(
     case: &Case,
     check: &EurocodeCheck,
@@ -161,8 +137,7 @@ pub(super) fn eurocode_analysis(
     modes: &ModalSolution,
     fit: &DampingFit,
     log: &mut dyn FnMut(&str),
-    out: &mut RunOutput,
-) -> Result<(), AnalysisError> {
+) -> Result<EurocodeResult, AnalysisError> {
     let f = |n: usize| modes.deck_mode(n).map(|i| modes.frequencies[i]);
     let f1 = f(1).ok_or_else(|| AnalysisError::Other("the eurocode check needs the first deck mode".into()))?;
     let counted = counted_frequency(f1, f(3).unwrap_or(0.0));
@@ -336,7 +311,11 @@ pub(super) fn eurocode_analysis(
             SolverChoice::Modal => format!("the reduced path ({})", prepared.solver_name()),
             SolverChoice::Full => format!("the full path ({})", prepared.solver_name()),
         },
-        simplified: Some((span, beam_mass, zeta1)),
+        simplified: Some(SimplifiedBeam {
+            span,
+            mass_per_length: beam_mass,
+            zeta1,
+        }),
         assumptions: format!(
             "Assumptions: moving forces (no vehicle-bridge interaction, hence Δζ with `damping = table`); fixed base; \
              smooth track; on the reduced path the modes up to {} Hz with the rails' residual flexibility; DER and LIR on a \
@@ -350,147 +329,127 @@ pub(super) fn eurocode_analysis(
         refinements,
         error_seconds: error_started.elapsed().as_secs_f64(),
     };
-    write_report(&report, &speeds, &results, out)
+    check_result(report, &speeds, results)
 }
 
-/// Writes a check's `LABEL.md` (the one-page summary), `LABEL.svg` (one per point), `LABEL.csv`,
-/// its lines of the printed text and its entry in `summary.json`.
-pub(crate) fn write_report(
+/// A refined run already made: (refinement, train, speed index, the peaks at every point).
+type Refined = (String, usize, usize, Vec<(f64, f64)>);
+
+/// The check's result from every train's peaks: per point the envelope, the governing values
+/// with their errors (the governing cases re-run by `report.refinements`), the verdicts and each
+/// train's row with DER and LIR.
+pub(crate) fn check_result(
+    report: Report,
+    speeds: &[f64],
+    results: Vec<TrainPeaks>,
+) -> Result<EurocodeResult, AnalysisError> {
+    let check = report.check;
+    let limit = acceleration_limit(check.track);
+    let mut cache: Vec<Refined> = Vec::new();
+    let mut error_seconds = report.error_seconds;
+    let points = (0..check.points.len())
+        .map(|pi| point_check(&report, speeds, &results, pi, limit, &mut cache, &mut error_seconds))
+        .collect::<Result<Vec<_>, AnalysisError>>()?;
+    Ok(EurocodeResult {
+        label: check.label.clone(),
+        line_speed: check.line_speed,
+        f1: report.f1,
+        counted_frequency: report.counted,
+        limit,
+        damping: report.damping_text,
+        path: report.path_text,
+        assumptions: report.assumptions,
+        speeds: speeds.to_vec(),
+        trains: results,
+        simplified: report.simplified,
+        points,
+        error_estimated: !report.refinements.is_empty(),
+        seconds: report.seconds,
+        error_estimate_seconds: error_seconds,
+    })
+}
+
+/// The check at point `pi`: the envelope, the governing values and their errors, the verdict
+/// and the trains' rows. The refined runs are kept in `cache` (a governing case shared by two
+/// values or points runs once) and timed into `error_seconds`.
+#[allow(clippy::too_many_arguments)]
+fn point_check(
     report: &Report,
     speeds: &[f64],
     results: &[TrainPeaks],
-    out: &mut RunOutput,
-) -> Result<(), AnalysisError> {
-    let Report { check, f1, counted, .. } = *report;
-    let label = &check.label;
-    let limit = acceleration_limit(check.track);
-    let points = &check.points;
-    let mut text = String::new();
-    let _ = writeln!(text, "# EN 1991-2 dynamic check: {label}\n");
-    let _ = writeln!(
-        text,
-        "{} trains as moving forces, {} speeds from {:.1} to {:.1} m/s (1.2 × the line speed {:.1} m/s = {:.0} km/h), \
-         refined round each f1·D/i; {}, f1 = {f1:.3} Hz, accelerations in the band up to {counted:.1} Hz \
-         (max(30 Hz, 1.5 f1, f3)).\n",
-        results.len(),
-        speeds.len(),
-        speeds[0],
-        speeds[speeds.len() - 1],
-        check.line_speed,
-        check.line_speed * 3.6,
-        report.path_text,
-    );
-    let _ = writeln!(text, "Damping: {}.\n", report.damping_text);
-    let _ = writeln!(
-        text,
-        "Limit: {limit} m/s² ({} track, EN 1990 A2.4.4.2.1).\n",
-        if limit == 3.5 { "ballasted" } else { "direct fastening" }
-    );
-    let mut summary_points = Vec::new();
-    let mut files_svg = Vec::new();
-    // Refined runs already made: (refinement, train, speed index, peaks at every point).
-    #[allow(clippy::type_complexity)]
-    let mut cache: Vec<(String, usize, usize, Vec<(f64, f64)>)> = Vec::new();
-    let mut error_seconds = report.error_seconds;
-    for (pi, point) in points.iter().enumerate() {
-        let env = envelope_of(results, speeds.len(), |r, k| r.peaks[k][pi].0);
-        let env_u = envelope_of(results, speeds.len(), |r, k| r.peaks[k][pi].1);
-        let (kg, &(a_max, tg)) = env
-            .iter()
-            .enumerate()
-            .max_by(|x, y| x.1.0.total_cmp(&y.1.0))
-            .ok_or_else(|| AnalysisError::Other("no speeds".into()))?;
-        let (ku, &(u_max, tu)) = env_u
-            .iter()
-            .enumerate()
-            .max_by(|x, y| x.1.0.total_cmp(&y.1.0))
-            .ok_or_else(|| AnalysisError::Other("no speeds".into()))?;
-        // The governing values' numerical error: each refinement re-runs the governing train at
-        // the governing speed (for the acceleration and, if another, for the displacement).
-        let mut estimate = |t: usize, k: usize, of: fn((f64, f64)) -> f64| -> Result<ErrorEstimate, AnalysisError> {
-            let base = of(results[t].peaks[k][pi]);
-            let mut parts = Vec::new();
-            for r in &report.refinements {
-                let refined = match cache.iter().find(|c| c.0 == r.name && c.1 == t && c.2 == k) {
-                    Some(c) => c.3.clone(),
-                    None => {
-                        let started = std::time::Instant::now();
-                        let p = (r.run)(t, speeds[k])?;
-                        error_seconds += started.elapsed().as_secs_f64();
-                        cache.push((r.name.clone(), t, k, p.clone()));
-                        p
-                    }
-                };
-                parts.push((r.name.clone(), r.factor * (base - of(refined[pi])).abs()));
-            }
-            Ok(ErrorEstimate {
-                error: parts.iter().map(|p| p.1).sum(),
-                parts,
-            })
-        };
-        let a_err = estimate(tg, kg, |p| p.0)?;
-        let u_err = estimate(tu, ku, |p| p.1)?;
-        let judged = verdict(a_max, a_err.error, limit);
-        let passes = a_max <= limit;
-        let at_top = if kg + 1 == speeds.len() {
-            " (the top of the range: the peak may lie beyond it)"
-        } else {
-            ""
-        };
-        let _ = writeln!(text, "## {}\n", point.name);
-        let _ = writeln!(
-            text,
-            "**{}**: max |a| = {a_max:.3} ± {:.3} m/s² ({} {limit} m/s²) under {} at {:.2} m/s ({:.0} km/h){at_top}; max |u| = {:.3} ± {:.3} mm under {} at {:.2} m/s.\n",
-            match judged {
-                Some(true) => "passes",
-                Some(false) => "FAILS",
-                None => "INDETERMINATE",
-            },
-            a_err.error,
-            match judged {
-                Some(true) => "≤",
-                Some(false) => ">",
-                None => "within its error of",
-            },
-            results[tg].name,
-            speeds[kg],
-            speeds[kg] * 3.6,
-            1e3 * u_max,
-            1e3 * u_err.error,
-            results[tu].name,
-            speeds[ku]
-        );
-        if report.refinements.is_empty() {
-            let _ = writeln!(text, "Numerical error: not estimated on this path.\n");
-        } else {
-            let _ = writeln!(
-                text,
-                "Numerical error of the governing acceleration, by re-running {} at {:.2} m/s: {}.{}\n",
-                results[tg].name,
-                speeds[kg],
-                a_err
-                    .parts
-                    .iter()
-                    .map(|(name, e)| format!("{name}: {e:.2e} m/s²"))
-                    .collect::<Vec<_>>()
-                    .join("; "),
-                if judged.is_none() {
-                    format!(
-                        " The margin to the limit, {:.3} m/s², is smaller than the error: refine (a smaller `dt`, a \
-                         higher `modal_cutoff`) until the verdict is decided.",
-                        (limit - a_max).abs()
-                    )
-                } else {
-                    String::new()
+    pi: usize,
+    limit: f64,
+    cache: &mut Vec<Refined>,
+    error_seconds: &mut f64,
+) -> Result<PointCheck, AnalysisError> {
+    let env = envelope_of(results, speeds.len(), |r, k| r.peaks[k][pi].0);
+    let env_u = envelope_of(results, speeds.len(), |r, k| r.peaks[k][pi].1);
+    let (kg, &(a_max, tg)) = env
+        .iter()
+        .enumerate()
+        .max_by(|x, y| x.1.0.total_cmp(&y.1.0))
+        .ok_or_else(|| AnalysisError::Other("no speeds".into()))?;
+    let (ku, &(u_max, tu)) = env_u
+        .iter()
+        .enumerate()
+        .max_by(|x, y| x.1.0.total_cmp(&y.1.0))
+        .ok_or_else(|| AnalysisError::Other("no speeds".into()))?;
+    // The governing values' numerical error: each refinement re-runs the governing train at
+    // the governing speed (for the acceleration and, if another, for the displacement).
+    let mut estimate = |t: usize, k: usize, of: fn((f64, f64)) -> f64| -> Result<ErrorEstimate, AnalysisError> {
+        let base = of(results[t].peaks[k][pi]);
+        let mut parts = Vec::new();
+        for r in &report.refinements {
+            let refined = match cache.iter().find(|c| c.0 == r.name && c.1 == t && c.2 == k) {
+                Some(c) => c.3.clone(),
+                None => {
+                    let started = std::time::Instant::now();
+                    let p = (r.run)(t, speeds[k])?;
+                    *error_seconds += started.elapsed().as_secs_f64();
+                    cache.push((r.name.clone(), t, k, p.clone()));
+                    p
                 }
-            );
+            };
+            parts.push((r.name.clone(), r.factor * (base - of(refined[pi])).abs()));
         }
-        let _ = writeln!(
-            text,
-            "| train | D (m) | max \\|a\\| (m/s²) | at (m/s) | nearest f1·D/i (m/s) | max \\|u\\| (mm) | static (mm) | DAF | DER (m/s², against the full) | LIR (m/s², against the full) | result |\n|---|---|---|---|---|---|---|---|---|---|---|"
-        );
-        let mut train_rows = Vec::new();
-        for r in results {
+        Ok(ErrorEstimate {
+            error: parts.iter().map(|p| p.1).sum(),
+            parts,
+        })
+    };
+    let a_err = estimate(tg, kg, |p| p.0)?;
+    let u_err = estimate(tu, ku, |p| p.1)?;
+    Ok(PointCheck {
+        point: report.check.points[pi].name.clone(),
+        verdict: verdict(a_max, a_err.error, limit),
+        passes: a_max <= limit,
+        acceleration: Governing {
+            value: a_max,
+            train: tg,
+            speed_index: kg,
+            speed: speeds[kg],
+            error: a_err,
+        },
+        displacement: Governing {
+            value: u_max,
+            train: tu,
+            speed_index: ku,
+            speed: speeds[ku],
+            error: u_err,
+        },
+        trains: train_rows(report, speeds, results, pi, limit),
+        envelope_acceleration: env,
+        envelope_displacement: env_u,
+    })
+}
+
+/// Each train's row at point `pi`: its largest acceleration and the speed of it, the nearest
+/// resonance speed, its largest and static displacement, DER and LIR over the same speeds.
+fn train_rows(report: &Report, speeds: &[f64], results: &[TrainPeaks], pi: usize, limit: f64) -> Vec<TrainRow> {
+    let f1 = report.f1;
+    results
+        .iter()
+        .map(|r| {
             let (k, (am, _)) = r
                 .peaks
                 .iter()
@@ -502,7 +461,11 @@ pub(crate) fn write_report(
             let stat = r.static_max[pi];
             let daf = stat.map(|s| um / s);
             let (d, l) = match report.simplified {
-                Some((span, mass, zeta1)) => {
+                Some(SimplifiedBeam {
+                    span,
+                    mass_per_length: mass,
+                    zeta1,
+                }) => {
                     let simplified = |m: Method| {
                         speeds
                             .iter()
@@ -517,118 +480,21 @@ pub(crate) fn write_report(
                 .map(|i| f1 * r.coach / i as f64)
                 .min_by(|x, y| (x - speeds[k]).abs().total_cmp(&(y - speeds[k]).abs()))
                 .unwrap_or(f64::NAN);
-            let or_dash = |x: Option<f64>, scale: f64| x.map_or("-".to_string(), |x| format!("{:.3}", scale * x));
-            let against = |x: Option<f64>| {
-                x.map_or("-".to_string(), |x| {
-                    format!("{x:.3} ({:+.1} %)", 100.0 * (x / am - 1.0))
-                })
-            };
-            let _ = writeln!(
-                text,
-                "| {} | {:.2} | {am:.3} | {:.2} | {nearest:.2} | {:.3} | {} | {} | {} | {} | {} |",
-                r.name,
-                r.coach,
-                speeds[k],
-                1e3 * um,
-                or_dash(stat, 1e3),
-                or_dash(daf, 1.0),
-                against(d),
-                against(l),
-                if am <= limit { "pass" } else { "**fail**" }
-            );
-            train_rows.push(serde_json::json!({
-                "train": r.name, "coach_length": r.coach, "max_acceleration": am, "speed": speeds[k],
-                "max_displacement": um, "static_displacement": stat, "dynamic_amplification": daf,
-                "der": d, "lir": l, "passes": am <= limit,
-            }));
-        }
-        let _ = writeln!(text);
-        // The figure: the envelope bold, the governing train dashed, the limit, its f1·D/i.
-        let mut plot = Plot::new(
-            format!("EN 1991-2 dynamic check at {}: peak deck acceleration", point.name),
-            "speed (m/s)",
-            format!("max |a| up to {counted:.0} Hz (m/s²)"),
-        );
-        plot.series.push(Series::line(
-            format!("envelope of the {} trains", results.len()),
-            speeds.to_vec(),
-            env.iter().map(|x| x.0).collect(),
-        ));
-        plot.series.push(Series {
-            label: format!("{}, the governing train", results[tg].name),
-            x: speeds.to_vec(),
-            y: results[tg].peaks.iter().map(|p| p[pi].0).collect(),
-            style: Style::Dashed,
-        });
-        plot.hlines.push((limit, format!("limit {limit} m/s²")));
-        for i in 1..=3 {
-            let v = f1 * results[tg].coach / i as f64;
-            if v >= speeds[0] && v <= speeds[speeds.len() - 1] {
-                plot.vlines.push((v, format!("f1·D/{i}, {}", results[tg].name)));
+            TrainRow {
+                train: r.name.clone(),
+                coach_length: r.coach,
+                max_acceleration: am,
+                speed: speeds[k],
+                nearest_resonance_speed: nearest,
+                max_displacement: um,
+                static_displacement: stat,
+                dynamic_amplification: daf,
+                der: d,
+                lir: l,
+                passes: am <= limit,
             }
-        }
-        let name = if points.len() == 1 {
-            format!("{label}.svg")
-        } else {
-            format!("{label}-{}.svg", point.name.replace('.', "_"))
-        };
-        files_svg.push((name.clone(), svg::render(&plot)));
-        let _ = writeln!(text, "![envelope]({name})\n");
-        summary_points.push(serde_json::json!({
-            "point": point.name, "max_acceleration": a_max, "max_acceleration_error": a_err,
-            "governing_train": results[tg].name,
-            "governing_speed": speeds[kg], "max_displacement": u_max, "max_displacement_error": u_err,
-            "limit": limit, "passes": passes,
-            "verdict": match judged { Some(true) => "passes", Some(false) => "fails", None => "indeterminate" },
-            "trains": train_rows,
-        }));
-    }
-    let _ = writeln!(text, "{}", report.assumptions);
-    // CSV: speed, then per train and point the acceleration, the displacement and the dynamic
-    // amplification at that speed.
-    let mut headers = vec!["speed_m_s".to_string()];
-    let mut cols = vec![speeds.to_vec()];
-    for (pi, point) in points.iter().enumerate() {
-        for r in results {
-            headers.push(format!("{}_{}_a_m_s2", point.name, r.name));
-            cols.push(r.peaks.iter().map(|p| p[pi].0).collect());
-            headers.push(format!("{}_{}_u_m", point.name, r.name));
-            cols.push(r.peaks.iter().map(|p| p[pi].1).collect());
-            if let Some(stat) = r.static_max[pi] {
-                headers.push(format!("{}_{}_amplification", point.name, r.name));
-                cols.push(r.peaks.iter().map(|p| p[pi].1 / stat).collect());
-            }
-        }
-    }
-    let header_refs: Vec<&str> = headers.iter().map(String::as_str).collect();
-    let col_refs: Vec<&[f64]> = cols.iter().map(Vec::as_slice).collect();
-    out.file(format!("{label}.csv"), csv::table(&header_refs, &col_refs));
-    for (name, svg) in files_svg {
-        out.file(name, svg);
-    }
-    out.file(format!("{label}.md"), text.clone());
-    let _ = writeln!(
-        out.text,
-        "{label}: EN 1991-2 check, {} trains × {} speeds in {:.1} s, the error estimate in {error_seconds:.1} s; see {label}.md",
-        results.len(),
-        speeds.len(),
-        report.seconds
-    );
-    for line in text
-        .lines()
-        .filter(|l| l.starts_with("**") || l.starts_with("Numerical error"))
-    {
-        let _ = writeln!(out.text, "  {line}");
-    }
-    out.summary.insert(
-        label.clone(),
-        serde_json::json!({
-            "kind": "eurocode", "f1": f1, "counted_frequency": counted, "damping": report.damping_text,
-            "speeds": speeds.len(), "seconds": report.seconds, "error_estimate_seconds": error_seconds,
-            "points": summary_points,
-        }),
-    );
-    Ok(())
+        })
+        .collect()
 }
 
 /// The largest value over the trains at each of `n` speeds, and its train.

@@ -356,9 +356,7 @@ pub fn run_case_with(
             Analysis::Eurocode(check) => {
                 let a = get_model(case, &mut assembled, log)?;
                 let (s, fit) = damping_modes(case, a, &mut modal_cache, "eurocode", log)?;
-                let mut out = RunOutput::default();
-                eurocode::eurocode_analysis(case, check, a, s, &fit, log, &mut out)?;
-                Entry::Written(out)
+                Entry::Eurocode(Box::new(eurocode::eurocode_analysis(case, check, a, s, &fit, log)?))
             }
         };
         results.entries.push(entry);

@@ -6,6 +6,10 @@
 //! The entries are in the order the analyses ran, with the run's own lines (the resolution chosen
 //! for the deck's band) where they were decided.
 
+mod eurocode;
+
+pub use eurocode::*;
+
 use serde::Serialize;
 
 use super::modal::{Counts, DampingFit, Level};
@@ -32,6 +36,8 @@ pub enum Entry {
     Note(String),
     Modes(Box<ModesResult>),
     Receptance(Box<ReceptanceResult>),
+    /// `analysis eurocode`, on the deck or on a beam.
+    Eurocode(Box<EurocodeResult>),
     /// An analysis whose result is not typed yet: its text, files and summary entries as it wrote
     /// them (the results layer is being built analysis by analysis).
     Written(Written),

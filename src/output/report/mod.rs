@@ -2,6 +2,7 @@
 //! files (CSV, SVG, VTU, Markdown) and `summary.json`, made from `analysis::results` and nothing
 //! else, so what the files say is exactly what the analyses computed.
 
+mod eurocode;
 mod modes;
 
 use std::fmt::Write as _;
@@ -36,6 +37,7 @@ pub fn render(results: &CaseResults) -> RunOutput {
             }
             Entry::Modes(r) => modes::modes(r, &mut out),
             Entry::Receptance(r) => modes::receptance(r, &mut out),
+            Entry::Eurocode(r) => eurocode::eurocode(r, &mut out),
             Entry::Written(w) => {
                 out.text.push_str(&w.text);
                 out.files.extend(w.files.iter().cloned());
