@@ -6,8 +6,10 @@
 //! The entries are in the order the analyses ran, with the run's own lines (the resolution chosen
 //! for the deck's band) where they were decided.
 
+mod eurocode;
 mod passage;
 
+pub use eurocode::*;
 pub use passage::*;
 
 use serde::Serialize;
@@ -38,6 +40,8 @@ pub enum Entry {
     Receptance(Box<ReceptanceResult>),
     Passage(Box<PassageResult>),
     Sweep(Box<SweepResult>),
+    /// `analysis eurocode`, on the deck or on a beam.
+    Eurocode(Box<EurocodeResult>),
     /// An analysis whose result is not typed yet: its text, files and summary entries as it wrote
     /// them (the results layer is being built analysis by analysis).
     Written(Written),

@@ -2,6 +2,7 @@
 //! files (CSV, SVG, VTU, Markdown) and `summary.json`, made from `analysis::results` and nothing
 //! else, so what the files say is exactly what the analyses computed.
 
+mod eurocode;
 mod modes;
 mod passage;
 
@@ -41,6 +42,7 @@ pub fn render(results: &CaseResults) -> RunOutput {
             Entry::Receptance(r) => modes::receptance(r, &mut out),
             Entry::Passage(r) => passage::passage(r, &mut out),
             Entry::Sweep(r) => passage::sweep(r, &mut out),
+            Entry::Eurocode(r) => eurocode::eurocode(r, &mut out),
             Entry::Written(w) => {
                 out.text.push_str(&w.text);
                 out.files.extend(w.files.iter().cloned());
