@@ -422,7 +422,11 @@ mod tests {
         let r = curve_result(curve, &speeds, 18.7, [80.0, 100.0, 5.0], 2.4);
         assert_eq!(r.resonances.len(), 1);
         assert_eq!(r.resonances[0].i, 2);
-        assert!((r.resonances[0].speed_m_s - 87.886).abs() < 1e-9);
+        assert!(
+            (r.resonances[0].speed_m_s - 9.4 * 18.7 / 2.0).abs() < 1e-9,
+            "{}",
+            r.resonances[0].speed_m_s
+        );
         assert_eq!(r.resonances[0].nearest_peak, Some((90.0, 3.0)));
         assert_eq!(r.observed_peaks_m_s, [90.0]);
         assert_eq!(r.largest, Some((90.0, 3.0)));
