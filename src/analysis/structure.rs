@@ -15,10 +15,10 @@
 //! `analysis sweep` asks a third thing, `sweep::SweptPath` (its passages' peaks at every speed
 //! and the largest's error), and `sweep::Sweep::curve` is its one driver.
 //!
-//! A new bridge kind implements all three once. Its `modes` and `passage` are still its own code
+//! A new bridge kind implements all three once. Its `modes` and `passage` are its own code
 //! inside `CaseStructure::run` (`passage_run.rs` for the deck, `beam.rs` for the beam): the deck's
 //! carry a vehicle, the soil and its grounds, which a beam has not, and their results and files
-//! differ (see ARCHITECTURE.md, "In progress").
+//! differ (see ARCHITECTURE.md, "Structures").
 
 use super::eurocode::{Refinement, TrainPeaks};
 use super::results::{CaseResults, Entry, SimplifiedBeam};
