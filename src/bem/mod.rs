@@ -6,4 +6,5 @@
 pub mod coupling;
 pub mod element;
 pub mod kernels;
+pub mod lattice;
 pub mod marching;

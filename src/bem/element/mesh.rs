@@ -156,6 +156,13 @@ pub fn surface_mesh(
         axis_lines(lo, hi, &ranges, &given, element_size)
     };
     let (x_lines, y_lines) = (lines(0), lines(1));
+    mesh_on_lines(z, footprints, x_lines, y_lines)
+}
+
+/// The mesh of 9-node quadrilaterals on the grid of `x_lines` × `y_lines` (each an odd number,
+/// element sides on the even ones), every element tagged with the first footprint containing its
+/// centre.
+fn mesh_on_lines(z: f64, footprints: &[Footprint], x_lines: Vec<f64>, y_lines: Vec<f64>) -> SurfaceMesh {
     let nx = x_lines.len();
     let nodes = y_lines
         .iter()
@@ -192,4 +199,105 @@ pub fn surface_mesh(
         x_lines,
         y_lines,
     }
+}
+
+/// Why a soil surface cannot be a uniform lattice ([`lattice_mesh`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct NoLattice {
+    /// 0 for x, 1 for y.
+    pub axis: usize,
+    /// The footprints' edges along that axis, ascending, m.
+    pub edges: Vec<f64>,
+    /// The finest spacing tried, m.
+    pub finest: f64,
+}
+
+impl std::fmt::Display for NoLattice {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let edges: Vec<String> = self.edges.iter().map(|e| format!("{e}")).collect();
+        write!(
+            f,
+            "the footprints' edges along {} ({} m) are not all on one uniform lattice of spacing {} m or coarser",
+            ["x", "y"][self.axis],
+            edges.join(", "),
+            self.finest
+        )
+    }
+}
+
+/// The spacing of a uniform lattice along one axis: the largest h ≤ `element_size` (and at least
+/// `element_size`/[`LATTICE_REFINEMENT`]) of which every gap between the `edges` is a whole
+/// multiple (within 1e-9 of the gap), found as a gap divided by a whole number.
+fn lattice_spacing(edges: &[f64], element_size: f64) -> Option<f64> {
+    let gaps: Vec<f64> = edges.windows(2).map(|w| w[1] - w[0]).collect();
+    let fits = |h: f64| {
+        gaps.iter().all(|&g| {
+            let k = (g / h).round();
+            k >= 1.0 && (g - k * h).abs() <= 1e-9 * g.max(h)
+        })
+    };
+    let finest = element_size / LATTICE_REFINEMENT;
+    let mut candidates: Vec<f64> = gaps
+        .iter()
+        .flat_map(|&g| {
+            let first = (g / element_size - 1e-9).ceil().max(1.0) as usize;
+            (first..)
+                .map(move |k| g / k as f64)
+                .take_while(move |&h| h >= finest * (1.0 - 1e-12))
+        })
+        .collect();
+    if gaps.is_empty() {
+        candidates.push(element_size);
+    }
+    candidates.sort_by(|a, b| b.total_cmp(a));
+    candidates.into_iter().find(|&h| fits(h))
+}
+
+/// How much finer than the element size asked for a lattice may be to fit the footprints.
+pub const LATTICE_REFINEMENT: f64 = 4.0;
+
+/// Meshes the soil surface z = `z` (m) as a uniform lattice of 9-node quadrilaterals, all of one
+/// size hx × hy, each footprint's edges on element sides: along each axis the largest spacing not
+/// over `element_size` (m) that divides every gap between the footprints' edges, and `extent` (m)
+/// of free surface rounded up to whole elements. On such a mesh the boundary elements' influence
+/// depends only on the offset between a node and an element ([`crate::bem::lattice`]). Fails when
+/// the edges need a spacing finer than `element_size`/[`LATTICE_REFINEMENT`].
+///
+/// # Panics
+/// If `footprints` is empty, `extent` < 0 or `element_size` ≤ 0.
+pub fn lattice_mesh(
+    z: f64,
+    footprints: &[Footprint],
+    extent: f64,
+    element_size: f64,
+) -> Result<SurfaceMesh, NoLattice> {
+    assert!(!footprints.is_empty(), "the soil surface needs at least one footprint");
+    assert!(
+        extent >= 0.0 && element_size > 0.0,
+        "extent {extent} m, element size {element_size} m"
+    );
+    let mut axes = Vec::with_capacity(2);
+    for axis in 0..2 {
+        let mut edges: Vec<f64> = footprints
+            .iter()
+            .flat_map(|f| if axis == 0 { f.0 } else { f.1 })
+            .collect();
+        edges.sort_by(f64::total_cmp);
+        edges.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+        let Some(h) = lattice_spacing(&edges, element_size) else {
+            return Err(NoLattice {
+                axis,
+                edges,
+                finest: element_size / LATTICE_REFINEMENT,
+            });
+        };
+        let outside = (extent / h - 1e-9).ceil().max(0.0);
+        let inside = ((edges[edges.len() - 1] - edges[0]) / h).round();
+        let lo = edges[0] - outside * h;
+        let intervals = 2 * (2.0 * outside + inside) as usize;
+        axes.push((0..=intervals).map(|i| lo + 0.5 * h * i as f64).collect::<Vec<f64>>());
+    }
+    let y_lines = axes.pop().unwrap_or_default();
+    let x_lines = axes.pop().unwrap_or_default();
+    Ok(mesh_on_lines(z, footprints, x_lines, y_lines))
 }

@@ -511,7 +511,7 @@ fn distance_range(coords: &[[f64; 3]; 9], source: [f64; 3]) -> (f64, f64) {
 
 /// G^q and H^q blocks of the 9 nodes of one element for collocation point `source`, every lag
 /// that can be non-zero (module docs).
-fn pair_integrals(
+pub(crate) fn pair_integrals(
     medium: &Medium,
     coords: &[[f64; 3]; 9],
     source: [f64; 3],
