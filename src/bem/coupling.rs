@@ -43,7 +43,97 @@ use faer::linalg::solvers::PartialPivLu;
 
 use super::element::{AdaptiveRule, SurfaceMesh, integrate_rect};
 use super::kernels::Medium;
-use super::marching::{LagMatrix, assemble_lags, damping_factors, default_rule, history_into};
+use super::lattice::LatticeLags;
+use super::marching::{Block, LagMatrix, assemble_lags, damping_factors, default_rule, history_columns_into, history_into};
+
+/// How an [`Interface`] stores its lags: per node pair (any mesh) or per offset on a uniform
+/// lattice ([`super::lattice`]). Both give the same blocks; the lattice's storage grows with the
+/// mesh, the pairs' with its square.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Storage {
+    Pairs,
+    Lattice,
+}
+
+/// The lag matrices in one of the two [`Storage`]s.
+pub enum Lags {
+    Pairs(Vec<LagMatrix>),
+    Lattice(LatticeLags),
+}
+
+impl Lags {
+    /// Assembles the lags of `mesh` in `storage`, the elements for which `loaded(e)` holds
+    /// carrying traction; None for the lattice when the mesh is not uniform.
+    pub fn assemble(
+        storage: Storage,
+        mesh: &SurfaceMesh,
+        medium: &Medium,
+        dt: f64,
+        rule: &AdaptiveRule,
+        loaded: &(dyn Fn(usize) -> bool + Sync),
+    ) -> Option<Lags> {
+        Some(match storage {
+            Storage::Pairs => Lags::Pairs(assemble_lags(mesh, medium, dt, rule, loaded)),
+            Storage::Lattice => Lags::Lattice(LatticeLags::assemble(mesh, medium, dt, rule, loaded)?),
+        })
+    }
+
+    /// Stored lags.
+    pub fn count(&self) -> usize {
+        match self {
+            Lags::Pairs(l) => l.len(),
+            Lags::Lattice(l) => l.lag_count(),
+        }
+    }
+
+    /// Stored numbers, all lags.
+    pub fn stored_entries(&self) -> usize {
+        match self {
+            Lags::Pairs(l) => l.iter().map(|m| 18 * m.columns.len()).sum(),
+            Lags::Lattice(l) => l.stored_entries(),
+        }
+    }
+
+    /// The history sum of step n (see [`history_into`]).
+    pub fn history_into(&self, damping: &[f64], history: [&[f64]; 2], n: usize, first_lag: usize, rhs: &mut [f64]) {
+        match self {
+            Lags::Pairs(l) => history_into(l, damping, history, n, first_lag, rhs),
+            Lags::Lattice(l) => l.history_into(damping, history, n, first_lag, rhs),
+        }
+    }
+
+    /// The history sums of `columns` histories at once (see [`history_columns_into`]).
+    #[allow(clippy::too_many_arguments)]
+    pub fn history_columns_into(
+        &self,
+        damping: &[f64],
+        history: [&[f64]; 2],
+        n: usize,
+        first_lag: usize,
+        columns: usize,
+        carries: &[bool],
+        rhs: &mut [f64],
+    ) {
+        match self {
+            Lags::Pairs(l) => history_columns_into(l, damping, history, n, first_lag, columns, carries, rhs),
+            Lags::Lattice(l) => l.history_columns_into(damping, history, n, first_lag, columns, rhs),
+        }
+    }
+
+    /// Calls `visit(b, g, h)` for the blocks of collocation node `a` at lag `q` (g None where no
+    /// traction acts; the pairs' G of the free surface is zero already).
+    pub fn visit_row(&self, q: usize, a: usize, visit: &mut dyn FnMut(usize, Option<&Block>, &Block)) {
+        match self {
+            Lags::Pairs(l) => {
+                let m = &l[q];
+                for j in m.row(a) {
+                    visit(m.columns[j], Some(&m.g[j]), &m.h[j]);
+                }
+            }
+            Lags::Lattice(l) => l.visit_row(q, a, visit),
+        }
+    }
+}
 
 /// The condensed soil of one surface mesh (module docs).
 pub struct Interface {
@@ -54,7 +144,7 @@ pub struct Interface {
     /// Index in `footprint` of each BEM node.
     slot: Vec<Option<usize>>,
     /// The lag matrices, shared by the interfaces made by [`Interface::at_rest`].
-    lags: std::sync::Arc<Vec<LagMatrix>>,
+    lags: std::sync::Arc<Lags>,
     damping: Vec<f64>,
     lu: PartialPivLu<f64>,
     /// X = A⁻¹ M_F, 3N × 3n_F.
@@ -86,6 +176,26 @@ impl Interface {
 
     /// As [`Interface::new`] with the quadrature settings `rule`.
     pub fn with_rule(mesh: &SurfaceMesh, medium: Medium, dt: f64, alpha: f64, rule: &AdaptiveRule) -> Self {
+        let lags = |loaded: &(dyn Fn(usize) -> bool + Sync)| {
+            Some(Lags::Pairs(assemble_lags(mesh, &medium, dt, rule, loaded)))
+        };
+        Self::assembled(mesh, dt, alpha, &lags).expect("the pairs fit every mesh")
+    }
+
+    /// As [`Interface::new`] with the lags in `storage`; None for [`Storage::Lattice`] on a mesh
+    /// that is not uniform ([`lattice_mesh`](super::element::lattice_mesh) makes one).
+    pub fn with_storage(mesh: &SurfaceMesh, medium: Medium, dt: f64, alpha: f64, storage: Storage) -> Option<Self> {
+        let rule = default_rule();
+        let lags = |loaded: &(dyn Fn(usize) -> bool + Sync)| Lags::assemble(storage, mesh, &medium, dt, &rule, loaded);
+        Self::assembled(mesh, dt, alpha, &lags)
+    }
+
+    fn assembled(
+        mesh: &SurfaceMesh,
+        dt: f64,
+        alpha: f64,
+        assemble: &dyn Fn(&(dyn Fn(usize) -> bool + Sync)) -> Option<Lags>,
+    ) -> Option<Self> {
         let nodes = mesh.nodes.len();
         let loaded = |e: usize| mesh.footprint[e].is_some();
         let mut footprint: Vec<usize> = (0..mesh.elements.len())
@@ -99,14 +209,14 @@ impl Interface {
         for (k, &a) in footprint.iter().enumerate() {
             slot[a] = Some(k);
         }
-        let lags = assemble_lags(mesh, &medium, dt, rule, &loaded);
+        let lags = assemble(&loaded)?;
         let dofs = 3 * nodes;
         let nf = footprint.len();
         let weights = footprint_weights(mesh, &footprint, &slot);
-        let (lu, response, stiffness) = condense(&footprint, &slot, &weights, &[(&lags[0], 1.0)]);
-        let damping = damping_factors(lags.len(), alpha, dt);
-        let ring = lags.len();
-        Interface {
+        let (lu, response, stiffness) = condense(&footprint, &slot, &weights, &lags, &[(0, 1.0)]);
+        let damping = damping_factors(lags.count(), alpha, dt);
+        let ring = lags.count();
+        Some(Interface {
             nodes,
             dt,
             footprint,
@@ -123,7 +233,7 @@ impl Interface {
             prepared: false,
             force: vec![0.0; 3 * nf],
             step: 0,
-        }
+        })
     }
 
     /// A new interface on the same soil, at rest: it shares the lag matrices (the costly part,
@@ -173,7 +283,7 @@ impl Interface {
         if !self.prepared {
             let n = self.step + 1;
             let rhs = self.pending.col_as_slice_mut(0);
-            history_into(&self.lags, &self.damping, [&self.history_u, &self.history_p], n, 1, rhs);
+            self.lags.history_into(&self.damping, [&self.history_u, &self.history_p], n, 1, rhs);
             crate::fem::seq::lu_solve_in_place(&self.lu, self.pending.as_mut());
             let nf = self.footprint.len();
             self.force.fill(0.0);
@@ -211,7 +321,7 @@ impl Interface {
             }
         }
         self.step += 1;
-        let ring = self.lags.len();
+        let ring = self.lags.count();
         let s = self.step % ring;
         let u = &mut self.history_u[s * dofs..(s + 1) * dofs];
         let p = &mut self.history_p[s * dofs..(s + 1) * dofs];
@@ -244,21 +354,30 @@ impl Interface {
     /// Displacements (3 per BEM node, m) and tractions (3 per BEM node, Pa) of the last step.
     pub fn state(&self) -> (&[f64], &[f64]) {
         let dofs = 3 * self.nodes;
-        let s = self.step % self.lags.len();
+        let s = self.step % self.lags.count();
         (
             &self.history_u[s * dofs..(s + 1) * dofs],
             &self.history_p[s * dofs..(s + 1) * dofs],
         )
     }
 
-    /// Number of stored matrix entries of all lags (2 blocks of 9 per kept triple).
+    /// Number of stored matrix entries of all lags (per node pair: 2 blocks of 9 per kept
+    /// triple; on a lattice: 2 × 9 blocks of 9 per kept offset).
     pub fn stored_entries(&self) -> usize {
-        self.lags.iter().map(|m| 18 * m.columns.len()).sum()
+        self.lags.stored_entries()
     }
 
     /// Number of stored lags.
     pub fn lag_count(&self) -> usize {
-        self.lags.len()
+        self.lags.count()
+    }
+
+    /// How the lags are stored.
+    pub fn storage(&self) -> Storage {
+        match *self.lags {
+            Lags::Pairs(_) => Storage::Pairs,
+            Lags::Lattice(_) => Storage::Lattice,
+        }
     }
 
     /// Steps taken.
@@ -272,14 +391,16 @@ impl Interface {
     }
 }
 
-/// The mixed system of the condensation from a weighted sum of lags, Σ w_q (G^q, H^q) with
-/// ½I added to H: A = [−G_F  M_S], X = A⁻¹ M_F and S = −W R X (module docs). One lag of weight 1
-/// is the step's system; every lag with its damping factor is the marching's static limit.
+/// The mixed system of the condensation from a weighted sum of lags, Σ w_q (G^q, H^q) over the
+/// (q, w_q) of `terms`, with ½I added to H: A = [−G_F  M_S], X = A⁻¹ M_F and S = −W R X (module
+/// docs). Lag 0 of weight 1 is the step's system; every lag with its damping factor is the
+/// marching's static limit.
 fn condense(
     footprint: &[usize],
     slot: &[Option<usize>],
     weights: &Mat<f64>,
-    lags: &[(&LagMatrix, f64)],
+    lags: &Lags,
+    terms: &[(usize, f64)],
 ) -> (PartialPivLu<f64>, Mat<f64>, Mat<f64>) {
     let nodes = slot.len();
     let dofs = 3 * nodes;
@@ -299,23 +420,24 @@ fn condense(
             m_f[(3 * b + i, 3 * k + i)] = 0.5;
         }
     }
-    for &(lag, weight) in lags {
+    for &(q, weight) in terms {
         for row in 0..nodes {
-            for j in lag.row(row) {
-                let b = lag.columns[j];
+            lags.visit_row(q, row, &mut |b, g, h| {
                 for k in 0..3 {
                     for i in 0..3 {
-                        let (g, h) = (weight * lag.g[j][3 * k + i], weight * lag.h[j][3 * k + i]);
+                        let h = weight * h[3 * k + i];
                         match slot[b] {
                             Some(s) => {
-                                a[(3 * row + k, 3 * b + i)] -= g;
+                                if let Some(g) = g {
+                                    a[(3 * row + k, 3 * b + i)] -= weight * g[3 * k + i];
+                                }
                                 m_f[(3 * row + k, 3 * s + i)] += h;
                             }
                             None => a[(3 * row + k, 3 * b + i)] += h,
                         }
                     }
                 }
-            }
+            });
         }
     }
     let lu = a.partial_piv_lu();
@@ -353,8 +475,8 @@ pub struct StaticLimit {
 impl Interface {
     /// The marching's static limit (see [`StaticLimit`]): one dense LU of the summed system.
     pub fn static_limit(&self) -> StaticLimit {
-        let lags: Vec<(&LagMatrix, f64)> = self.lags.iter().zip(&self.damping).map(|(l, &d)| (l, d)).collect();
-        let (_, response, stiffness) = condense(&self.footprint, &self.slot, &self.weights, &lags);
+        let terms: Vec<(usize, f64)> = self.damping.iter().copied().enumerate().collect();
+        let (_, response, stiffness) = condense(&self.footprint, &self.slot, &self.weights, &self.lags, &terms);
         StaticLimit { response, stiffness }
     }
 
@@ -374,7 +496,7 @@ impl Interface {
                 }
             }
         }
-        let ring = self.lags.len();
+        let ring = self.lags.count();
         for s in 0..ring {
             let u = &mut self.history_u[s * dofs..(s + 1) * dofs];
             let p = &mut self.history_p[s * dofs..(s + 1) * dofs];
@@ -421,7 +543,7 @@ impl Interface {
         assert_eq!(shapes.nrows(), 3 * nf, "3 displacement components per footprint node");
         let r = shapes.ncols();
         let dofs = 3 * self.nodes;
-        let ring = self.lags.len();
+        let ring = self.lags.count();
         // X u_F for the held motions.
         let held = &self.response * shapes;
         let carries: Vec<bool> = self.slot.iter().map(Option::is_some).collect();
@@ -433,8 +555,7 @@ impl Interface {
         let mut minus_f = Mat::<f64>::zeros(3 * nf, r);
         let mut out = Vec::with_capacity(steps);
         for n in 1..=steps {
-            super::marching::history_columns_into(
-                &self.lags,
+            self.lags.history_columns_into(
                 &self.damping,
                 [&history_u, &history_p],
                 n,

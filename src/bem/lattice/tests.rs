@@ -190,3 +190,50 @@ fn lattice_storage_against_pairs() {
         );
     }
 }
+
+/// The condensed soil on either storage: the step's S, a rigid settlement marched 60 steps
+/// (every history sum, the solve, the exchange), the static limit S_∞ and the batched step
+/// response agree to round-off.
+#[test]
+fn an_interface_on_the_lattice_is_the_pairs_interface() {
+    use crate::bem::coupling::{Interface, Storage, rigid_vertical_history};
+    let mesh = small_mesh();
+    let dt = 0.5 * 0.75 / SOIL.cp;
+    let mut pairs = Interface::with_storage(&mesh, SOIL, dt, 2.0, Storage::Pairs).unwrap();
+    let mut lattice = Interface::with_storage(&mesh, SOIL, dt, 2.0, Storage::Lattice).unwrap();
+    assert_eq!(lattice.storage(), Storage::Lattice);
+    assert!(lattice.stored_entries() < pairs.stored_entries());
+    let close = |a: faer::MatRef<f64>, b: faer::MatRef<f64>, what: &str| {
+        let scale = (0..a.nrows())
+            .flat_map(|r| (0..a.ncols()).map(move |c| (r, c)))
+            .fold(0.0f64, |m, (r, c)| m.max(a[(r, c)].abs()));
+        let diff = (0..a.nrows())
+            .flat_map(|r| (0..a.ncols()).map(move |c| (r, c)))
+            .fold(0.0f64, |m, (r, c)| m.max((a[(r, c)] - b[(r, c)]).abs()));
+        println!("{what}: {:.2e}", diff / scale);
+        assert!(diff < 1e-11 * scale, "{what}: {diff:.3e} of {scale:.3e}");
+    };
+    close(pairs.stiffness(), lattice.stiffness(), "S");
+    close(
+        pairs.static_limit().stiffness.as_ref(),
+        lattice.static_limit().stiffness.as_ref(),
+        "S_inf",
+    );
+    let a = rigid_vertical_history(&mut pairs, 10, 60);
+    let b = rigid_vertical_history(&mut lattice, 10, 60);
+    let scale = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let diff = a.iter().zip(&b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+    println!("settlement: {:.2e}", diff / scale);
+    assert!(diff < 1e-11 * scale, "{diff:.3e} of {scale:.3e}");
+    let nf = pairs.footprint_nodes().len();
+    let mut shapes = faer::Mat::<f64>::zeros(3 * nf, 2);
+    for k in 0..nf {
+        shapes[(3 * k, 0)] = 1.0;
+        shapes[(3 * k + 1, 1)] = 1.0;
+    }
+    let fresh = |s: &Interface| s.at_rest().step_response(shapes.as_ref(), 30, &mut |_| false);
+    let (ea, eb) = (fresh(&pairs), fresh(&lattice));
+    for (x, y) in ea.iter().zip(&eb) {
+        close(x.as_ref(), y.as_ref(), "step response");
+    }
+}
