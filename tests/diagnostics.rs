@@ -196,6 +196,7 @@ cases! {
     over_budget_soil_lags => [OverBudget];
     over_budget_soil_cp => [OverBudget];
     under_resolved_soil_element => [UnderResolved];
+    under_resolved_soil_lattice => [UnderResolved];
     // What once broke the front end (issue 18).
     /// 65 levels of parentheses: stopped before the recursive-descent grammar.
     too_deep_parentheses => [TooDeep];

@@ -43,97 +43,11 @@ use faer::linalg::solvers::PartialPivLu;
 
 use super::element::{AdaptiveRule, SurfaceMesh, integrate_rect};
 use super::kernels::Medium;
-use super::lattice::LatticeLags;
-use super::marching::{Block, LagMatrix, assemble_lags, damping_factors, default_rule, history_columns_into, history_into};
+pub use super::lags::{Lags, Storage};
+use super::marching::{assemble_lags, damping_factors, default_rule};
 
-/// How an [`Interface`] stores its lags: per node pair (any mesh) or per offset on a uniform
-/// lattice ([`super::lattice`]). Both give the same blocks; the lattice's storage grows with the
-/// mesh, the pairs' with its square.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Storage {
-    Pairs,
-    Lattice,
-}
-
-/// The lag matrices in one of the two [`Storage`]s.
-pub enum Lags {
-    Pairs(Vec<LagMatrix>),
-    Lattice(LatticeLags),
-}
-
-impl Lags {
-    /// Assembles the lags of `mesh` in `storage`, the elements for which `loaded(e)` holds
-    /// carrying traction; None for the lattice when the mesh is not uniform.
-    pub fn assemble(
-        storage: Storage,
-        mesh: &SurfaceMesh,
-        medium: &Medium,
-        dt: f64,
-        rule: &AdaptiveRule,
-        loaded: &(dyn Fn(usize) -> bool + Sync),
-    ) -> Option<Lags> {
-        Some(match storage {
-            Storage::Pairs => Lags::Pairs(assemble_lags(mesh, medium, dt, rule, loaded)),
-            Storage::Lattice => Lags::Lattice(LatticeLags::assemble(mesh, medium, dt, rule, loaded)?),
-        })
-    }
-
-    /// Stored lags.
-    pub fn count(&self) -> usize {
-        match self {
-            Lags::Pairs(l) => l.len(),
-            Lags::Lattice(l) => l.lag_count(),
-        }
-    }
-
-    /// Stored numbers, all lags.
-    pub fn stored_entries(&self) -> usize {
-        match self {
-            Lags::Pairs(l) => l.iter().map(|m| 18 * m.columns.len()).sum(),
-            Lags::Lattice(l) => l.stored_entries(),
-        }
-    }
-
-    /// The history sum of step n (see [`history_into`]).
-    pub fn history_into(&self, damping: &[f64], history: [&[f64]; 2], n: usize, first_lag: usize, rhs: &mut [f64]) {
-        match self {
-            Lags::Pairs(l) => history_into(l, damping, history, n, first_lag, rhs),
-            Lags::Lattice(l) => l.history_into(damping, history, n, first_lag, rhs),
-        }
-    }
-
-    /// The history sums of `columns` histories at once (see [`history_columns_into`]).
-    #[allow(clippy::too_many_arguments)]
-    pub fn history_columns_into(
-        &self,
-        damping: &[f64],
-        history: [&[f64]; 2],
-        n: usize,
-        first_lag: usize,
-        columns: usize,
-        carries: &[bool],
-        rhs: &mut [f64],
-    ) {
-        match self {
-            Lags::Pairs(l) => history_columns_into(l, damping, history, n, first_lag, columns, carries, rhs),
-            Lags::Lattice(l) => l.history_columns_into(damping, history, n, first_lag, columns, rhs),
-        }
-    }
-
-    /// Calls `visit(b, g, h)` for the blocks of collocation node `a` at lag `q` (g None where no
-    /// traction acts; the pairs' G of the free surface is zero already).
-    pub fn visit_row(&self, q: usize, a: usize, visit: &mut dyn FnMut(usize, Option<&Block>, &Block)) {
-        match self {
-            Lags::Pairs(l) => {
-                let m = &l[q];
-                for j in m.row(a) {
-                    visit(m.columns[j], Some(&m.g[j]), &m.h[j]);
-                }
-            }
-            Lags::Lattice(l) => l.visit_row(q, a, visit),
-        }
-    }
-}
+/// How an interface's lags are assembled, given which elements carry traction.
+type Assembler<'a> = &'a dyn Fn(&(dyn Fn(usize) -> bool + Sync)) -> Option<Lags>;
 
 /// The condensed soil of one surface mesh (module docs).
 pub struct Interface {
@@ -176,9 +90,8 @@ impl Interface {
 
     /// As [`Interface::new`] with the quadrature settings `rule`.
     pub fn with_rule(mesh: &SurfaceMesh, medium: Medium, dt: f64, alpha: f64, rule: &AdaptiveRule) -> Self {
-        let lags = |loaded: &(dyn Fn(usize) -> bool + Sync)| {
-            Some(Lags::Pairs(assemble_lags(mesh, &medium, dt, rule, loaded)))
-        };
+        let lags =
+            |loaded: &(dyn Fn(usize) -> bool + Sync)| Some(Lags::Pairs(assemble_lags(mesh, &medium, dt, rule, loaded)));
         Self::assembled(mesh, dt, alpha, &lags).expect("the pairs fit every mesh")
     }
 
@@ -190,12 +103,7 @@ impl Interface {
         Self::assembled(mesh, dt, alpha, &lags)
     }
 
-    fn assembled(
-        mesh: &SurfaceMesh,
-        dt: f64,
-        alpha: f64,
-        assemble: &dyn Fn(&(dyn Fn(usize) -> bool + Sync)) -> Option<Lags>,
-    ) -> Option<Self> {
+    fn assembled(mesh: &SurfaceMesh, dt: f64, alpha: f64, assemble: Assembler<'_>) -> Option<Self> {
         let nodes = mesh.nodes.len();
         let loaded = |e: usize| mesh.footprint[e].is_some();
         let mut footprint: Vec<usize> = (0..mesh.elements.len())
@@ -283,7 +191,8 @@ impl Interface {
         if !self.prepared {
             let n = self.step + 1;
             let rhs = self.pending.col_as_slice_mut(0);
-            self.lags.history_into(&self.damping, [&self.history_u, &self.history_p], n, 1, rhs);
+            self.lags
+                .history_into(&self.damping, [&self.history_u, &self.history_p], n, 1, rhs);
             crate::fem::seq::lu_solve_in_place(&self.lu, self.pending.as_mut());
             let nf = self.footprint.len();
             self.force.fill(0.0);
@@ -555,15 +464,8 @@ impl Interface {
         let mut minus_f = Mat::<f64>::zeros(3 * nf, r);
         let mut out = Vec::with_capacity(steps);
         for n in 1..=steps {
-            self.lags.history_columns_into(
-                &self.damping,
-                [&history_u, &history_p],
-                n,
-                1,
-                r,
-                &carries,
-                &mut rhs,
-            );
+            self.lags
+                .history_columns_into(&self.damping, [&history_u, &history_p], n, 1, r, &carries, &mut rhs);
             for d in 0..dofs {
                 for c in 0..r {
                     x[(d, c)] = rhs[d * r + c];

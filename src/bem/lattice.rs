@@ -275,3 +275,39 @@ fn nonzero(g: &[Block; 9], h: &[Block; 9]) -> bool {
 
 #[cfg(test)]
 mod tests;
+
+/// An estimate of the numbers [`LatticeLags::assemble`] stores for `mesh` (a uniform lattice,
+/// else None) at step `dt`, without integrating: per class and offset, the lags between the
+/// nearest and the farthest point of the element from the node (as the assembly integrates
+/// them), 162 numbers each. Counted in floating point (a fuzzed step can ask for more lags than
+/// a `usize` holds). For `hst show` and the plan, before a run of minutes.
+pub fn estimated_entries(mesh: &SurfaceMesh, medium: &Medium, dt: f64) -> Option<f64> {
+    let lattice = Lattice::of(mesh)?;
+    let (ex, ey) = (lattice.ex as i64, lattice.ey as i64);
+    // Lags of one pair: ⌈τ_s⌉ + 1 − (⌈τ_p⌉ − 1) between the distances, at least the lag 0.
+    let lags = |near: f64, far: f64| {
+        if far / (medium.cs * dt) <= 1.0 {
+            return 1.0;
+        }
+        let first = (near / (medium.cp * dt)).ceil() - 1.0;
+        (far / (medium.cs * dt)).ceil() + 1.0 - first.max(0.0)
+    };
+    // Distances from the node to an element spanning [lo, lo + h] along one axis.
+    let span = |lo: f64, h: f64| {
+        let gap = lo.max(-(lo + h)).max(0.0);
+        let reach = lo.abs().max((lo + h).abs());
+        (gap, reach)
+    };
+    let mut total = 0.0;
+    for c in 0..4 {
+        let (cx, cy) = (c % 2, c / 2);
+        for my in -(ey - cy)..ey {
+            let (gy, ry) = span((2 * my - cy) as f64 * 0.5 * lattice.hy, lattice.hy);
+            for mx in -(ex - cx)..ex {
+                let (gx, rx) = span((2 * mx - cx) as f64 * 0.5 * lattice.hx, lattice.hx);
+                total += lags((gx * gx + gy * gy).sqrt(), (rx * rx + ry * ry).sqrt());
+            }
+        }
+    }
+    Some(162.0 * total)
+}

@@ -6,5 +6,6 @@
 pub mod coupling;
 pub mod element;
 pub mod kernels;
+pub mod lags;
 pub mod lattice;
 pub mod marching;

@@ -248,6 +248,19 @@ pub struct Soil {
     pub element_size: f64,
     /// Free surface meshed around each footprint, m.
     pub extent: f64,
+    /// How the soil's surface is meshed.
+    pub layout: SoilLayout,
+}
+
+/// How the soil's surface is meshed (`soil.mesh.layout`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SoilLayout {
+    /// Elements fitted to each gap between the footprints' edges (at most `element_size`), the
+    /// boundary elements' lags stored per node pair.
+    Fitted,
+    /// One uniform lattice with the footprints' edges on element sides, the lags stored per
+    /// offset (their storage grows with the mesh, not its square).
+    Lattice,
 }
 
 impl Soil {

@@ -41,6 +41,8 @@ pub enum FoundationError {
     OtherDofs,
     /// The step response did not settle on its static value.
     NotSettled { steps: usize, off: f64, tolerance: f64 },
+    /// `layout = lattice`, and no uniform lattice fits the footprints (why).
+    NoLattice(String),
 }
 
 impl fmt::Display for FoundationError {
@@ -60,6 +62,10 @@ impl fmt::Display for FoundationError {
                 "the soil's response to the footings' motions has not settled on its static value after {steps} steps \
                  ({off:.1e} off, {tolerance:.0e} asked): the soil mesh is too coarse or too small for the reduced path; \
                  refine `element_size`, enlarge `extent`, or keep `β` near 0.5"
+            ),
+            Self::NoLattice(why) => write!(
+                f,
+                "the soil cannot be meshed as a lattice: {why}; write `layout = fitted`"
             ),
         }
     }

@@ -20,11 +20,11 @@
 //! Time step: the coupled model marches at one Δt, the analysis's step divided into the fewest
 //! equal parts not longer than the soil's β·l/C_p, so the BEM's β is at most the case's.
 
-use crate::bem::coupling::Interface;
-use crate::bem::element::{SurfaceMesh, surface_mesh};
+use crate::bem::coupling::{Interface, Storage};
+use crate::bem::element::{SurfaceMesh, lattice_mesh, surface_mesh};
 use crate::bem::kernels::Medium;
 use crate::bridge::model::{BridgeModel, Foundation};
-use crate::case::Soil;
+use crate::case::{Soil, SoilLayout};
 use crate::fem::model::Dofs;
 use crate::fem::sparse::InterfaceStiffness;
 
@@ -68,7 +68,43 @@ pub fn soil_mesh(foundations: &[Foundation], soil: &Soil) -> Result<SurfaceMesh,
         return Err(FoundationError::NotLevel);
     }
     let footprints: Vec<_> = foundations.iter().map(Foundation::footprint).collect();
-    Ok(surface_mesh(z, &footprints, &[], soil.extent, soil.element_size))
+    mesh_of_footprints(z, &footprints, soil)
+}
+
+/// The BEM surface mesh at z (m) over `footprints` in the soil's layout.
+pub fn mesh_of_footprints(
+    z: f64,
+    footprints: &[([f64; 2], [f64; 2])],
+    soil: &Soil,
+) -> Result<SurfaceMesh, FoundationError> {
+    match soil.layout {
+        SoilLayout::Fitted => Ok(surface_mesh(z, footprints, &[], soil.extent, soil.element_size)),
+        SoilLayout::Lattice => lattice_mesh(z, footprints, soil.extent, soil.element_size)
+            .map_err(|e| FoundationError::NoLattice(e.to_string())),
+    }
+}
+
+/// An estimate of the numbers the soil's lags store on `mesh` at the coupled step `dt` (within
+/// 10 % of the assembly's, without integrating), in the soil's storage.
+pub fn estimated_entries(mesh: &SurfaceMesh, soil: &Soil, dt: f64) -> f64 {
+    let medium = Medium {
+        cs: soil.cs,
+        cp: soil.cp,
+        rho: soil.rho,
+    };
+    match storage(soil) {
+        Storage::Pairs => crate::bem::marching::estimated_entries(mesh, &medium, dt),
+        Storage::Lattice => crate::bem::lattice::estimated_entries(mesh, &medium, dt)
+            .unwrap_or_else(|| crate::bem::marching::estimated_entries(mesh, &medium, dt)),
+    }
+}
+
+/// How a soil's lags are stored: per node pair on a fitted mesh, per offset on a lattice.
+pub fn storage(soil: &Soil) -> Storage {
+    match soil.layout {
+        SoilLayout::Fitted => Storage::Pairs,
+        SoilLayout::Lattice => Storage::Lattice,
+    }
 }
 
 /// What `hst show` says of the soil of a case: the BEM mesh under the model's footings, the
@@ -85,15 +121,16 @@ pub fn describe(bridge: &BridgeModel, case: &crate::case::Case) -> Option<String
         _ => None,
     });
     let dt = analysis_dt.map_or(soil.beta * soil.element_size / soil.cp, |dt| coupled_step(soil, dt));
-    let medium = Medium {
-        cs: soil.cs,
-        cp: soil.cp,
-        rho: soil.rho,
-    };
-    let entries = crate::bem::marching::estimated_entries(&mesh, &medium, dt);
+    let entries = estimated_entries(&mesh, soil, dt);
     let on_footprints = mesh.footprint.iter().filter(|f| f.is_some()).count();
+    let layout = match crate::bem::lattice::Lattice::of(&mesh) {
+        Some(l) if soil.layout == SoilLayout::Lattice => {
+            format!("a lattice of {} × {} elements of {} m × {} m; ", l.ex, l.ey, l.hx, l.hy)
+        }
+        _ => String::new(),
+    };
     Some(format!(
-        "\nboundary-element soil\n  {} elements ({} on the footprints), {} nodes; step {:.4e} s (β = {:.3}{}); \
+        "\nboundary-element soil\n  {layout}{} elements ({} on the footprints), {} nodes; step {:.4e} s (β = {:.3}{}); \
          lag matrices about {:.2} GB\n",
         mesh.elements.len(),
         on_footprints,
@@ -167,7 +204,7 @@ pub fn couple_cached(
     let interface = match &cache.entry {
         Some((k, interface, _)) if *k == key => interface.at_rest(),
         _ => {
-            let interface = new_interface(&mesh, soil, dt);
+            let interface = new_interface(&mesh, soil, dt)?;
             cache.entry = Some((key, interface.at_rest(), None));
             interface
         }
@@ -175,13 +212,15 @@ pub fn couple_cached(
     coupling_of(&bridge.foundations, dofs, soil, dt, mesh, interface)
 }
 
-fn new_interface(mesh: &SurfaceMesh, soil: &Soil, dt: f64) -> Interface {
+fn new_interface(mesh: &SurfaceMesh, soil: &Soil, dt: f64) -> Result<Interface, FoundationError> {
     let medium = Medium {
         cs: soil.cs,
         cp: soil.cp,
         rho: soil.rho,
     };
-    Interface::new(mesh, medium, coupled_step(soil, dt), soil.damping)
+    let storage = storage(soil);
+    Interface::with_storage(mesh, medium, coupled_step(soil, dt), soil.damping, storage)
+        .ok_or_else(|| FoundationError::NoLattice("the soil's mesh is not uniform".into()))
 }
 
 /// Builds the soil under free `foundations` (any FE model: their nodes index its `dofs`).
@@ -195,7 +234,7 @@ pub fn couple_foundations(
         return Err(FoundationError::FixedBases);
     }
     let mesh = soil_mesh(foundations, soil)?;
-    let interface = new_interface(&mesh, soil, dt);
+    let interface = new_interface(&mesh, soil, dt)?;
     coupling_of(foundations, dofs, soil, dt, mesh, interface)
 }
 
@@ -396,6 +435,55 @@ mod tests {
         assert!(bilinear(&f, 1.0, -1.2).is_none());
     }
 
+    /// The test bridge's receptance on the soil with `layout = lattice` is the fitted layout's to
+    /// round-off on a soil both lay out alike (3 m elements, no free surface beyond the
+    /// footprints: 3 m × 2.65 m everywhere), with the lag matrices smaller: the key reaches the
+    /// storage, and the storage changes nothing else.
+    #[test]
+    fn a_lattice_soil_gives_the_fitted_soils_receptance() {
+        let text = include_str!("../../tests/golden/small-soil.hst")
+            .replace("analysis modes { count = 6  soil = on }", "")
+            .replace("duration = 0.05 s", "duration = 0.03 s");
+        let run = |layout: &str| {
+            let case = text.replace(
+                "mesh { element_size = 3 m  extent = 1 m }",
+                &format!("mesh {{ element_size = 3 m  extent = 0 m  layout = {layout} }}"),
+            );
+            let loaded = crate::case::load_any(&case).unwrap();
+            let results = crate::analysis::run(&loaded, &mut |_| {}).unwrap();
+            let receptance = results
+                .entries
+                .iter()
+                .find_map(|e| match e {
+                    crate::analysis::results::Entry::Receptance(r) => r.soil.clone(),
+                    _ => None,
+                })
+                .unwrap();
+            let size = receptance.soil.clone().unwrap();
+            (receptance.histories[0].1.clone(), size)
+        };
+        let (fitted, fitted_size) = run("fitted");
+        let (lattice, lattice_size) = run("lattice");
+        assert_eq!(
+            (fitted_size.nodes, fitted_size.lags),
+            (lattice_size.nodes, lattice_size.lags)
+        );
+        assert!(lattice_size.lag_bytes < fitted_size.lag_bytes);
+        let scale = fitted.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let diff = fitted
+            .iter()
+            .zip(&lattice)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        println!(
+            "{} nodes, {} against {} bytes: {:.2e}",
+            fitted_size.nodes,
+            lattice_size.lag_bytes,
+            fitted_size.lag_bytes,
+            diff / scale
+        );
+        assert!(scale > 0.0 && diff < 1e-10 * scale, "{diff:.3e} of {scale:.3e}");
+    }
+
     #[test]
     fn the_coupled_step_divides_the_analysis_step() {
         let soil = Soil {
@@ -407,6 +495,7 @@ mod tests {
             beta: 0.5,
             element_size: 1.0,
             extent: 6.0,
+            layout: SoilLayout::Fitted,
         };
         // β l / C_p = 0.625 ms: 1 ms is cut in two.
         assert!((coupled_step(&soil, 1e-3) - 0.5e-3).abs() < 1e-15);

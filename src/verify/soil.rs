@@ -475,6 +475,7 @@ fn block_on_soil(
         beta,
         element_size: h,
         extent,
+        layout: crate::case::SoilLayout::Fitted,
     };
     let mut coupling =
         couple_foundations(std::slice::from_ref(&foundation), &sys.dofs, &soil, dt).step("coupling the soil")?;

@@ -48,13 +48,35 @@ pub(super) fn soil_rules(case: &mut Case, spans: &Spans, limits: &Limits, plan: 
             .push(format!("soil.mesh.element_size = {new} m ({reason})"));
         soil.element_size = new;
     }
+    if soil.layout == crate::case::SoilLayout::Lattice {
+        let footprints = crate::bridge::model::footprints(&case.bridge);
+        if let Err(e) = crate::bem::element::lattice_mesh(0.0, &footprints, soil.extent, soil.element_size) {
+            plan.refusals.push(Refusal::resolution(
+                Place::Block("soil.mesh"),
+                "layout",
+                format!("`layout = lattice` does not fit these footings: {e}"),
+                "no uniform lattice",
+                format!(
+                    "write `layout = fitted`, or give footings whose edges lie whole multiples of one spacing apart (the lattice may be as fine as element_size/{} = {} m)",
+                    crate::bem::element::LATTICE_REFINEMENT,
+                    soil.element_size / crate::bem::element::LATTICE_REFINEMENT
+                ),
+            ));
+            return;
+        }
+    }
     // Nodes of one footprint's patch of 9-node elements (footing and free surface round it): a
     // lower bound of the mesh's, which holds two.
     let a = &case.bridge.abutment;
     let h = soil.element_size;
     let side = |l: f64| 2.0 * ((l + 2.0 * soil.extent) / h).ceil() + 1.0;
     let patch = side(a.footing_length) * side(a.width);
-    let at_least = 8.0 * 18.0 * patch * patch;
+    // Per node pair, 18 numbers a pair; on a lattice, 162 per offset of a node from an element
+    // (about as many as nodes, four classes of node).
+    let at_least = match soil.layout {
+        crate::case::SoilLayout::Fitted => 8.0 * 18.0 * patch * patch,
+        crate::case::SoilLayout::Lattice => 8.0 * 162.0 * patch,
+    };
     let refuse = |plan: &mut Plan, bytes: f64, how: &str, why: String| {
         plan.refusals.push(Refusal::budget(
             Place::Block("soil.mesh"),
@@ -122,11 +144,9 @@ pub(super) fn soil_storage(case: &Case, limits: &Limits, plan: &mut Plan) {
         return;
     }
     let footprints = crate::bridge::model::footprints(&case.bridge);
-    let mesh = crate::bem::element::surface_mesh(0.0, &footprints, &[], soil.extent, soil.element_size);
-    let medium = crate::bem::kernels::Medium {
-        cs: soil.cs,
-        cp: soil.cp,
-        rho: soil.rho,
+    // A lattice that does not fit is refused by `soil_rules`.
+    let Ok(mesh) = crate::foundation::soil::mesh_of_footprints(0.0, &footprints, soil) else {
+        return;
     };
     let own = soil.beta * soil.element_size / soil.cp;
     let nodes = mesh.nodes.len() as f64;
@@ -135,8 +155,12 @@ pub(super) fn soil_storage(case: &Case, limits: &Limits, plan: &mut Plan) {
     for (index, dt, marching) in on_soil {
         let step = crate::foundation::soil::coupled_step(soil, dt);
         let known = counted.iter().find(|(s, _)| *s == step.to_bits()).map(|(_, b)| *b);
-        let bytes = known.unwrap_or_else(|| 8.0 * crate::bem::marching::estimated_entries(&mesh, &medium, step));
-        let lags = bytes / (8.0 * 18.0 * nodes * nodes);
+        let bytes = known.unwrap_or_else(|| 8.0 * crate::foundation::soil::estimated_entries(&mesh, soil, step));
+        // Lags a node pair (per pair), or an offset (on a lattice: 4 classes × 2Ex × 2Ey of them).
+        let lags = match soil.layout {
+            crate::case::SoilLayout::Fitted => bytes / (8.0 * 18.0 * nodes * nodes),
+            crate::case::SoilLayout::Lattice => bytes / (8.0 * 162.0 * 4.0 * nodes),
+        };
         if known.is_none() {
             counted.push((step.to_bits(), bytes));
             plan.notes.push(format!(

@@ -259,7 +259,8 @@ pub const LATTICE_REFINEMENT: f64 = 4.0;
 /// Meshes the soil surface z = `z` (m) as a uniform lattice of 9-node quadrilaterals, all of one
 /// size hx × hy, each footprint's edges on element sides: along each axis the largest spacing not
 /// over `element_size` (m) that divides every gap between the footprints' edges, and `extent` (m)
-/// of free surface rounded up to whole elements. On such a mesh the boundary elements' influence
+/// of free surface rounded to the nearest whole number of elements (at least one when `extent` >
+/// 0). On such a mesh the boundary elements' influence
 /// depends only on the offset between a node and an element ([`crate::bem::lattice`]). Fails when
 /// the edges need a spacing finer than `element_size`/[`LATTICE_REFINEMENT`].
 ///
@@ -291,7 +292,7 @@ pub fn lattice_mesh(
                 finest: element_size / LATTICE_REFINEMENT,
             });
         };
-        let outside = (extent / h - 1e-9).ceil().max(0.0);
+        let outside = (extent / h).round().max(if extent > 0.0 { 1.0 } else { 0.0 });
         let inside = ((edges[edges.len() - 1] - edges[0]) / h).round();
         let lo = edges[0] - outside * h;
         let intervals = 2 * (2.0 * outside + inside) as usize;

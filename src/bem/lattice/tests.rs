@@ -14,8 +14,8 @@ fn the_paper_footprints_make_a_lattice() {
     let lattice = Lattice::of(&mesh).unwrap();
     assert!((lattice.hx - 1.5).abs() < 1e-12, "{lattice:?}");
     assert!((lattice.hy - 7.95 / 4.0).abs() < 1e-12, "{lattice:?}");
-    // x: 4 + 2 + 6 + 2 + 4 elements; y: 4 + 4 + 4 (6 m is 3.02 elements of 1.9875 m).
-    assert_eq!((lattice.ex, lattice.ey), (18, 12));
+    // x: 4 + 2 + 6 + 2 + 4 elements; y: 3 + 4 + 3 (6 m is 3.02 elements of 1.9875 m).
+    assert_eq!((lattice.ex, lattice.ey), (18, 10));
     for (xr, yr) in footprints {
         for x in xr {
             for y in yr {
@@ -235,5 +235,43 @@ fn an_interface_on_the_lattice_is_the_pairs_interface() {
     let (ea, eb) = (fresh(&pairs), fresh(&lattice));
     for (x, y) in ea.iter().zip(&eb) {
         close(x.as_ref(), y.as_ref(), "step response");
+    }
+}
+
+/// The estimate of the stored numbers is within 10 % of what the assembly keeps.
+#[test]
+fn lattice_entry_estimate_is_close() {
+    let mesh = small_mesh();
+    for beta in [0.5, 0.25] {
+        let dt = beta * 0.75 / SOIL.cp;
+        let lattice = LatticeLags::assemble(&mesh, &SOIL, dt, &default_rule(), &|_| true).unwrap();
+        let estimate = estimated_entries(&mesh, &SOIL, dt).unwrap();
+        let ratio = estimate / lattice.stored_entries() as f64;
+        println!("β {beta}: {estimate} against {}: {ratio:.3}", lattice.stored_entries());
+        assert!((0.9..1.1).contains(&ratio), "{ratio}");
+    }
+}
+
+/// Report run: the lattice's estimated storage and mixed system for the paper's footprints at
+/// 2, 1 and 0.5 m (`cargo test --release --lib lattice_sizes -- --ignored --nocapture`).
+#[test]
+#[ignore = "a report run, for a person to read"]
+fn lattice_sizes() {
+    let footprints = [([-1.5, 1.5], [-3.975, 3.975]), ([10.5, 13.5], [-3.975, 3.975])];
+    for size in [2.0, 1.0, 0.5] {
+        let mesh = lattice_mesh(0.0, &footprints, 6.0, size).unwrap();
+        let lattice = Lattice::of(&mesh).unwrap();
+        let dt = 0.5 * lattice.hx.min(lattice.hy) / SOIL.cp;
+        let entries = estimated_entries(&mesh, &SOIL, dt).unwrap();
+        let pairs = crate::bem::marching::estimated_entries(&mesh, &SOIL, dt);
+        let dofs = 3.0 * mesh.nodes.len() as f64;
+        println!(
+            "{size} m: {:?}, {} nodes, lattice {:.3} GB, pairs {:.3} GB, dense system {:.3} GB",
+            lattice,
+            mesh.nodes.len(),
+            8.0 * entries / 1e9,
+            8.0 * pairs / 1e9,
+            8.0 * dofs * dofs / 1e9
+        );
     }
 }

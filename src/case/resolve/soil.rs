@@ -91,6 +91,11 @@ pub(super) fn resolve_soil(ctx: &mut Ctx, r: &Reader) -> Soil {
         beta,
         element_size: mesh.quantity(ctx, "element_size"),
         extent: mesh.quantity(ctx, "extent"),
+        layout: if mesh.choice(ctx, "layout") == "lattice" {
+            SoilLayout::Lattice
+        } else {
+            SoilLayout::Fitted
+        },
     }
 }
 
