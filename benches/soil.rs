@@ -8,8 +8,8 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, SamplingMode, criterion_group, criterion_main};
-use hst::bem::coupling::Interface;
-use hst::bem::element::surface_mesh;
+use hst::bem::coupling::{Interface, Storage};
+use hst::bem::element::{lattice_mesh, surface_mesh};
 use hst::bem::kernels::PAPER_SOIL;
 
 fn bench_soil(c: &mut Criterion) {
@@ -57,5 +57,57 @@ fn bench_soil(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench_soil);
+/// The paper's soil (footprints 3 m × 7.95 m, 12 m apart, 6 m of free surface): one coupled
+/// step once every lag is in use, on the fitted mesh at 2 m (lags per node pair) and on the
+/// lattice at 2 m and 1 m (lags per offset), β = 0.5 of the element size asked for. The
+/// assembly (minutes for the pairs) is timed once and printed, not sampled.
+fn bench_paper_soil(c: &mut Criterion) {
+    let footprints = [([-1.5, 1.5], [-3.975, 3.975]), ([10.5, 13.5], [-3.975, 3.975])];
+    let mut g = c.benchmark_group("soil/paper_coupled_step");
+    g.sample_size(10)
+        .sampling_mode(SamplingMode::Flat)
+        .measurement_time(Duration::from_secs(10));
+    let only = std::env::var("HST_BENCH_PAPER").unwrap_or_default();
+    for (name, h, storage) in [
+        ("fitted_2m", 2.0, Storage::Pairs),
+        ("lattice_2m", 2.0, Storage::Lattice),
+        ("lattice_1m", 1.0, Storage::Lattice),
+    ] {
+        if !only.is_empty() && !only.split(',').any(|o| o == name) {
+            continue;
+        }
+        let mesh = match storage {
+            Storage::Pairs => surface_mesh(0.0, &footprints, &[], 6.0, h),
+            Storage::Lattice => lattice_mesh(0.0, &footprints, 6.0, h).expect("the paper's footprints fit a lattice"),
+        };
+        let dt = 0.5 * h / PAPER_SOIL.cp;
+        let start = std::time::Instant::now();
+        let mut soil = Interface::with_storage(&mesh, PAPER_SOIL, dt, 0.0, storage).expect("a lattice");
+        let assembly = start.elapsed().as_secs_f64();
+        let nf = soil.footprint_nodes().len();
+        let mut u = vec![0.0; 3 * nf];
+        for k in 0..nf {
+            u[3 * k + 2] = -1e-3;
+        }
+        for _ in 0..soil.lag_count() {
+            soil.history_force();
+            soil.advance(&u);
+        }
+        eprintln!(
+            "soil/paper_coupled_step/{name}: {} nodes, {nf} footprint nodes, {} lags, {:.1} MB of lag matrices, assembled in {assembly:.1} s",
+            mesh.nodes.len(),
+            soil.lag_count(),
+            8.0 * soil.stored_entries() as f64 / 1e6
+        );
+        g.bench_function(BenchmarkId::from_parameter(name), |b| {
+            b.iter(|| {
+                soil.history_force();
+                black_box(soil.advance(&u)[2])
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench_soil, bench_paper_soil);
 criterion_main!(benches);

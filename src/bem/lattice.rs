@@ -273,6 +273,10 @@ fn nonzero(g: &[Block; 9], h: &[Block; 9]) -> bool {
     g.iter().chain(h).flatten().any(|&v| v != 0.0)
 }
 
+mod spectral;
+
+pub use spectral::{SpectralHistory, SpectralKernels};
+
 #[cfg(test)]
 mod tests;
 

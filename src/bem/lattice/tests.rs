@@ -275,3 +275,35 @@ fn lattice_sizes() {
         );
     }
 }
+
+/// The FFT's history sum is the direct lattice sum to round-off on random histories, from lag
+/// 0 (the marching's) and from lag 1 (the coupling's), with the transforms kept between steps.
+#[test]
+fn spectral_history_is_the_direct_history() {
+    let mesh = small_mesh();
+    let dt = 0.5 * 0.75 / SOIL.cp;
+    let loaded = |e: usize| mesh.footprint[e].is_some();
+    let lattice = LatticeLags::assemble(&mesh, &SOIL, dt, &default_rule(), &loaded).unwrap();
+    let spectral = SpectralKernels::new(&lattice);
+    let ring = lattice.lag_count();
+    let dofs = 3 * mesh.nodes.len();
+    let damping = crate::bem::marching::damping_factors(ring, 3.0, dt);
+    let mut seed = 99u64;
+    let mut random = || {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    };
+    let u: Vec<f64> = (0..ring * dofs).map(|_| 1e-3 * random()).collect();
+    let p: Vec<f64> = (0..ring * dofs).map(|_| 1e4 * random()).collect();
+    let mut state = spectral.history();
+    for (n, first) in [(1, 0), (3, 1), (ring, 0), (ring, 1), (ring + 5, 1)] {
+        let mut a = vec![0.0; dofs];
+        let mut b = vec![0.0; dofs];
+        lattice.history_into(&damping, [&u, &p], n, first, &mut a);
+        spectral.history_into(&mut state, &damping, [&u, &p], n, first, &mut b);
+        let scale = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let diff = a.iter().zip(&b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+        println!("step {n} from lag {first}: {:.2e}", diff / scale);
+        assert!(scale > 0.0 && diff < 1e-12 * scale, "{diff:.3e} of {scale:.3e}");
+    }
+}

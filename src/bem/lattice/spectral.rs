@@ -1,0 +1,349 @@
+//! The lattice's history sum as 2D convolutions done by FFT (issue 20, item 1).
+//!
+//! On the lattice the history of lag q at a node of class c and cell i is a correlation over
+//! the elements e: h_c[i] = Σ_e Σ_k B^q_{c,k}[e − i] w_k[e], B the entry of the offset e − i
+//! and w_k[e] the field at the element's node k (the traction masked to the loaded elements for
+//! G, the displacement for H). On a periodic grid of Lx ≥ 2Ex by Ly ≥ 2Ey cells, with B placed
+//! at its offset modulo the grid and the fields zero beyond the mesh, no wrapped term meets a
+//! real one, and ĥ_c = Σ_k conj(B̂_{c,k}) ŵ_k (real B). A step then costs the transforms of its
+//! 54 fields (9 nodes × 3 components, for G and for H), a product per lag, kernel entry and
+//! frequency, and 12 inverse transforms (4 classes × 3 components), instead of a pass over every
+//! (node, element) pair per lag.
+//!
+//! [`SpectralKernels`] holds conj(B̂) of every lag, shared read-only like the lags themselves;
+//! [`SpectralHistory`] holds the transforms of the past fields of one marching (its own state:
+//! a soil put at rest under a load refills it). Checked against the direct lattice sum to
+//! round-off (`tests::spectral_history_is_the_direct_history`).
+
+#![allow(clippy::needless_range_loop)]
+
+use std::sync::Arc;
+
+use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
+use rustfft::num_complex::Complex64;
+use rustfft::{Fft, FftPlanner};
+
+use super::{Lattice, LatticeLags};
+
+/// 2D real transforms on an Lx × Ly grid, the real data [x][y] (y contiguous), the spectra
+/// [ky][x] with ky ≤ Ly/2 (the rest follows from the data being real).
+struct Fft2 {
+    lx: usize,
+    ly: usize,
+    ky: usize,
+    r2c: Arc<dyn RealToComplex<f64>>,
+    c2r: Arc<dyn ComplexToReal<f64>>,
+    forward_x: Arc<dyn Fft<f64>>,
+    inverse_x: Arc<dyn Fft<f64>>,
+}
+
+/// Scratch of one thread's transforms.
+struct Scratch {
+    row: Vec<Complex64>,
+    real_row: Vec<f64>,
+    y: Vec<Complex64>,
+    x: Vec<Complex64>,
+}
+
+impl Fft2 {
+    fn new(lx: usize, ly: usize) -> Self {
+        let mut real = RealFftPlanner::<f64>::new();
+        let mut complex = FftPlanner::<f64>::new();
+        Fft2 {
+            lx,
+            ly,
+            ky: ly / 2 + 1,
+            r2c: real.plan_fft_forward(ly),
+            c2r: real.plan_fft_inverse(ly),
+            forward_x: complex.plan_fft_forward(lx),
+            inverse_x: complex.plan_fft_inverse(lx),
+        }
+    }
+
+    fn frequencies(&self) -> usize {
+        self.ky * self.lx
+    }
+
+    fn scratch(&self) -> Scratch {
+        let y = self.r2c.get_scratch_len().max(self.c2r.get_scratch_len());
+        let x = self
+            .forward_x
+            .get_inplace_scratch_len()
+            .max(self.inverse_x.get_inplace_scratch_len());
+        Scratch {
+            row: vec![Complex64::new(0.0, 0.0); self.ky],
+            real_row: vec![0.0; self.ly],
+            y: vec![Complex64::new(0.0, 0.0); y],
+            x: vec![Complex64::new(0.0, 0.0); x],
+        }
+    }
+
+    /// The spectrum of `real` (Lx·Ly, overwritten) into `out` (Ky·Lx).
+    fn forward(&self, real: &mut [f64], out: &mut [Complex64], s: &mut Scratch) {
+        for x in 0..self.lx {
+            let row = &mut real[x * self.ly..(x + 1) * self.ly];
+            // Lengths are the plan's, so the transform cannot fail.
+            let _ = self.r2c.process_with_scratch(row, &mut s.row, &mut s.y);
+            for (k, v) in s.row.iter().enumerate() {
+                out[k * self.lx + x] = *v;
+            }
+        }
+        for column in out.chunks_exact_mut(self.lx) {
+            self.forward_x.process_with_scratch(column, &mut s.x);
+        }
+    }
+
+    /// The real data (times Lx·Ly) of the spectrum `spectrum` (overwritten) into `real`.
+    fn inverse(&self, spectrum: &mut [Complex64], real: &mut [f64], s: &mut Scratch) {
+        for column in spectrum.chunks_exact_mut(self.lx) {
+            self.inverse_x.process_with_scratch(column, &mut s.x);
+        }
+        for x in 0..self.lx {
+            for k in 0..self.ky {
+                s.row[k] = spectrum[k * self.lx + x];
+            }
+            // The data are real: the first (and, for even Ly, the last) term is real.
+            s.row[0].im = 0.0;
+            if self.ly % 2 == 0 {
+                s.row[self.ky - 1].im = 0.0;
+            }
+            let _ = self.c2r.process_with_scratch(&mut s.row, &mut s.real_row, &mut s.y);
+            real[x * self.ly..(x + 1) * self.ly].copy_from_slice(&s.real_row);
+        }
+    }
+}
+
+/// The conjugate spectra of every lag's entries on the periodic grid (module docs), shared by
+/// the marchings on one soil.
+pub struct SpectralKernels {
+    lattice: Lattice,
+    fft: Fft2,
+    lags: usize,
+    /// conj(B̂), [q][G, H][class][node k][component 3·k_out + i][frequency].
+    kernels: Vec<Complex64>,
+    /// Per element, its nine nodes and whether it carries traction.
+    elements: Vec<[usize; 9]>,
+    loaded: Vec<bool>,
+}
+
+/// Fields a step transforms: G and H × 9 element nodes × 3 components.
+const FIELDS: usize = 54;
+
+/// Smallest length ≥ n whose prime factors are 2, 3 and 5 (fast transforms).
+fn smooth_length(n: usize) -> usize {
+    (n.max(1)..)
+        .find(|&m| {
+            let mut r = m;
+            for p in [2, 3, 5] {
+                while r % p == 0 {
+                    r /= p;
+                }
+            }
+            r == 1
+        })
+        .unwrap_or(n)
+}
+
+impl SpectralKernels {
+    /// The spectra of every lag of `lags` (in parallel, a lag and class at a time).
+    pub fn new(lags: &LatticeLags) -> Self {
+        use rayon::prelude::*;
+        let lattice = lags.lattice;
+        let fft = Fft2::new(smooth_length(2 * lattice.ex), smooth_length(2 * lattice.ey));
+        let (lx, ly, nf) = (fft.lx, fft.ly, fft.frequencies());
+        let count = lags.lag_count();
+        let block = 4 * 81 * nf;
+        let mut kernels = vec![Complex64::new(0.0, 0.0); count * 2 * block];
+        kernels
+            .par_chunks_mut(4 * 81 * nf)
+            .enumerate()
+            .for_each(|(index, out)| {
+                let (q, which) = (index / 2, index % 2);
+                let m = &lags.lags[q];
+                let mut s = fft.scratch();
+                let mut real = vec![0.0; lx * ly];
+                for c in 0..4 {
+                    for k in 0..9 {
+                        for comp in 0..9 {
+                            real.fill(0.0);
+                            for j in m.class_start[c]..m.class_start[c + 1] {
+                                let [mx, my] = m.offsets[j];
+                                let x = mx.rem_euclid(lx as i32) as usize;
+                                let y = my.rem_euclid(ly as i32) as usize;
+                                real[x * ly + y] = if which == 0 { m.g[j][k][comp] } else { m.h[j][k][comp] };
+                            }
+                            let at = ((c * 9 + k) * 9 + comp) * nf;
+                            let spectrum = &mut out[at..at + nf];
+                            fft.forward(&mut real, spectrum, &mut s);
+                            for v in spectrum.iter_mut() {
+                                *v = v.conj();
+                            }
+                        }
+                    }
+                }
+            });
+        SpectralKernels {
+            lattice,
+            fft,
+            lags: count,
+            kernels,
+            elements: lags.elements.clone(),
+            loaded: lags.loaded.clone(),
+        }
+    }
+
+    /// Numbers stored (a complex one counts two).
+    pub fn stored_entries(&self) -> usize {
+        2 * self.kernels.len()
+    }
+
+    /// A history state for one marching on these kernels, empty.
+    pub fn history(&self) -> SpectralHistory {
+        SpectralHistory {
+            spectra: vec![Complex64::new(0.0, 0.0); self.lags * FIELDS * self.fft.frequencies()],
+            step_of_slot: vec![None; self.lags],
+        }
+    }
+
+    /// The spectra of step m's fields (`u`, `p`: 3 per node) into `out` (54 × frequencies).
+    fn transform_fields(&self, u: &[f64], p: &[f64], out: &mut [Complex64]) {
+        use rayon::prelude::*;
+        let (ex, ey, ly) = (self.lattice.ex, self.lattice.ey, self.fft.ly);
+        let nf = self.fft.frequencies();
+        out.par_chunks_mut(nf).enumerate().for_each(|(field, spectrum)| {
+            let (which, k, i) = (field / 27, (field / 3) % 9, field % 3);
+            let mut s = self.fft.scratch();
+            let mut real = vec![0.0; self.fft.lx * ly];
+            for ey_ in 0..ey {
+                for ex_ in 0..ex {
+                    let e = ey_ * ex + ex_;
+                    let b = self.elements[e][k];
+                    real[ex_ * ly + ey_] = if which == 0 {
+                        if self.loaded[e] { p[3 * b + i] } else { 0.0 }
+                    } else {
+                        u[3 * b + i]
+                    };
+                }
+            }
+            self.fft.forward(&mut real, spectrum, &mut s);
+        });
+    }
+
+    /// Σ_q d_q (G^q p^{n−q} − H^q u^{n−q}) over first_lag ≤ q ≤ n − 1 into `rhs` (3 per node),
+    /// as [`LatticeLags::history_into`] sums it, from the rings `history` (u, p; slot m % ring
+    /// for step m) through the transforms kept in `state`.
+    pub fn history_into(
+        &self,
+        state: &mut SpectralHistory,
+        damping: &[f64],
+        history: [&[f64]; 2],
+        n: usize,
+        first_lag: usize,
+        rhs: &mut [f64],
+    ) {
+        use rayon::prelude::*;
+        let ring = self.lags;
+        let dofs = rhs.len();
+        let nf = self.fft.frequencies();
+        let active = first_lag..ring.min(n);
+        // The transforms of the steps the sum reads, where the state has not got them.
+        for q in active.clone() {
+            let m = n - q;
+            let slot = m % ring;
+            if state.step_of_slot[slot] != Some(m) {
+                let u = &history[0][slot * dofs..(slot + 1) * dofs];
+                let p = &history[1][slot * dofs..(slot + 1) * dofs];
+                let out = &mut state.spectra[slot * FIELDS * nf..(slot + 1) * FIELDS * nf];
+                self.transform_fields(u, p, out);
+                state.step_of_slot[slot] = Some(m);
+            }
+        }
+        // Per band of frequencies (one task each), the 12 outputs' spectra.
+        let bands = rayon::current_num_threads().max(1) * 2;
+        let width = nf.div_ceil(bands);
+        let spectra = &state.spectra;
+        let partial: Vec<(usize, Vec<Complex64>)> = (0..bands)
+            .into_par_iter()
+            .filter_map(|band| {
+                let lo = band * width;
+                let hi = (lo + width).min(nf);
+                (lo < hi).then_some((lo, hi))
+            })
+            .map(|(lo, hi)| {
+                let w = hi - lo;
+                let mut acc = vec![Complex64::new(0.0, 0.0); 12 * w];
+                let mut lag = vec![Complex64::new(0.0, 0.0); 12 * w];
+                for q in active.clone() {
+                    let slot = (n - q) % ring;
+                    lag.fill(Complex64::new(0.0, 0.0));
+                    for which in 0..2 {
+                        if which == 1 && q == 0 {
+                            continue;
+                        }
+                        let sign = if which == 0 { 1.0 } else { -1.0 };
+                        for k in 0..9 {
+                            for i in 0..3 {
+                                let field = (slot * FIELDS + which * 27 + k * 3 + i) * nf;
+                                let f = &spectra[field + lo..field + hi];
+                                for c in 0..4 {
+                                    for ko in 0..3 {
+                                        let at = ((((q * 2 + which) * 4 + c) * 9 + k) * 9 + 3 * ko + i) * nf;
+                                        let kernel = &self.kernels[at + lo..at + hi];
+                                        let out = &mut lag[(c * 3 + ko) * w..(c * 3 + ko + 1) * w];
+                                        for ((o, a), b) in out.iter_mut().zip(kernel).zip(f) {
+                                            *o += a * b * sign;
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                    for (a, l) in acc.iter_mut().zip(&lag) {
+                        *a += l * damping[q];
+                    }
+                }
+                (lo, acc)
+            })
+            .collect();
+        // The 12 outputs back on the grid, read at each class's nodes.
+        let columns = 2 * self.lattice.ex + 1;
+        let scale = 1.0 / (self.fft.lx * self.fft.ly) as f64;
+        let grids: Vec<Vec<f64>> = (0..12)
+            .into_par_iter()
+            .map(|output| {
+                let mut spectrum = vec![Complex64::new(0.0, 0.0); nf];
+                for (lo, acc) in &partial {
+                    let w = acc.len() / 12;
+                    spectrum[*lo..lo + w].copy_from_slice(&acc[output * w..(output + 1) * w]);
+                }
+                let mut real = vec![0.0; self.fft.lx * self.fft.ly];
+                let mut s = self.fft.scratch();
+                self.fft.inverse(&mut spectrum, &mut real, &mut s);
+                real
+            })
+            .collect();
+        for (a, out) in rhs.chunks_exact_mut(3).enumerate() {
+            let (ix, iy) = (a % columns, a / columns);
+            let c = (ix % 2) + 2 * (iy % 2);
+            let (x, y) = (ix / 2, iy / 2);
+            for ko in 0..3 {
+                out[ko] = scale * grids[c * 3 + ko][x * self.fft.ly + y];
+            }
+        }
+    }
+}
+
+/// The transforms of one marching's past fields on [`SpectralKernels`]: the slot of step m
+/// holds step m's once it has been read.
+#[derive(Clone)]
+pub struct SpectralHistory {
+    spectra: Vec<Complex64>,
+    step_of_slot: Vec<Option<usize>>,
+}
+
+impl SpectralHistory {
+    /// Forgets every transform (the rings were rewritten: a soil put at rest under a load).
+    pub fn clear(&mut self) {
+        self.step_of_slot.fill(None);
+    }
+}
