@@ -43,7 +43,7 @@ use faer::linalg::solvers::PartialPivLu;
 
 use super::element::{AdaptiveRule, SurfaceMesh, integrate_rect};
 use super::kernels::Medium;
-pub use super::lags::{Lags, Storage};
+pub use super::lags::{HistoryState, Lags, Storage};
 use super::marching::{assemble_lags, damping_factors, default_rule};
 
 /// How an interface's lags are assembled, given which elements carry traction.
@@ -70,6 +70,8 @@ pub struct Interface {
     /// Ring buffers of u^m and p^m (3 per BEM node) of the last `lags.len()` steps.
     history_u: Vec<f64>,
     history_p: Vec<f64>,
+    /// What the history sums keep between steps (the lattice's transforms of the past fields).
+    kept: HistoryState,
     /// A⁻¹ h^n of the coming step, once [`Interface::history_force`] has run.
     pending: Mat<f64>,
     prepared: bool,
@@ -124,6 +126,7 @@ impl Interface {
         let (lu, response, stiffness) = condense(&footprint, &slot, &weights, &lags, &[(0, 1.0)]);
         let damping = damping_factors(lags.count(), alpha, dt);
         let ring = lags.count();
+        let kept = lags.state();
         Some(Interface {
             nodes,
             dt,
@@ -137,6 +140,7 @@ impl Interface {
             weights,
             history_u: vec![0.0; ring * dofs],
             history_p: vec![0.0; ring * dofs],
+            kept,
             pending: Mat::zeros(dofs, 1),
             prepared: false,
             force: vec![0.0; 3 * nf],
@@ -161,6 +165,7 @@ impl Interface {
             weights: self.weights.clone(),
             history_u: vec![0.0; self.history_u.len()],
             history_p: vec![0.0; self.history_p.len()],
+            kept: self.lags.state(),
             pending: Mat::zeros(self.pending.nrows(), 1),
             prepared: false,
             force: vec![0.0; self.force.len()],
@@ -191,8 +196,9 @@ impl Interface {
         if !self.prepared {
             let n = self.step + 1;
             let rhs = self.pending.col_as_slice_mut(0);
+            let history = [self.history_u.as_slice(), self.history_p.as_slice()];
             self.lags
-                .history_into(&self.damping, [&self.history_u, &self.history_p], n, 1, rhs);
+                .history_into(&mut self.kept, &self.damping, history, n, 1, rhs);
             crate::fem::seq::lu_solve_in_place(&self.lu, self.pending.as_mut());
             let nf = self.footprint.len();
             self.force.fill(0.0);
@@ -285,7 +291,7 @@ impl Interface {
     pub fn storage(&self) -> Storage {
         match *self.lags {
             Lags::Pairs(_) => Storage::Pairs,
-            Lags::Lattice(_) => Storage::Lattice,
+            Lags::Lattice(..) => Storage::Lattice,
         }
     }
 
@@ -425,6 +431,7 @@ impl Interface {
             }
         }
         self.step = self.step.max(ring);
+        self.kept.clear();
         self.prepared = false;
         for r in 0..3 * nf {
             self.force[r] = -(0..3 * nf).map(|c| limit.stiffness[(r, c)] * u_f[c]).sum::<f64>();

@@ -4,7 +4,7 @@
 
 use super::element::{AdaptiveRule, SurfaceMesh};
 use super::kernels::Medium;
-use super::lattice::LatticeLags;
+use super::lattice::{LatticeLags, SpectralHistory, SpectralKernels};
 use super::marching::{Block, LagMatrix, assemble_lags, history_columns_into, history_into};
 
 /// How an [`Interface`](super::coupling::Interface) stores its lags: per node pair (any mesh) or per offset on a uniform
@@ -16,10 +16,25 @@ pub enum Storage {
     Lattice,
 }
 
-/// The lag matrices in one of the two [`Storage`]s.
+/// The lag matrices in one of the two [`Storage`]s; on the lattice with the spectra of its
+/// entries, through which the history sum of a step runs by FFT.
 pub enum Lags {
     Pairs(Vec<LagMatrix>),
-    Lattice(LatticeLags),
+    Lattice(LatticeLags, SpectralKernels),
+}
+
+/// What one marching keeps beside the shared lags for its history sums: on the lattice, the
+/// transforms of its past fields.
+#[derive(Clone)]
+pub struct HistoryState(Option<SpectralHistory>);
+
+impl HistoryState {
+    /// Forgets what was kept: the history rings were rewritten.
+    pub fn clear(&mut self) {
+        if let Some(s) = &mut self.0 {
+            s.clear();
+        }
+    }
 }
 
 impl Lags {
@@ -35,15 +50,27 @@ impl Lags {
     ) -> Option<Lags> {
         Some(match storage {
             Storage::Pairs => Lags::Pairs(assemble_lags(mesh, medium, dt, rule, loaded)),
-            Storage::Lattice => Lags::Lattice(LatticeLags::assemble(mesh, medium, dt, rule, loaded)?),
+            Storage::Lattice => {
+                let lattice = LatticeLags::assemble(mesh, medium, dt, rule, loaded)?;
+                let spectral = SpectralKernels::new(&lattice);
+                Lags::Lattice(lattice, spectral)
+            }
         })
+    }
+
+    /// A fresh state for one marching on these lags.
+    pub fn state(&self) -> HistoryState {
+        match self {
+            Lags::Pairs(_) => HistoryState(None),
+            Lags::Lattice(_, s) => HistoryState(Some(s.history())),
+        }
     }
 
     /// Stored lags.
     pub fn count(&self) -> usize {
         match self {
             Lags::Pairs(l) => l.len(),
-            Lags::Lattice(l) => l.lag_count(),
+            Lags::Lattice(l, _) => l.lag_count(),
         }
     }
 
@@ -51,15 +78,26 @@ impl Lags {
     pub fn stored_entries(&self) -> usize {
         match self {
             Lags::Pairs(l) => l.iter().map(|m| 18 * m.columns.len()).sum(),
-            Lags::Lattice(l) => l.stored_entries(),
+            Lags::Lattice(l, s) => l.stored_entries() + s.stored_entries(),
         }
     }
 
-    /// The history sum of step n (see [`history_into`]).
-    pub fn history_into(&self, damping: &[f64], history: [&[f64]; 2], n: usize, first_lag: usize, rhs: &mut [f64]) {
-        match self {
-            Lags::Pairs(l) => history_into(l, damping, history, n, first_lag, rhs),
-            Lags::Lattice(l) => l.history_into(damping, history, n, first_lag, rhs),
+    /// The history sum of step n (see [`history_into`]); on the lattice by FFT, through the
+    /// transforms `state` keeps.
+    #[allow(clippy::too_many_arguments)]
+    pub fn history_into(
+        &self,
+        state: &mut HistoryState,
+        damping: &[f64],
+        history: [&[f64]; 2],
+        n: usize,
+        first_lag: usize,
+        rhs: &mut [f64],
+    ) {
+        match (self, &mut state.0) {
+            (Lags::Lattice(_, s), Some(kept)) => s.history_into(kept, damping, history, n, first_lag, rhs),
+            (Lags::Lattice(l, _), None) => l.history_into(damping, history, n, first_lag, rhs),
+            (Lags::Pairs(l), _) => history_into(l, damping, history, n, first_lag, rhs),
         }
     }
 
@@ -77,7 +115,7 @@ impl Lags {
     ) {
         match self {
             Lags::Pairs(l) => history_columns_into(l, damping, history, n, first_lag, columns, carries, rhs),
-            Lags::Lattice(l) => l.history_columns_into(damping, history, n, first_lag, columns, rhs),
+            Lags::Lattice(l, _) => l.history_columns_into(damping, history, n, first_lag, columns, rhs),
         }
     }
 
@@ -91,7 +129,7 @@ impl Lags {
                     visit(m.columns[j], Some(&m.g[j]), &m.h[j]);
                 }
             }
-            Lags::Lattice(l) => l.visit_row(q, a, visit),
+            Lags::Lattice(l, _) => l.visit_row(q, a, visit),
         }
     }
 }

@@ -437,8 +437,8 @@ mod tests {
 
     /// The test bridge's receptance on the soil with `layout = lattice` is the fitted layout's to
     /// round-off on a soil both lay out alike (3 m elements, no free surface beyond the
-    /// footprints: 3 m × 2.65 m everywhere), with the lag matrices smaller: the key reaches the
-    /// storage, and the storage changes nothing else.
+    /// footprints: 3 m × 2.65 m everywhere): the key reaches the storage (the history sums by
+    /// FFT), and the storage changes nothing else.
     #[test]
     fn a_lattice_soil_gives_the_fitted_soils_receptance() {
         let text = include_str!("../../tests/golden/small-soil.hst")
@@ -468,7 +468,8 @@ mod tests {
             (fitted_size.nodes, fitted_size.lags),
             (lattice_size.nodes, lattice_size.lags)
         );
-        assert!(lattice_size.lag_bytes < fitted_size.lag_bytes);
+        // The lattice's storage (its table and the table's spectra) is another count.
+        assert_ne!(lattice_size.lag_bytes, fitted_size.lag_bytes);
         let scale = fitted.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let diff = fitted
             .iter()

@@ -202,7 +202,6 @@ fn an_interface_on_the_lattice_is_the_pairs_interface() {
     let mut pairs = Interface::with_storage(&mesh, SOIL, dt, 2.0, Storage::Pairs).unwrap();
     let mut lattice = Interface::with_storage(&mesh, SOIL, dt, 2.0, Storage::Lattice).unwrap();
     assert_eq!(lattice.storage(), Storage::Lattice);
-    assert!(lattice.stored_entries() < pairs.stored_entries());
     let close = |a: faer::MatRef<f64>, b: faer::MatRef<f64>, what: &str| {
         let scale = (0..a.nrows())
             .flat_map(|r| (0..a.ncols()).map(move |c| (r, c)))
