@@ -119,7 +119,11 @@ pub struct SpectralKernels {
     lattice: Lattice,
     fft: Fft2,
     lags: usize,
-    /// conj(B̂), [q][G, H][class][node k][component 3·k_out + i][frequency].
+    /// The (G or H, component 3·k_out + i) pairs some entry of some lag has non-zero, in order:
+    /// on the flat surface G_xz, G_zx, G_yz, G_zy and H_xx, H_yy, H_zz, H_xy, H_yx vanish
+    /// (r ⊥ n), so about half the products are never made.
+    active: Vec<(usize, usize)>,
+    /// conj(B̂) of G and −conj(B̂) of H, [q][active pair][class][node k][frequency].
     kernels: Vec<Complex64>,
     /// Per element, its nine nodes and whether it carries traction.
     elements: Vec<[usize; 9]>,
@@ -152,40 +156,47 @@ impl SpectralKernels {
         let fft = Fft2::new(smooth_length(2 * lattice.ex), smooth_length(2 * lattice.ey));
         let (lx, ly, nf) = (fft.lx, fft.ly, fft.frequencies());
         let count = lags.lag_count();
-        let block = 4 * 81 * nf;
-        let mut kernels = vec![Complex64::new(0.0, 0.0); count * 2 * block];
-        kernels
-            .par_chunks_mut(4 * 81 * nf)
-            .enumerate()
-            .for_each(|(index, out)| {
-                let (q, which) = (index / 2, index % 2);
-                let m = &lags.lags[q];
-                let mut s = fft.scratch();
-                let mut real = vec![0.0; lx * ly];
-                for c in 0..4 {
-                    for k in 0..9 {
-                        for comp in 0..9 {
-                            real.fill(0.0);
-                            for j in m.class_start[c]..m.class_start[c + 1] {
-                                let [mx, my] = m.offsets[j];
-                                let x = mx.rem_euclid(lx as i32) as usize;
-                                let y = my.rem_euclid(ly as i32) as usize;
-                                real[x * ly + y] = if which == 0 { m.g[j][k][comp] } else { m.h[j][k][comp] };
-                            }
-                            let at = ((c * 9 + k) * 9 + comp) * nf;
-                            let spectrum = &mut out[at..at + nf];
-                            fft.forward(&mut real, spectrum, &mut s);
-                            for v in spectrum.iter_mut() {
-                                *v = v.conj();
-                            }
-                        }
+        let active: Vec<(usize, usize)> = (0..2)
+            .flat_map(|which| (0..9).map(move |comp| (which, comp)))
+            .filter(|&(which, comp)| {
+                lags.lags.iter().any(|m| {
+                    let blocks = if which == 0 { &m.g } else { &m.h };
+                    blocks.iter().flatten().any(|b| b[comp] != 0.0)
+                })
+            })
+            .collect();
+        let block = 36 * nf;
+        let mut kernels = vec![Complex64::new(0.0, 0.0); count * active.len() * block];
+        kernels.par_chunks_mut(block).enumerate().for_each(|(index, out)| {
+            let (q, (which, comp)) = (index / active.len(), active[index % active.len()]);
+            let m = &lags.lags[q];
+            let mut s = fft.scratch();
+            let mut real = vec![0.0; lx * ly];
+            for c in 0..4 {
+                for k in 0..9 {
+                    real.fill(0.0);
+                    for j in m.class_start[c]..m.class_start[c + 1] {
+                        let [mx, my] = m.offsets[j];
+                        let x = mx.rem_euclid(lx as i32) as usize;
+                        let y = my.rem_euclid(ly as i32) as usize;
+                        real[x * ly + y] = if which == 0 { m.g[j][k][comp] } else { m.h[j][k][comp] };
+                    }
+                    let at = (c * 9 + k) * nf;
+                    let spectrum = &mut out[at..at + nf];
+                    fft.forward(&mut real, spectrum, &mut s);
+                    // conj(B̂) for G, −conj(B̂) for H: the history subtracts H's terms.
+                    let sign = if which == 0 { 1.0 } else { -1.0 };
+                    for v in spectrum.iter_mut() {
+                        *v = v.conj() * sign;
                     }
                 }
-            });
+            }
+        });
         SpectralKernels {
             lattice,
             fft,
             lags: count,
+            active,
             kernels,
             elements: lags.elements.clone(),
             loaded: lags.loaded.clone(),
@@ -202,6 +213,7 @@ impl SpectralKernels {
         SpectralHistory {
             spectra: vec![Complex64::new(0.0, 0.0); self.lags * FIELDS * self.fft.frequencies()],
             step_of_slot: vec![None; self.lags],
+            block: None,
         }
     }
 
@@ -232,6 +244,12 @@ impl SpectralKernels {
     /// Σ_q d_q (G^q p^{n−q} − H^q u^{n−q}) over first_lag ≤ q ≤ n − 1 into `rhs` (3 per node),
     /// as [`LatticeLags::history_into`] sums it, from the rings `history` (u, p; slot m % ring
     /// for step m) through the transforms kept in `state`.
+    ///
+    /// The lags q ≥ [`BLOCK`] of the steps n … n + BLOCK − 1 read only steps before n, so they
+    /// are summed together when step n is asked for first (`state` keeps them): each kernel is
+    /// read once per BLOCK steps instead of every step, and each step adds its lags below BLOCK.
+    /// Steps asked for in order, with the rings only growing, reuse that sum; any other step
+    /// starts a new block.
     pub fn history_into(
         &self,
         state: &mut SpectralHistory,
@@ -241,14 +259,12 @@ impl SpectralKernels {
         first_lag: usize,
         rhs: &mut [f64],
     ) {
-        use rayon::prelude::*;
         let ring = self.lags;
         let dofs = rhs.len();
         let nf = self.fft.frequencies();
-        let active = first_lag..ring.min(n);
-        // The transforms of the steps the sum reads, where the state has not got them.
-        for q in active.clone() {
-            let m = n - q;
+        let last = ring.min(n);
+        // The transforms of the steps this sum and a new block would read.
+        for m in n.saturating_sub(ring - 1).max(1)..=n.saturating_sub(first_lag) {
             let slot = m % ring;
             if state.step_of_slot[slot] != Some(m) {
                 let u = &history[0][slot * dofs..(slot + 1) * dofs];
@@ -258,67 +274,129 @@ impl SpectralKernels {
                 state.step_of_slot[slot] = Some(m);
             }
         }
-        // Per band of frequencies (one task each), the 12 outputs' spectra.
+        let fresh = match &state.block {
+            Some(b) => !(b.first_lag == first_lag && b.start <= n && n < b.start + BLOCK),
+            None => true,
+        };
+        if fresh {
+            let targets: Vec<(usize, std::ops::Range<usize>)> = (0..BLOCK)
+                .map(|b| (n + b, BLOCK.max(first_lag)..ring.min(n + b)))
+                .collect();
+            let far = self.accumulate(&state.spectra, damping, &targets);
+            state.block = Some(Block {
+                start: n,
+                first_lag,
+                far,
+            });
+        }
+        let Some(block) = &state.block else { return };
+        let near = self.accumulate(
+            &state.spectra,
+            damping,
+            &[(n, first_lag..last.min(BLOCK.max(first_lag)))],
+        );
+        let mut total = near.into_iter().next().unwrap_or_default();
+        for (t, f) in total.iter_mut().zip(&block.far[n - block.start]) {
+            *t += f;
+        }
+        self.outputs_into(total, rhs);
+    }
+
+    /// Per target (step n, its lags), the 12 outputs' spectra (class c, component k_out: [c·3 +
+    /// k_out][frequency]) of Σ_q d_q (Ĝ^q p̂^{n−q} − Ĥ^q û^{n−q}) over the target's lags, the
+    /// frequencies in bands (one task each), each kernel read once for every target.
+    fn accumulate(
+        &self,
+        spectra: &[Complex64],
+        damping: &[f64],
+        targets: &[(usize, std::ops::Range<usize>)],
+    ) -> Vec<Vec<Complex64>> {
+        use rayon::prelude::*;
+        let ring = self.lags;
+        let nf = self.fft.frequencies();
+        let zero = Complex64::new(0.0, 0.0);
+        let lo_lag = targets.iter().map(|t| t.1.start).min().unwrap_or(0);
+        let hi_lag = targets.iter().map(|t| t.1.end).max().unwrap_or(0);
         let bands = rayon::current_num_threads().max(1) * 2;
         let width = nf.div_ceil(bands);
-        let spectra = &state.spectra;
-        let partial: Vec<(usize, Vec<Complex64>)> = (0..bands)
-            .into_par_iter()
+        let partial: Vec<(usize, usize, Vec<Complex64>)> = (0..bands)
             .filter_map(|band| {
                 let lo = band * width;
                 let hi = (lo + width).min(nf);
                 (lo < hi).then_some((lo, hi))
             })
+            .collect::<Vec<_>>()
+            .into_par_iter()
             .map(|(lo, hi)| {
                 let w = hi - lo;
-                let mut acc = vec![Complex64::new(0.0, 0.0); 12 * w];
-                let mut lag = vec![Complex64::new(0.0, 0.0); 12 * w];
-                for q in active.clone() {
-                    let slot = (n - q) % ring;
-                    lag.fill(Complex64::new(0.0, 0.0));
-                    for which in 0..2 {
+                let t = targets.len();
+                let mut acc = vec![zero; t * 12 * w];
+                let mut lag = vec![zero; t * 12 * w];
+                for q in lo_lag..hi_lag {
+                    let using: Vec<usize> = (0..t).filter(|&b| targets[b].1.contains(&q)).collect();
+                    if using.is_empty() {
+                        continue;
+                    }
+                    for &b in &using {
+                        lag[b * 12 * w..(b + 1) * 12 * w].fill(zero);
+                    }
+                    for (pair, &(which, comp)) in self.active.iter().enumerate() {
                         if which == 1 && q == 0 {
                             continue;
                         }
-                        let sign = if which == 0 { 1.0 } else { -1.0 };
+                        let (ko, i) = (comp / 3, comp % 3);
                         for k in 0..9 {
-                            for i in 0..3 {
-                                let field = (slot * FIELDS + which * 27 + k * 3 + i) * nf;
-                                let f = &spectra[field + lo..field + hi];
-                                for c in 0..4 {
-                                    for ko in 0..3 {
-                                        let at = ((((q * 2 + which) * 4 + c) * 9 + k) * 9 + 3 * ko + i) * nf;
-                                        let kernel = &self.kernels[at + lo..at + hi];
-                                        let out = &mut lag[(c * 3 + ko) * w..(c * 3 + ko + 1) * w];
-                                        for ((o, a), b) in out.iter_mut().zip(kernel).zip(f) {
-                                            *o += a * b * sign;
-                                        }
+                            for c in 0..4 {
+                                let at = (((q * self.active.len() + pair) * 4 + c) * 9 + k) * nf;
+                                let kernel = &self.kernels[at + lo..at + hi];
+                                for &b in &using {
+                                    let slot = (targets[b].0 - q) % ring;
+                                    let field = (slot * FIELDS + which * 27 + k * 3 + i) * nf;
+                                    let f = &spectra[field + lo..field + hi];
+                                    let at = (b * 12 + c * 3 + ko) * w;
+                                    for ((o, a), x) in lag[at..at + w].iter_mut().zip(kernel).zip(f) {
+                                        *o += a * x;
                                     }
                                 }
                             }
                         }
                     }
-                    for (a, l) in acc.iter_mut().zip(&lag) {
-                        *a += l * damping[q];
+                    for &b in &using {
+                        let range = b * 12 * w..(b + 1) * 12 * w;
+                        for (a, l) in acc[range.clone()].iter_mut().zip(&lag[range]) {
+                            *a += l * damping[q];
+                        }
                     }
                 }
-                (lo, acc)
+                (lo, w, acc)
             })
             .collect();
-        // The 12 outputs back on the grid, read at each class's nodes.
+        (0..targets.len())
+            .map(|b| {
+                let mut out = vec![zero; 12 * nf];
+                for (lo, w, acc) in &partial {
+                    for o in 0..12 {
+                        out[o * nf + lo..o * nf + lo + w].copy_from_slice(&acc[(b * 12 + o) * w..(b * 12 + o + 1) * w]);
+                    }
+                }
+                out
+            })
+            .collect()
+    }
+
+    /// The 12 outputs' spectra (`accumulate`'s layout) back on the grid, read at each class's
+    /// nodes into `rhs` (3 per node).
+    fn outputs_into(&self, mut spectra: Vec<Complex64>, rhs: &mut [f64]) {
+        use rayon::prelude::*;
+        let nf = self.fft.frequencies();
         let columns = 2 * self.lattice.ex + 1;
         let scale = 1.0 / (self.fft.lx * self.fft.ly) as f64;
-        let grids: Vec<Vec<f64>> = (0..12)
-            .into_par_iter()
-            .map(|output| {
-                let mut spectrum = vec![Complex64::new(0.0, 0.0); nf];
-                for (lo, acc) in &partial {
-                    let w = acc.len() / 12;
-                    spectrum[*lo..lo + w].copy_from_slice(&acc[output * w..(output + 1) * w]);
-                }
+        let grids: Vec<Vec<f64>> = spectra
+            .par_chunks_mut(nf)
+            .map(|spectrum| {
                 let mut real = vec![0.0; self.fft.lx * self.fft.ly];
                 let mut s = self.fft.scratch();
-                self.fft.inverse(&mut spectrum, &mut real, &mut s);
+                self.fft.inverse(spectrum, &mut real, &mut s);
                 real
             })
             .collect();
@@ -333,17 +411,30 @@ impl SpectralKernels {
     }
 }
 
+/// Steps whose far lags (q ≥ BLOCK) are summed together ([`SpectralKernels::history_into`]).
+pub const BLOCK: usize = 8;
+
+/// The far lags' sums of the steps start … start + BLOCK − 1.
+#[derive(Clone)]
+struct Block {
+    start: usize,
+    first_lag: usize,
+    far: Vec<Vec<Complex64>>,
+}
+
 /// The transforms of one marching's past fields on [`SpectralKernels`]: the slot of step m
 /// holds step m's once it has been read.
 #[derive(Clone)]
 pub struct SpectralHistory {
     spectra: Vec<Complex64>,
     step_of_slot: Vec<Option<usize>>,
+    block: Option<Block>,
 }
 
 impl SpectralHistory {
     /// Forgets every transform (the rings were rewritten: a soil put at rest under a load).
     pub fn clear(&mut self) {
         self.step_of_slot.fill(None);
+        self.block = None;
     }
 }
