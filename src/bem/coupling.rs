@@ -126,7 +126,7 @@ impl Interface {
         let (lu, response, stiffness) = condense(&footprint, &slot, &weights, &lags, &[(0, 1.0)]);
         let damping = damping_factors(lags.count(), alpha, dt);
         let ring = lags.count();
-        let kept = lags.state();
+        let kept = lags.state(1);
         Some(Interface {
             nodes,
             dt,
@@ -165,7 +165,7 @@ impl Interface {
             weights: self.weights.clone(),
             history_u: vec![0.0; self.history_u.len()],
             history_p: vec![0.0; self.history_p.len()],
-            kept: self.lags.state(),
+            kept: self.lags.state(1),
             pending: Mat::zeros(self.pending.nrows(), 1),
             prepared: false,
             force: vec![0.0; self.force.len()],
@@ -470,9 +470,11 @@ impl Interface {
         let mut x = Mat::<f64>::zeros(dofs, r);
         let mut minus_f = Mat::<f64>::zeros(3 * nf, r);
         let mut out = Vec::with_capacity(steps);
+        let mut kept = self.lags.state(r);
         for n in 1..=steps {
+            let history = [history_u.as_slice(), history_p.as_slice()];
             self.lags
-                .history_columns_into(&self.damping, [&history_u, &history_p], n, 1, r, &carries, &mut rhs);
+                .history_columns_into(&mut kept, &self.damping, history, n, 1, r, &carries, &mut rhs);
             for d in 0..dofs {
                 for c in 0..r {
                     x[(d, c)] = rhs[d * r + c];

@@ -58,11 +58,11 @@ impl Lags {
         })
     }
 
-    /// A fresh state for one marching on these lags.
-    pub fn state(&self) -> HistoryState {
+    /// A fresh state for one marching of `columns` histories on these lags.
+    pub fn state(&self, columns: usize) -> HistoryState {
         match self {
             Lags::Pairs(_) => HistoryState(None),
-            Lags::Lattice(_, s) => HistoryState(Some(s.history())),
+            Lags::Lattice(_, s) => HistoryState(Some(s.history(columns))),
         }
     }
 
@@ -101,10 +101,12 @@ impl Lags {
         }
     }
 
-    /// The history sums of `columns` histories at once (see [`history_columns_into`]).
+    /// The history sums of `columns` histories at once (see [`history_columns_into`]); on the
+    /// lattice by FFT through `state` (made for as many columns).
     #[allow(clippy::too_many_arguments)]
     pub fn history_columns_into(
         &self,
+        state: &mut HistoryState,
         damping: &[f64],
         history: [&[f64]; 2],
         n: usize,
@@ -113,9 +115,10 @@ impl Lags {
         carries: &[bool],
         rhs: &mut [f64],
     ) {
-        match self {
-            Lags::Pairs(l) => history_columns_into(l, damping, history, n, first_lag, columns, carries, rhs),
-            Lags::Lattice(l, _) => l.history_columns_into(damping, history, n, first_lag, columns, rhs),
+        match (self, &mut state.0) {
+            (Lags::Lattice(_, s), Some(kept)) => s.history_into(kept, damping, history, n, first_lag, rhs),
+            (Lags::Lattice(l, _), None) => l.history_columns_into(damping, history, n, first_lag, columns, rhs),
+            (Lags::Pairs(l), _) => history_columns_into(l, damping, history, n, first_lag, columns, carries, rhs),
         }
     }
 

@@ -208,21 +208,34 @@ impl SpectralKernels {
         2 * self.kernels.len()
     }
 
-    /// A history state for one marching on these kernels, empty.
-    pub fn history(&self) -> SpectralHistory {
+    /// A history state for one marching on these kernels, empty, for `columns` histories
+    /// marched together (their rings and sums laid out as
+    /// [`history_columns_into`](super::super::marching::history_columns_into) lays them:
+    /// `[(slot · dofs + d) · columns + c]`). It holds the transforms of `lag_count()` steps of
+    /// every column: 54 × columns spectra a step.
+    pub fn history(&self, columns: usize) -> SpectralHistory {
         SpectralHistory {
-            spectra: vec![Complex64::new(0.0, 0.0); self.lags * FIELDS * self.fft.frequencies()],
+            spectra: vec![Complex64::new(0.0, 0.0); self.lags * columns * FIELDS * self.fft.frequencies()],
             step_of_slot: vec![None; self.lags],
             block: None,
+            columns,
         }
     }
 
-    /// The spectra of step m's fields (`u`, `p`: 3 per node) into `out` (54 × frequencies).
-    fn transform_fields(&self, u: &[f64], p: &[f64], out: &mut [Complex64]) {
+    /// The numbers a [`SpectralHistory`] of `columns` holds (a complex one counts two).
+    pub fn history_entries(&self, columns: usize) -> usize {
+        2 * self.lags * columns * FIELDS * self.fft.frequencies()
+    }
+
+    /// The spectra of one step's fields (`u`, `p`: 3 per node, `columns` values each) into
+    /// `out` ([column][54 fields][frequency]).
+    fn transform_fields(&self, u: &[f64], p: &[f64], columns: usize, out: &mut [Complex64]) {
         use rayon::prelude::*;
         let (ex, ey, ly) = (self.lattice.ex, self.lattice.ey, self.fft.ly);
         let nf = self.fft.frequencies();
-        out.par_chunks_mut(nf).enumerate().for_each(|(field, spectrum)| {
+        let r = columns;
+        out.par_chunks_mut(nf).enumerate().for_each(|(index, spectrum)| {
+            let (col, field) = (index / FIELDS, index % FIELDS);
             let (which, k, i) = (field / 27, (field / 3) % 9, field % 3);
             let mut s = self.fft.scratch();
             let mut real = vec![0.0; self.fft.lx * ly];
@@ -230,10 +243,11 @@ impl SpectralKernels {
                 for ex_ in 0..ex {
                     let e = ey_ * ex + ex_;
                     let b = self.elements[e][k];
+                    let at = (3 * b + i) * r + col;
                     real[ex_ * ly + ey_] = if which == 0 {
-                        if self.loaded[e] { p[3 * b + i] } else { 0.0 }
+                        if self.loaded[e] { p[at] } else { 0.0 }
                     } else {
-                        u[3 * b + i]
+                        u[at]
                     };
                 }
             }
@@ -260,17 +274,19 @@ impl SpectralKernels {
         rhs: &mut [f64],
     ) {
         let ring = self.lags;
-        let dofs = rhs.len();
+        let r = state.columns;
+        let width = rhs.len();
         let nf = self.fft.frequencies();
+        let per_slot = r * FIELDS * nf;
         let last = ring.min(n);
         // The transforms of the steps this sum and a new block would read.
         for m in n.saturating_sub(ring - 1).max(1)..=n.saturating_sub(first_lag) {
             let slot = m % ring;
             if state.step_of_slot[slot] != Some(m) {
-                let u = &history[0][slot * dofs..(slot + 1) * dofs];
-                let p = &history[1][slot * dofs..(slot + 1) * dofs];
-                let out = &mut state.spectra[slot * FIELDS * nf..(slot + 1) * FIELDS * nf];
-                self.transform_fields(u, p, out);
+                let u = &history[0][slot * width..(slot + 1) * width];
+                let p = &history[1][slot * width..(slot + 1) * width];
+                let out = &mut state.spectra[slot * per_slot..(slot + 1) * per_slot];
+                self.transform_fields(u, p, r, out);
                 state.step_of_slot[slot] = Some(m);
             }
         }
@@ -282,7 +298,7 @@ impl SpectralKernels {
             let targets: Vec<(usize, std::ops::Range<usize>)> = (0..BLOCK)
                 .map(|b| (n + b, BLOCK.max(first_lag)..ring.min(n + b)))
                 .collect();
-            let far = self.accumulate(&state.spectra, damping, &targets);
+            let far = self.accumulate(&state.spectra, r, damping, &targets);
             state.block = Some(Block {
                 start: n,
                 first_lag,
@@ -292,6 +308,7 @@ impl SpectralKernels {
         let Some(block) = &state.block else { return };
         let near = self.accumulate(
             &state.spectra,
+            r,
             damping,
             &[(n, first_lag..last.min(BLOCK.max(first_lag)))],
         );
@@ -299,15 +316,17 @@ impl SpectralKernels {
         for (t, f) in total.iter_mut().zip(&block.far[n - block.start]) {
             *t += f;
         }
-        self.outputs_into(total, rhs);
+        self.outputs_into(total, r, rhs);
     }
 
-    /// Per target (step n, its lags), the 12 outputs' spectra (class c, component k_out: [c·3 +
-    /// k_out][frequency]) of Σ_q d_q (Ĝ^q p̂^{n−q} − Ĥ^q û^{n−q}) over the target's lags, the
-    /// frequencies in bands (one task each), each kernel read once for every target.
+    /// Per target (step n, its lags), the 12 outputs' spectra of each of the `columns` (column,
+    /// class c, component k_out: [(column · 4 + c) · 3 + k_out][frequency]) of
+    /// Σ_q d_q (Ĝ^q p̂^{n−q} − Ĥ^q û^{n−q}) over the target's lags, the frequencies in bands (one
+    /// task each), each kernel read once for every target and column.
     fn accumulate(
         &self,
         spectra: &[Complex64],
+        columns: usize,
         damping: &[f64],
         targets: &[(usize, std::ops::Range<usize>)],
     ) -> Vec<Vec<Complex64>> {
@@ -329,16 +348,17 @@ impl SpectralKernels {
             .into_par_iter()
             .map(|(lo, hi)| {
                 let w = hi - lo;
-                let t = targets.len();
-                let mut acc = vec![zero; t * 12 * w];
-                let mut lag = vec![zero; t * 12 * w];
+                let t = targets.len() * columns;
+                let out_block = 12 * w;
+                let mut acc = vec![zero; t * out_block];
+                let mut lag = vec![zero; t * out_block];
                 for q in lo_lag..hi_lag {
-                    let using: Vec<usize> = (0..t).filter(|&b| targets[b].1.contains(&q)).collect();
+                    let using: Vec<usize> = (0..targets.len()).filter(|&b| targets[b].1.contains(&q)).collect();
                     if using.is_empty() {
                         continue;
                     }
                     for &b in &using {
-                        lag[b * 12 * w..(b + 1) * 12 * w].fill(zero);
+                        lag[b * columns * out_block..(b + 1) * columns * out_block].fill(zero);
                     }
                     for (pair, &(which, comp)) in self.active.iter().enumerate() {
                         if which == 1 && q == 0 {
@@ -351,18 +371,20 @@ impl SpectralKernels {
                                 let kernel = &self.kernels[at + lo..at + hi];
                                 for &b in &using {
                                     let slot = (targets[b].0 - q) % ring;
-                                    let field = (slot * FIELDS + which * 27 + k * 3 + i) * nf;
-                                    let f = &spectra[field + lo..field + hi];
-                                    let at = (b * 12 + c * 3 + ko) * w;
-                                    for ((o, a), x) in lag[at..at + w].iter_mut().zip(kernel).zip(f) {
-                                        *o += a * x;
+                                    for col in 0..columns {
+                                        let field = ((slot * columns + col) * FIELDS + which * 27 + k * 3 + i) * nf;
+                                        let f = &spectra[field + lo..field + hi];
+                                        let at = ((b * columns + col) * 12 + c * 3 + ko) * w;
+                                        for ((o, a), x) in lag[at..at + w].iter_mut().zip(kernel).zip(f) {
+                                            *o += a * x;
+                                        }
                                     }
                                 }
                             }
                         }
                     }
                     for &b in &using {
-                        let range = b * 12 * w..(b + 1) * 12 * w;
+                        let range = b * columns * out_block..(b + 1) * columns * out_block;
                         for (a, l) in acc[range.clone()].iter_mut().zip(&lag[range]) {
                             *a += l * damping[q];
                         }
@@ -373,10 +395,11 @@ impl SpectralKernels {
             .collect();
         (0..targets.len())
             .map(|b| {
-                let mut out = vec![zero; 12 * nf];
+                let mut out = vec![zero; columns * 12 * nf];
                 for (lo, w, acc) in &partial {
-                    for o in 0..12 {
-                        out[o * nf + lo..o * nf + lo + w].copy_from_slice(&acc[(b * 12 + o) * w..(b * 12 + o + 1) * w]);
+                    for o in 0..columns * 12 {
+                        let from = (b * columns * 12 + o) * w;
+                        out[o * nf + lo..o * nf + lo + w].copy_from_slice(&acc[from..from + w]);
                     }
                 }
                 out
@@ -384,12 +407,12 @@ impl SpectralKernels {
             .collect()
     }
 
-    /// The 12 outputs' spectra (`accumulate`'s layout) back on the grid, read at each class's
-    /// nodes into `rhs` (3 per node).
-    fn outputs_into(&self, mut spectra: Vec<Complex64>, rhs: &mut [f64]) {
+    /// The outputs' spectra (`accumulate`'s layout, `columns` of 12) back on the grid, read at
+    /// each class's nodes into `rhs` (3 per node, `columns` values each).
+    fn outputs_into(&self, mut spectra: Vec<Complex64>, columns: usize, rhs: &mut [f64]) {
         use rayon::prelude::*;
         let nf = self.fft.frequencies();
-        let columns = 2 * self.lattice.ex + 1;
+        let node_columns = 2 * self.lattice.ex + 1;
         let scale = 1.0 / (self.fft.lx * self.fft.ly) as f64;
         let grids: Vec<Vec<f64>> = spectra
             .par_chunks_mut(nf)
@@ -400,12 +423,14 @@ impl SpectralKernels {
                 real
             })
             .collect();
-        for (a, out) in rhs.chunks_exact_mut(3).enumerate() {
-            let (ix, iy) = (a % columns, a / columns);
+        for (a, out) in rhs.chunks_exact_mut(3 * columns).enumerate() {
+            let (ix, iy) = (a % node_columns, a / node_columns);
             let c = (ix % 2) + 2 * (iy % 2);
             let (x, y) = (ix / 2, iy / 2);
             for ko in 0..3 {
-                out[ko] = scale * grids[c * 3 + ko][x * self.fft.ly + y];
+                for col in 0..columns {
+                    out[ko * columns + col] = scale * grids[(col * 4 + c) * 3 + ko][x * self.fft.ly + y];
+                }
             }
         }
     }
@@ -429,6 +454,7 @@ pub struct SpectralHistory {
     spectra: Vec<Complex64>,
     step_of_slot: Vec<Option<usize>>,
     block: Option<Block>,
+    columns: usize,
 }
 
 impl SpectralHistory {

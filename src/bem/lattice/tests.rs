@@ -294,7 +294,7 @@ fn spectral_history_is_the_direct_history() {
     };
     let u: Vec<f64> = (0..ring * dofs).map(|_| 1e-3 * random()).collect();
     let p: Vec<f64> = (0..ring * dofs).map(|_| 1e4 * random()).collect();
-    let mut state = spectral.history();
+    let mut state = spectral.history(1);
     for (n, first) in [(1, 0), (3, 1), (ring, 0), (ring, 1), (ring + 5, 1)] {
         let mut a = vec![0.0; dofs];
         let mut b = vec![0.0; dofs];
@@ -305,4 +305,39 @@ fn spectral_history_is_the_direct_history() {
         println!("step {n} from lag {first}: {:.2e}", diff / scale);
         assert!(scale > 0.0 && diff < 1e-12 * scale, "{diff:.3e} of {scale:.3e}");
     }
+}
+
+/// Report run: where a coupled step's time goes on the paper's soil at 2 m on the lattice
+/// (`cargo test --release --lib step_parts -- --ignored --nocapture`).
+#[test]
+#[ignore = "a report run (assembles the paper's soil), for a person to read"]
+fn step_parts() {
+    use crate::bem::coupling::{Interface, Storage};
+    let footprints = [([-1.5, 1.5], [-3.975, 3.975]), ([10.5, 13.5], [-3.975, 3.975])];
+    let mesh = lattice_mesh(0.0, &footprints, 6.0, 2.0).unwrap();
+    let dt = 0.5 * 2.0 / SOIL.cp;
+    let mut soil = Interface::with_storage(&mesh, SOIL, dt, 0.0, Storage::Lattice).unwrap();
+    let nf = soil.footprint_nodes().len();
+    let mut u = vec![0.0; 3 * nf];
+    for k in 0..nf {
+        u[3 * k + 2] = -1e-3;
+    }
+    for _ in 0..soil.lag_count() {
+        soil.history_force();
+        soil.advance(&u);
+    }
+    let (mut history, mut advance) = (0.0, 0.0);
+    for _ in 0..200 {
+        let t = std::time::Instant::now();
+        soil.history_force();
+        history += t.elapsed().as_secs_f64();
+        let t = std::time::Instant::now();
+        soil.advance(&u);
+        advance += t.elapsed().as_secs_f64();
+    }
+    println!(
+        "history force {:.2} ms, advance {:.2} ms a step",
+        5.0 * history,
+        5.0 * advance
+    );
 }
