@@ -20,7 +20,7 @@ pub enum Storage {
 /// entries, through which the history sum of a step runs by FFT.
 pub enum Lags {
     Pairs(Vec<LagMatrix>),
-    Lattice(LatticeLags, SpectralKernels),
+    Lattice(Box<LatticeLags>, Box<SpectralKernels>),
 }
 
 /// What one marching keeps beside the shared lags for its history sums: on the lattice, the
@@ -53,7 +53,7 @@ impl Lags {
             Storage::Lattice => {
                 let lattice = LatticeLags::assemble(mesh, medium, dt, rule, loaded)?;
                 let spectral = SpectralKernels::new(&lattice);
-                Lags::Lattice(lattice, spectral)
+                Lags::Lattice(Box::new(lattice), Box::new(spectral))
             }
         })
     }

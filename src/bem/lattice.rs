@@ -275,7 +275,7 @@ fn nonzero(g: &[Block; 9], h: &[Block; 9]) -> bool {
 
 mod spectral;
 
-pub use spectral::{SpectralHistory, SpectralKernels};
+pub use spectral::{BLOCK, SpectralHistory, SpectralKernels};
 
 #[cfg(test)]
 mod tests;
@@ -314,4 +314,21 @@ pub fn estimated_entries(mesh: &SurfaceMesh, medium: &Medium, dt: f64) -> Option
         }
     }
     Some(162.0 * total)
+}
+
+/// An estimate of the numbers the FFT's kernels ([`SpectralKernels`]) and the transforms of
+/// `histories` marchings of one column each hold for `mesh` (a uniform lattice, else None) at
+/// step `dt`: lags up to the mesh's diagonal at C_s (the last one [`nonzero_lags`] can leave),
+/// 9 of the 18 kernel components (those that do not vanish on a flat surface), 4 classes × 9
+/// nodes of each, and 54 fields a step per history, each a complex spectrum of the
+/// (2,3,5-smooth) grid of at least 2Ex × 2Ey cells.
+///
+/// [`nonzero_lags`]: super::kernels::nonzero_lags
+pub fn spectral_entries(mesh: &SurfaceMesh, medium: &Medium, dt: f64, histories: f64) -> Option<f64> {
+    let lattice = Lattice::of(mesh)?;
+    let (dx, dy) = (lattice.ex as f64 * lattice.hx, lattice.ey as f64 * lattice.hy);
+    let lags = ((dx * dx + dy * dy).sqrt() / (medium.cs * dt)).ceil() + 2.0;
+    let ly = spectral::smooth_length(2 * lattice.ey);
+    let frequencies = (spectral::smooth_length(2 * lattice.ex) * (ly / 2 + 1)) as f64;
+    Some(2.0 * lags * frequencies * (9.0 * 36.0 + 54.0 * histories))
 }

@@ -85,7 +85,8 @@ pub fn mesh_of_footprints(
 }
 
 /// An estimate of the numbers the soil's lags store on `mesh` at the coupled step `dt` (within
-/// 10 % of the assembly's, without integrating), in the soil's storage.
+/// 10 % of the assembly's, without integrating), in the soil's storage; on a lattice with the
+/// FFT's kernels and the transforms of the marchings beside them.
 pub fn estimated_entries(mesh: &SurfaceMesh, soil: &Soil, dt: f64) -> f64 {
     let medium = Medium {
         cs: soil.cs,
@@ -94,8 +95,15 @@ pub fn estimated_entries(mesh: &SurfaceMesh, soil: &Soil, dt: f64) -> f64 {
     };
     match storage(soil) {
         Storage::Pairs => crate::bem::marching::estimated_entries(mesh, &medium, dt),
-        Storage::Lattice => crate::bem::lattice::estimated_entries(mesh, &medium, dt)
-            .unwrap_or_else(|| crate::bem::marching::estimated_entries(mesh, &medium, dt)),
+        // The table, its spectra and the transforms of the full path's marching and of the
+        // footings' step response (12 rigid motions).
+        Storage::Lattice => match (
+            crate::bem::lattice::estimated_entries(mesh, &medium, dt),
+            crate::bem::lattice::spectral_entries(mesh, &medium, dt, 13.0),
+        ) {
+            (Some(table), Some(spectra)) => table + spectra,
+            _ => crate::bem::marching::estimated_entries(mesh, &medium, dt),
+        },
     }
 }
 

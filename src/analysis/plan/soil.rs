@@ -110,6 +110,11 @@ const SOIL_BYTES_PER_SECOND: f64 = 1e10;
 /// Seconds of assembly a byte of lag matrices on one core (BENCHMARKS.md: the paper's soil, 1.46
 /// GB, in about 100 s on two cores with its model).
 const SOIL_ASSEMBLY_SECONDS_PER_BYTE: f64 = 1.4e-7;
+/// On a lattice: seconds of assembly a byte of its storage (table and spectra), and its bytes a
+/// coupled step takes a second (BENCHMARKS.md: the paper's soil at 2 m, 222 MB, assembled in 8
+/// s and stepped in 14.6 ms on two cores: the FFT reads each kernel once per 8 steps).
+const SOIL_LATTICE_ASSEMBLY_SECONDS_PER_BYTE: f64 = 4e-8;
+const SOIL_LATTICE_BYTES_PER_SECOND: f64 = 1.5e10;
 /// Lags a node pair holds on average beyond which the step, not the mesh, drives the storage.
 const MANY_LAGS: f64 = 1000.0;
 
@@ -157,9 +162,16 @@ pub(super) fn soil_storage(case: &Case, limits: &Limits, plan: &mut Plan) {
         let known = counted.iter().find(|(s, _)| *s == step.to_bits()).map(|(_, b)| *b);
         let bytes = known.unwrap_or_else(|| 8.0 * crate::foundation::soil::estimated_entries(&mesh, soil, step));
         // Lags a node pair (per pair), or an offset (on a lattice: 4 classes × 2Ex × 2Ey of them).
-        let lags = match soil.layout {
-            crate::case::SoilLayout::Fitted => bytes / (8.0 * 18.0 * nodes * nodes),
-            crate::case::SoilLayout::Lattice => bytes / (8.0 * 162.0 * 4.0 * nodes),
+        let lattice = soil.layout == crate::case::SoilLayout::Lattice;
+        let lags = if lattice {
+            let medium = crate::bem::kernels::Medium {
+                cs: soil.cs,
+                cp: soil.cp,
+                rho: soil.rho,
+            };
+            crate::bem::lattice::estimated_entries(&mesh, &medium, step).unwrap_or(bytes / 8.0) / (162.0 * 4.0 * nodes)
+        } else {
+            bytes / (8.0 * 18.0 * nodes * nodes)
         };
         if known.is_none() {
             counted.push((step.to_bits(), bytes));
@@ -182,7 +194,11 @@ pub(super) fn soil_storage(case: &Case, limits: &Limits, plan: &mut Plan) {
         } else {
             crate::foundation::footings::Settings::default().max_steps as f64
         };
-        e.seconds += bytes * SOIL_ASSEMBLY_SECONDS_PER_BYTE + coupled_steps * bytes / SOIL_BYTES_PER_SECOND;
+        e.seconds += if lattice {
+            bytes * SOIL_LATTICE_ASSEMBLY_SECONDS_PER_BYTE + coupled_steps * bytes / SOIL_LATTICE_BYTES_PER_SECOND
+        } else {
+            bytes * SOIL_ASSEMBLY_SECONDS_PER_BYTE + coupled_steps * bytes / SOIL_BYTES_PER_SECOND
+        };
         e.soil_counted = true;
         if e.memory <= limits.max_memory {
             continue;

@@ -104,7 +104,7 @@ impl Fft2 {
             }
             // The data are real: the first (and, for even Ly, the last) term is real.
             s.row[0].im = 0.0;
-            if self.ly % 2 == 0 {
+            if self.ly.is_multiple_of(2) {
                 s.row[self.ky - 1].im = 0.0;
             }
             let _ = self.c2r.process_with_scratch(&mut s.row, &mut s.real_row, &mut s.y);
@@ -134,7 +134,7 @@ pub struct SpectralKernels {
 const FIELDS: usize = 54;
 
 /// Smallest length ≥ n whose prime factors are 2, 3 and 5 (fast transforms).
-fn smooth_length(n: usize) -> usize {
+pub(super) fn smooth_length(n: usize) -> usize {
     (n.max(1)..)
         .find(|&m| {
             let mut r = m;

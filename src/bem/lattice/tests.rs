@@ -341,3 +341,17 @@ fn step_parts() {
         5.0 * advance
     );
 }
+
+/// The estimate of the FFT's kernels and one marching's transforms is within 10 % of what
+/// they hold.
+#[test]
+fn spectral_entry_estimate_is_close() {
+    let mesh = small_mesh();
+    let dt = 0.5 * 0.75 / SOIL.cp;
+    let lattice = LatticeLags::assemble(&mesh, &SOIL, dt, &default_rule(), &|e| mesh.footprint[e].is_some()).unwrap();
+    let spectral = SpectralKernels::new(&lattice);
+    let held = (spectral.stored_entries() + spectral.history_entries(1)) as f64;
+    let estimate = spectral_entries(&mesh, &SOIL, dt, 1.0).unwrap();
+    println!("{estimate} against {held}: {:.3}", estimate / held);
+    assert!((0.9..1.1).contains(&(estimate / held)), "{estimate} against {held}");
+}
