@@ -170,16 +170,25 @@ fn a_run_writes_the_same_bytes_on_one_two_and_three_threads() {
 
 /// The soil's kernels on a small mesh (the small bridge's soil costs minutes): the interface's
 /// assembly (the lag matrices in parallel), its coupled steps (the history sum by rows in
-/// parallel, the LU solve) and the footings' step response, on 1, 2 and 3 threads.
+/// parallel, the LU solve) and the footings' step response, on 1, 2 and 3 threads; per node
+/// pair and on the lattice (its FFT history by bands of frequencies, its transforms in
+/// parallel).
 #[test]
 fn the_soil_interface_is_the_same_on_one_two_and_three_threads() {
+    use hst::bem::coupling::Storage;
+    for storage in [Storage::Pairs, Storage::Lattice] {
+        the_soil_interface_is_the_same_with(storage);
+    }
+}
+
+fn the_soil_interface_is_the_same_with(storage: hst::bem::coupling::Storage) {
     use hst::bem::coupling::Interface;
     use hst::bem::element::surface_mesh;
     use hst::bem::kernels::PAPER_SOIL;
     let mesh = surface_mesh(0.0, &[([-1.0, 1.0], [-1.0, 1.0])], &[], 1.0, 1.0);
     let dt = 0.5 / PAPER_SOIL.cp;
     let run = || {
-        let mut soil = Interface::new(&mesh, PAPER_SOIL, dt, 0.0);
+        let mut soil = Interface::with_storage(&mesh, PAPER_SOIL, dt, 0.0, storage).unwrap();
         let nf = soil.footprint_nodes().len();
         // The three rigid translations of the footprint.
         let shapes = faer::Mat::<f64>::from_fn(3 * nf, 3, |d, c| if d % 3 == c { 1.0 } else { 0.0 });
@@ -208,7 +217,7 @@ fn the_soil_interface_is_the_same_on_one_two_and_three_threads() {
         assert_eq!(
             differ,
             0,
-            "{differ} of {} numbers differ on {threads} threads",
+            "{storage:?}: {differ} of {} numbers differ on {threads} threads",
             one.len()
         );
     }

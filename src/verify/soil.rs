@@ -9,6 +9,8 @@
 //!   stiffness (against Gazetas' formula) from it;
 //! * the marching's stability over the β range around the default (no late-time drift);
 //! * Barkan's attenuation (Eq. 1) against the identity it implies for damped kernels;
+//! * the lattice's storage (lags per offset, history sums by FFT) against the per-pair storage
+//!   on a mesh both hold;
 //! * a stiff FE block standing on the BEM soil, against the rigid footprint of the BEM alone on
 //!   the same mesh (the coupling's algebra: T, Tᵀ, the Woodbury update and the history force).
 
@@ -115,6 +117,7 @@ pub fn checks(settings: Settings) -> Vec<Check> {
     timed(&mut out, |out| rigid_square_checks(out, settings, unit, reference));
     timed(&mut out, |out| beta_stability(out, settings, unit));
     timed(&mut out, barkan_attenuation);
+    group(&mut out, &["soil.lattice_storage"], lattice_storage);
     group(
         &mut out,
         &["soil.coupled_block", "soil.coupled_block_sliding"],
@@ -598,6 +601,59 @@ impl Impedance {
     }
 }
 
+/// The lattice's storage (`soil.mesh.layout = lattice`: the lags per offset, the history sums by
+/// FFT) against the per-pair storage, the reference method, on the rigid square's uniform mesh:
+/// a rigid settlement marched over two crossings of the mesh by the S wave, the step's S and the
+/// static limit's vertical stiffness.
+fn lattice_storage(out: &mut Vec<Check>) -> Result<(), NotRun> {
+    use crate::bem::coupling::Storage;
+    let (h, extent) = (1.0, 1.0);
+    let mesh = surface_mesh(0.0, &[([-1.0, 1.0], [-1.0, 1.0])], &[], extent, h);
+    let dt = 0.5 * h / MEDIUM.cp;
+    let diameter = 2.0 * (1.0 + extent) * std::f64::consts::SQRT_2;
+    let steps = 10 + 2 * (diameter / (MEDIUM.cs * dt)).ceil() as usize;
+    let run = |storage| -> Result<(Vec<f64>, f64, f64), NotRun> {
+        let mut soil =
+            Interface::with_storage(&mesh, MEDIUM, dt, 2.0, storage).step("the lattice of a uniform mesh")?;
+        let history = rigid_vertical_history(&mut soil, 10, steps);
+        let s = soil.stiffness();
+        let limit = soil.static_limit();
+        let sum = |m: faer::MatRef<f64>| {
+            (0..m.nrows() / 3)
+                .flat_map(|r| (0..m.nrows() / 3).map(move |c| m[(3 * r + 2, 3 * c + 2)]))
+                .sum::<f64>()
+        };
+        Ok((history, sum(s), sum(limit.stiffness.as_ref())))
+    };
+    let (pairs, lattice) = (run(Storage::Pairs)?, run(Storage::Lattice)?);
+    let largest = pairs.0.iter().fold(0.0f64, |m, f| m.max(f.abs()));
+    let worst = (pairs.0.iter().zip(&lattice.0))
+        .map(|(a, b)| (a - b).abs() / largest)
+        .chain([
+            (pairs.1 - lattice.1).abs() / pairs.1.abs(),
+            (pairs.2 - lattice.2).abs() / pairs.2.abs(),
+        ])
+        .fold(0.0, nan_max);
+    out.push(check(
+        "soil.lattice_storage",
+        &format!(
+            "largest relative difference between the lattice's storage (lags per offset, history sums by FFT) and the \
+             per-pair storage on the rigid square's uniform mesh (1 m elements, {extent} m of free surface, α = 2 Hz): the \
+             settlement's F/w over {steps} steps, the step's vertical S and the static limit's"
+        ),
+        "the per-pair storage (the same integrals: bem::lattice integrates each offset from the pair the per-pair \
+         assembly integrates first for that geometry)",
+        worst,
+        0.0,
+        "",
+        Measure::Absolute,
+        1e-10,
+        "round-off: the same blocks summed in another order, and through FFTs (6e-16 a history sum on random \
+         histories), carried by the marching (1e-13 observed over a receptance)",
+    ));
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -609,3 +665,4 @@ mod tests {
         assert!((no_slip_factor(1.0 / 3.0) - 2.0 * (5.0f64 / 3.0).ln()).abs() < 1e-14);
     }
 }
+
