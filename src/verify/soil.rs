@@ -665,4 +665,3 @@ mod tests {
         assert!((no_slip_factor(1.0 / 3.0) - 2.0 * (5.0f64 / 3.0).ln()).abs() < 1e-14);
     }
 }
-
