@@ -44,7 +44,7 @@ use faer::linalg::solvers::PartialPivLu;
 use super::element::{AdaptiveRule, SurfaceMesh, integrate_rect};
 use super::kernels::Medium;
 pub use super::lags::{HistoryState, Lags, Storage};
-use super::marching::{assemble_lags, damping_factors, default_rule};
+use super::marching::{Block, assemble_lags, damping_factors, default_rule};
 
 /// How an interface's lags are assembled, given which elements carry traction.
 type Assembler<'a> = &'a dyn Fn(&(dyn Fn(usize) -> bool + Sync)) -> Option<Lags>;
@@ -123,8 +123,10 @@ impl Interface {
         let dofs = 3 * nodes;
         let nf = footprint.len();
         let weights = footprint_weights(mesh, &footprint, &slot);
-        let (lu, response, stiffness) = condense(&footprint, &slot, &weights, &lags, &[(0, 1.0)]);
+        let (lu, response, stiffness) = condense(&footprint, &slot, &weights, &lags, Sum::Step);
         let damping = damping_factors(lags.count(), alpha, dt);
+        let mut lags = lags;
+        lags.compact(&damping);
         let ring = lags.count();
         let kept = lags.state(1);
         Some(Interface {
@@ -306,16 +308,22 @@ impl Interface {
     }
 }
 
-/// The mixed system of the condensation from a weighted sum of lags, Σ w_q (G^q, H^q) over the
-/// (q, w_q) of `terms`, with ½I added to H: A = [−G_F  M_S], X = A⁻¹ M_F and S = −W R X (module
-/// docs). Lag 0 of weight 1 is the step's system; every lag with its damping factor is the
-/// marching's static limit.
+/// Which lags a mixed system sums: lag 0 (the step's), or every lag with its damping factor
+/// (the marching's static limit).
+#[derive(Clone, Copy)]
+enum Sum<'a> {
+    Step,
+    Static(&'a [f64]),
+}
+
+/// The mixed system of the condensation from a weighted sum of lags, Σ w_q (G^q, H^q), with ½I
+/// added to H: A = [−G_F  M_S], X = A⁻¹ M_F and S = −W R X (module docs).
 fn condense(
     footprint: &[usize],
     slot: &[Option<usize>],
     weights: &Mat<f64>,
     lags: &Lags,
-    terms: &[(usize, f64)],
+    sum: Sum<'_>,
 ) -> (PartialPivLu<f64>, Mat<f64>, Mat<f64>) {
     let nodes = slot.len();
     let dofs = 3 * nodes;
@@ -335,24 +343,26 @@ fn condense(
             m_f[(3 * b + i, 3 * k + i)] = 0.5;
         }
     }
-    for &(q, weight) in terms {
-        for row in 0..nodes {
-            lags.visit_row(q, row, &mut |b, g, h| {
-                for k in 0..3 {
-                    for i in 0..3 {
-                        let h = weight * h[3 * k + i];
-                        match slot[b] {
-                            Some(s) => {
-                                if let Some(g) = g {
-                                    a[(3 * row + k, 3 * b + i)] -= weight * g[3 * k + i];
-                                }
-                                m_f[(3 * row + k, 3 * s + i)] += h;
+    for row in 0..nodes {
+        let mut add = |b: usize, g: Option<&Block>, h: &Block, weight: f64| {
+            for k in 0..3 {
+                for i in 0..3 {
+                    let h = weight * h[3 * k + i];
+                    match slot[b] {
+                        Some(s) => {
+                            if let Some(g) = g {
+                                a[(3 * row + k, 3 * b + i)] -= weight * g[3 * k + i];
                             }
-                            None => a[(3 * row + k, 3 * b + i)] += h,
+                            m_f[(3 * row + k, 3 * s + i)] += h;
                         }
+                        None => a[(3 * row + k, 3 * b + i)] += h,
                     }
                 }
-            });
+            }
+        };
+        match sum {
+            Sum::Step => lags.visit_row(0, row, &mut |b, g, h| add(b, g, h, 1.0)),
+            Sum::Static(damping) => lags.visit_static_row(row, damping, &mut add),
         }
     }
     let lu = a.partial_piv_lu();
@@ -390,8 +400,8 @@ pub struct StaticLimit {
 impl Interface {
     /// The marching's static limit (see [`StaticLimit`]): one dense LU of the summed system.
     pub fn static_limit(&self) -> StaticLimit {
-        let terms: Vec<(usize, f64)> = self.damping.iter().copied().enumerate().collect();
-        let (_, response, stiffness) = condense(&self.footprint, &self.slot, &self.weights, &self.lags, &terms);
+        let sum = Sum::Static(&self.damping);
+        let (_, response, stiffness) = condense(&self.footprint, &self.slot, &self.weights, &self.lags, sum);
         StaticLimit { response, stiffness }
     }
 

@@ -4,7 +4,7 @@
 
 use super::element::{AdaptiveRule, SurfaceMesh};
 use super::kernels::Medium;
-use super::lattice::{LatticeLags, SpectralHistory, SpectralKernels};
+use super::lattice::{LatticeLags, SpectralHistory, SpectralKernels, WeightedVisit};
 use super::marching::{Block, LagMatrix, assemble_lags, history_columns_into, history_into};
 
 /// How an [`Interface`](super::coupling::Interface) stores its lags: per node pair (any mesh) or per offset on a uniform
@@ -119,6 +119,30 @@ impl Lags {
             (Lags::Lattice(_, s), Some(kept)) => s.history_into(kept, damping, history, n, first_lag, rhs),
             (Lags::Lattice(l, _), None) => l.history_columns_into(damping, history, n, first_lag, columns, rhs),
             (Lags::Pairs(l), _) => history_columns_into(l, damping, history, n, first_lag, columns, carries, rhs),
+        }
+    }
+
+    /// Calls `visit(b, g, h, w)` for the blocks of collocation node `a` of every lag q with its
+    /// damping factor w = d_q, lag by lag (the static limit's sum; on a compacted lattice its
+    /// damped sum, weight 1).
+    pub fn visit_static_row(&self, a: usize, damping: &[f64], visit: WeightedVisit<'_>) {
+        match self {
+            Lags::Pairs(l) => {
+                for (m, &d) in l.iter().zip(damping) {
+                    for j in m.row(a) {
+                        visit(m.columns[j], Some(&m.g[j]), &m.h[j], d);
+                    }
+                }
+            }
+            Lags::Lattice(l, _) => l.visit_static_row(a, damping, visit),
+        }
+    }
+
+    /// On the lattice, keeps lag 0 and the damped sum of the lags (the FFT's spectra hold the
+    /// rest, [`LatticeLags::compact`]); the pairs keep every lag.
+    pub fn compact(&mut self, damping: &[f64]) {
+        if let Lags::Lattice(l, _) = self {
+            l.compact(damping);
         }
     }
 

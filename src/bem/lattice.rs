@@ -78,6 +78,10 @@ impl Lattice {
     }
 }
 
+/// What a static row's visit is called with: the field node, its G block (None where no traction
+/// acts), its H block and the lag's weight.
+pub type WeightedVisit<'a> = &'a mut dyn FnMut(usize, Option<&Block>, &Block, f64);
+
 /// One lag's table: per class, the offsets whose element's blocks are not all zero.
 #[derive(Clone, Debug, Default)]
 pub struct LatticeLag {
@@ -99,6 +103,9 @@ pub struct LatticeLags {
     /// Per element, whether it carries traction (its G blocks count).
     loaded: Vec<bool>,
     pub lags: Vec<LatticeLag>,
+    /// Once [`LatticeLags::compact`]ed: the lags' count, and Σ_q d_q of their entries (the
+    /// static limit's table); `lags` then holds lag 0 alone.
+    compacted: Option<(usize, LatticeLag)>,
 }
 
 impl LatticeLags {
@@ -165,6 +172,7 @@ impl LatticeLags {
         }
         Some(LatticeLags {
             lattice,
+            compacted: None,
             elements: mesh.elements.clone(),
             loaded: (0..mesh.elements.len()).map(loaded).collect(),
             lags,
@@ -173,20 +181,87 @@ impl LatticeLags {
 
     /// Stored lags: 0 ..= `lag_count() − 1`.
     pub fn lag_count(&self) -> usize {
-        self.lags.len()
+        self.compacted.as_ref().map_or(self.lags.len(), |(count, _)| *count)
+    }
+
+    /// Keeps lag 0 and the damped sum Σ_q d_q of every lag's entries (per class and offset), all
+    /// a marching needs once the history sums run by FFT ([`SpectralKernels`], made before) and
+    /// the step's system is factorised: the static limit reads the sum. The table then holds two
+    /// lags' worth of entries instead of all of them. The direct history sums
+    /// ([`LatticeLags::history_into`]) need every lag, so they are no longer to be called.
+    pub fn compact(&mut self, damping: &[f64]) {
+        if self.compacted.is_some() {
+            return;
+        }
+        let (ex, ey) = (self.lattice.ex as i32, self.lattice.ey as i32);
+        let (wx, wy) = (2 * ex, 2 * ey);
+        let index =
+            |c: usize, [mx, my]: [i32; 2]| (c * wy as usize + (my + ey) as usize) * wx as usize + (mx + ex) as usize;
+        let mut g = vec![[[0.0; 9]; 9]; 4 * (wx * wy) as usize];
+        let mut h = g.clone();
+        let mut seen = vec![false; g.len()];
+        for (q, m) in self.lags.iter().enumerate() {
+            let d = damping.get(q).copied().unwrap_or(0.0);
+            for c in 0..4 {
+                for j in m.class_start[c]..m.class_start[c + 1] {
+                    let at = index(c, m.offsets[j]);
+                    seen[at] = true;
+                    for k in 0..9 {
+                        for comp in 0..9 {
+                            g[at][k][comp] += d * m.g[j][k][comp];
+                            h[at][k][comp] += d * m.h[j][k][comp];
+                        }
+                    }
+                }
+            }
+        }
+        let mut summed = LatticeLag::default();
+        for c in 0..4 {
+            for my in -ey..ey {
+                for mx in -ex..ex {
+                    let at = index(c, [mx, my]);
+                    if seen[at] {
+                        summed.offsets.push([mx, my]);
+                        summed.g.push(g[at]);
+                        summed.h.push(h[at]);
+                    }
+                }
+            }
+            summed.class_start[c + 1] = summed.offsets.len();
+        }
+        let count = self.lags.len();
+        self.lags.truncate(1);
+        self.compacted = Some((count, summed));
+    }
+
+    /// Calls `visit(b, g, h, w)` for the blocks of collocation node `a` of every lag q with its
+    /// weight w = d_q (the static limit's sum): from the damped sum once compacted (weight 1).
+    pub fn visit_static_row(&self, a: usize, damping: &[f64], visit: WeightedVisit<'_>) {
+        match &self.compacted {
+            Some((_, summed)) => self.visit_entries(summed, a, &mut |b, g, h| visit(b, g, h, 1.0)),
+            None => {
+                for (m, &d) in self.lags.iter().zip(damping) {
+                    self.visit_entries(m, a, &mut |b, g, h| visit(b, g, h, d));
+                }
+            }
+        }
     }
 
     /// Stored numbers: 2 × 9 blocks of 9 per entry, all lags.
     pub fn stored_entries(&self) -> usize {
-        self.lags.iter().map(|m| 162 * m.offsets.len()).sum()
+        let summed = self.compacted.as_ref().map_or(0, |(_, m)| m.offsets.len());
+        162 * (summed + self.lags.iter().map(|m| m.offsets.len()).sum::<usize>())
     }
 
     /// Calls `visit(b, g, h)` for each element block of collocation node `a` at lag `q`: b the
     /// element's node, g its G block (None where the element carries no traction) and h its H
     /// block.
     pub fn visit_row(&self, q: usize, a: usize, visit: &mut dyn FnMut(usize, Option<&Block>, &Block)) {
+        self.visit_entries(&self.lags[q], a, visit);
+    }
+
+    fn visit_entries(&self, m: &LatticeLag, a: usize, visit: &mut dyn FnMut(usize, Option<&Block>, &Block)) {
         let (c, cell) = self.lattice.class_and_cell(a);
-        let m = &self.lags[q];
         for j in m.class_start[c]..m.class_start[c + 1] {
             let Some(e) = self.lattice.element(cell, m.offsets[j]) else {
                 continue;

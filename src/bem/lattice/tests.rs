@@ -355,3 +355,41 @@ fn spectral_entry_estimate_is_close() {
     println!("{estimate} against {held}: {:.3}", estimate / held);
     assert!((0.9..1.1).contains(&(estimate / held)), "{estimate} against {held}");
 }
+
+/// Report run: the paper's soil at 1 m on the lattice, the interface, its static limit and a
+/// few steps of a 12-column step response, for the peak memory
+/// (`/usr/bin/time -v cargo test --release --lib paper_lattice_1m -- --ignored --nocapture`).
+#[test]
+#[ignore = "a report run (minutes, gigabytes), for a person to read"]
+fn paper_lattice_1m() {
+    use crate::bem::coupling::{Interface, Storage};
+    let footprints = [([-1.5, 1.5], [-3.975, 3.975]), ([10.5, 13.5], [-3.975, 3.975])];
+    let mesh = lattice_mesh(0.0, &footprints, 6.0, 1.0).unwrap();
+    let dt = 0.5 / SOIL.cp;
+    let peak = || {
+        let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
+        status
+            .lines()
+            .find(|l| l.starts_with("VmHWM"))
+            .unwrap_or("VmHWM: ?")
+            .to_string()
+    };
+    let soil = Interface::with_storage(&mesh, SOIL, dt, 0.0, Storage::Lattice).unwrap();
+    println!(
+        "{} lags, {:.2} GB stored; peak so far {}",
+        soil.lag_count(),
+        8.0 * soil.stored_entries() as f64 / 1e9,
+        peak()
+    );
+    let limit = soil.static_limit();
+    println!(
+        "static limit: {} × {}; peak so far {}",
+        limit.stiffness.nrows(),
+        limit.stiffness.ncols(),
+        peak()
+    );
+    let nf = soil.footprint_nodes().len();
+    let shapes = faer::Mat::<f64>::from_fn(3 * nf, 12, |d, c| if d % 3 == c % 3 { 1.0 } else { 0.0 });
+    let e = soil.step_response(shapes.as_ref(), 5, &mut |_| false);
+    println!("step response: {} steps; peak so far {}", e.len(), peak());
+}
