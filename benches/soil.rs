@@ -32,14 +32,7 @@ fn bench_soil(c: &mut Criterion) {
         let dt = 0.5 * h / PAPER_SOIL.cp;
         let mut soil = Interface::new(&mesh, PAPER_SOIL, dt, 0.0);
         let nf = soil.footprint_nodes().len();
-        let mut u = vec![0.0; 3 * nf];
-        for k in 0..nf {
-            u[3 * k + 2] = -1e-3;
-        }
-        for _ in 0..soil.lag_count() {
-            soil.history_force();
-            soil.advance(&u);
-        }
+        let u = settled(&mut soil);
         eprintln!(
             "soil/coupled_step/{h}m: {} nodes, {} footprint nodes, {} lags, {:.1} MB of lag matrices",
             mesh.nodes.len(),
@@ -85,14 +78,7 @@ fn bench_paper_soil(c: &mut Criterion) {
         let mut soil = Interface::with_storage(&mesh, PAPER_SOIL, dt, 0.0, storage).expect("a lattice");
         let assembly = start.elapsed().as_secs_f64();
         let nf = soil.footprint_nodes().len();
-        let mut u = vec![0.0; 3 * nf];
-        for k in 0..nf {
-            u[3 * k + 2] = -1e-3;
-        }
-        for _ in 0..soil.lag_count() {
-            soil.history_force();
-            soil.advance(&u);
-        }
+        let u = settled(&mut soil);
         eprintln!(
             "soil/paper_coupled_step/{name}: {} nodes, {nf} footprint nodes, {} lags, {:.1} MB of lag matrices, assembled in {assembly:.1} s",
             mesh.nodes.len(),
@@ -107,6 +93,18 @@ fn bench_paper_soil(c: &mut Criterion) {
         });
     }
     g.finish();
+}
+
+/// The footprints' settlement of 1 mm held for as many steps as the soil has lags, so that every
+/// lag's history is in use; returns the settlement (3 per footprint node).
+fn settled(soil: &mut Interface) -> Vec<f64> {
+    let nf = soil.footprint_nodes().len();
+    let u: Vec<f64> = (0..3 * nf).map(|d| if d % 3 == 2 { -1e-3 } else { 0.0 }).collect();
+    for _ in 0..soil.lag_count() {
+        soil.history_force();
+        soil.advance(&u);
+    }
+    u
 }
 
 criterion_group!(benches, bench_soil, bench_paper_soil);

@@ -35,6 +35,13 @@ impl HistoryState {
             s.clear();
         }
     }
+
+    /// The transforms a lattice's FFT history reads, made for `columns` if this state has none
+    /// (one made by [`Lags::state`] always has them; the direct table is compacted away, so the
+    /// FFT is the lattice's only history sum).
+    fn kept(&mut self, kernels: &SpectralKernels, columns: usize) -> &mut SpectralHistory {
+        self.0.get_or_insert_with(|| kernels.history(columns))
+    }
 }
 
 impl Lags {
@@ -94,10 +101,9 @@ impl Lags {
         first_lag: usize,
         rhs: &mut [f64],
     ) {
-        match (self, &mut state.0) {
-            (Lags::Lattice(_, s), Some(kept)) => s.history_into(kept, damping, history, n, first_lag, rhs),
-            (Lags::Lattice(l, _), None) => l.history_into(damping, history, n, first_lag, rhs),
-            (Lags::Pairs(l), _) => history_into(l, damping, history, n, first_lag, rhs),
+        match self {
+            Lags::Lattice(_, s) => s.history_into(state.kept(s, 1), damping, history, n, first_lag, rhs),
+            Lags::Pairs(l) => history_into(l, damping, history, n, first_lag, rhs),
         }
     }
 
@@ -115,10 +121,9 @@ impl Lags {
         carries: &[bool],
         rhs: &mut [f64],
     ) {
-        match (self, &mut state.0) {
-            (Lags::Lattice(_, s), Some(kept)) => s.history_into(kept, damping, history, n, first_lag, rhs),
-            (Lags::Lattice(l, _), None) => l.history_columns_into(damping, history, n, first_lag, columns, rhs),
-            (Lags::Pairs(l), _) => history_columns_into(l, damping, history, n, first_lag, columns, carries, rhs),
+        match self {
+            Lags::Lattice(_, s) => s.history_into(state.kept(s, columns), damping, history, n, first_lag, rhs),
+            Lags::Pairs(l) => history_columns_into(l, damping, history, n, first_lag, columns, carries, rhs),
         }
     }
 
