@@ -5,6 +5,7 @@
 
 pub mod coupling;
 pub mod element;
+pub mod ground;
 pub mod kernels;
 pub mod lags;
 pub mod lattice;

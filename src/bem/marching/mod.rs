@@ -86,6 +86,7 @@ use faer::linalg::solvers::PartialPivLu;
 
 use super::element::{AdaptiveRule, NODE_PARENT, SurfaceMesh, gauss_legendre, integrate_adaptive, surface_point};
 use super::kernels::{Medium, g_kernel, h_kernel, kelvin_traction, nonzero_lags};
+use super::lags::{HistoryState, Lags, Storage};
 
 /// A 3×3 system block, row-major: entry `[3k + i]`, k the equation (load direction at the
 /// collocation node), i the field-node component.
@@ -115,12 +116,15 @@ impl LagMatrix {
 pub struct Marching {
     nodes: usize,
     dt: f64,
-    /// `lags[q]`: G^q and H^q; the last lag is the largest non-zero one for the mesh.
-    lags: Vec<LagMatrix>,
+    /// G^q and H^q of every lag, per node pair or per lattice offset; the last lag is the largest
+    /// non-zero one for the mesh.
+    lags: Lags,
+    /// What the history sums keep between steps (on a lattice, the transforms of the past fields).
+    kept: HistoryState,
     /// exp(−2πα qΔt) per lag.
     damping: Vec<f64>,
     lu: PartialPivLu<f64>,
-    /// Ring buffers of u^m and p^m (3 per node) for the last `lags.len()` steps.
+    /// Ring buffers of u^m and p^m (3 per node) for the last `lags.count()` steps.
     history_u: Vec<f64>,
     history_p: Vec<f64>,
     rhs: Mat<f64>,
@@ -144,30 +148,52 @@ impl Marching {
 
     /// As [`Marching::new`] with the quadrature settings `rule` (its `order` is ignored: 2).
     pub fn with_rule(mesh: &SurfaceMesh, medium: Medium, dt: f64, alpha: f64, rule: &AdaptiveRule) -> Self {
-        let nodes = mesh.nodes.len();
-        let lags = assemble_lags(mesh, &medium, dt, rule, &|_| true);
+        let lags = Lags::Pairs(assemble_lags(mesh, &medium, dt, rule, &|_| true));
+        Self::on_lags(mesh.nodes.len(), lags, dt, alpha)
+    }
+
+    /// As [`Marching::new`] with the lags in `storage` and traction carried (G integrated) only
+    /// over the elements for which `loaded(e)` holds: a traction given at a node then acts on
+    /// those of its elements alone, so a load on a patch of elements is uniform up to the patch's
+    /// edge instead of tapering over the ring around it. None for [`Storage::Lattice`] on a mesh
+    /// that is not uniform.
+    pub fn with_storage(
+        mesh: &SurfaceMesh,
+        medium: Medium,
+        dt: f64,
+        alpha: f64,
+        storage: Storage,
+        loaded: &(dyn Fn(usize) -> bool + Sync),
+    ) -> Option<Self> {
+        let lags = Lags::assemble(storage, mesh, &medium, dt, &default_rule(), loaded)?;
+        Some(Self::on_lags(mesh.nodes.len(), lags, dt, alpha))
+    }
+
+    /// Factorises ½ I + H⁰ of `lags` and makes the history rings.
+    fn on_lags(nodes: usize, mut lags: Lags, dt: f64, alpha: f64) -> Self {
         let dofs = 3 * nodes;
         let mut system = Mat::<f64>::zeros(dofs, dofs);
         for d in 0..dofs {
             system[(d, d)] = 0.5;
         }
-        let lag0 = &lags[0];
         for a in 0..nodes {
-            for j in lag0.row(a) {
-                let b = lag0.columns[j];
+            lags.visit_row(0, a, &mut |b, _, h| {
                 for k in 0..3 {
                     for i in 0..3 {
-                        system[(3 * a + k, 3 * b + i)] += lag0.h[j][3 * k + i];
+                        system[(3 * a + k, 3 * b + i)] += h[3 * k + i];
                     }
                 }
-            }
+            });
         }
         let lu = system.partial_piv_lu();
-        let damping = damping_factors(lags.len(), alpha, dt);
-        let ring = lags.len();
+        let damping = damping_factors(lags.count(), alpha, dt);
+        // A lattice's history runs by FFT from here on: its table keeps lag 0 alone.
+        lags.compact(&damping);
+        let ring = lags.count();
         Marching {
             nodes,
             dt,
+            kept: lags.state(1),
             lags,
             damping,
             lu,
@@ -188,11 +214,13 @@ impl Marching {
         assert_eq!(p_next.len(), dofs, "3 traction components per node");
         self.step += 1;
         let n = self.step;
-        let ring = self.lags.len();
+        let ring = self.lags.count();
         let slot = n % ring;
         self.history_p[slot * dofs..(slot + 1) * dofs].copy_from_slice(p_next);
         let rhs = self.rhs.col_as_slice_mut(0);
-        history_into(&self.lags, &self.damping, [&self.history_u, &self.history_p], n, 0, rhs);
+        let history = [self.history_u.as_slice(), self.history_p.as_slice()];
+        self.lags
+            .history_into(&mut self.kept, &self.damping, history, n, 0, rhs);
         crate::fem::seq::lu_solve_in_place(&self.lu, self.rhs.as_mut());
         let u = &mut self.history_u[slot * dofs..(slot + 1) * dofs];
         for (d, value) in u.iter_mut().enumerate() {
@@ -204,17 +232,20 @@ impl Marching {
     /// Number of stored matrix entries: 2 blocks of 9 per kept (lag, collocation node, field
     /// node) triple, all lags.
     pub fn stored_entries(&self) -> usize {
-        self.lags.iter().map(|m| 18 * m.columns.len()).sum()
+        self.lags.stored_entries()
     }
 
     /// Stored lags: 0 ..= `lag_count() − 1`.
     pub fn lag_count(&self) -> usize {
-        self.lags.len()
+        self.lags.count()
     }
 
-    /// The influence matrices of lag q.
-    pub fn lag(&self, q: usize) -> &LagMatrix {
-        &self.lags[q]
+    /// The influence matrices of lag q, per node pair (None on a lattice).
+    pub fn lag(&self, q: usize) -> Option<&LagMatrix> {
+        match &self.lags {
+            Lags::Pairs(l) => l.get(q),
+            Lags::Lattice(..) => None,
+        }
     }
 
     /// Steps taken.

@@ -184,7 +184,7 @@ fn kelvin_principal_value_matches_closed_form() {
     let nu = SOIL.poisson();
     let c = (1.0 - 2.0 * nu) / (8.0 * std::f64::consts::PI * (1.0 - nu));
     let s = |a: f64, y0: f64| ((half - y0) / a).asinh() + ((half + y0) / a).asinh();
-    let lag = bem.lag(0);
+    let lag = bem.lag(0).expect("the pairs' lag 0");
     // Lines ±2, ±1.625, ±1.25, ±0.875, ±0.5, 0: the patch element is 1 m, the ring 0.75 m.
     let points = [
         [0.0, 0.0],
