@@ -14,6 +14,7 @@ pub mod bem;
 pub mod bridge;
 pub mod eurocode;
 pub mod fem;
+pub mod halfspace;
 pub mod lamb;
 pub mod passage;
 pub mod reference;

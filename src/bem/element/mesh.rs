@@ -273,6 +273,23 @@ pub fn lattice_mesh(
     element_size: f64,
 ) -> Result<SurfaceMesh, NoLattice> {
     assert!(!footprints.is_empty(), "the soil surface needs at least one footprint");
+    lattice_mesh_covering(z, footprints, &[], extent, element_size)
+}
+
+/// [`lattice_mesh`] grown to cover the `points` (m) too, each with at least `extent` of surface
+/// beyond it: the spacing is still set by the footprints' edges alone, so a point need not lie on
+/// an element side.
+///
+/// # Panics
+/// If `footprints` is empty, `extent` < 0 or `element_size` ≤ 0.
+pub fn lattice_mesh_covering(
+    z: f64,
+    footprints: &[Footprint],
+    points: &[[f64; 2]],
+    extent: f64,
+    element_size: f64,
+) -> Result<SurfaceMesh, NoLattice> {
+    assert!(!footprints.is_empty(), "the soil surface needs at least one footprint");
     assert!(
         extent >= 0.0 && element_size > 0.0,
         "extent {extent} m, element size {element_size} m"
@@ -293,9 +310,20 @@ pub fn lattice_mesh(
             });
         };
         let outside = (extent / h).round().max(if extent > 0.0 { 1.0 } else { 0.0 });
-        let inside = ((edges[edges.len() - 1] - edges[0]) / h).round();
-        let lo = edges[0] - outside * h;
-        let intervals = 2 * (2.0 * outside + inside) as usize;
+        let (first, last) = (edges[0], edges[edges.len() - 1]);
+        // Whole elements out to each point and its extent beyond, where that reaches further.
+        let beyond = |distance: f64| {
+            if distance <= 1e-9 {
+                outside
+            } else {
+                outside.max(((distance + extent) / h - 1e-9).ceil())
+            }
+        };
+        let below = beyond(points.iter().map(|p| first - p[axis]).fold(0.0, f64::max));
+        let above = beyond(points.iter().map(|p| p[axis] - last).fold(0.0, f64::max));
+        let inside = ((last - first) / h).round();
+        let lo = first - below * h;
+        let intervals = 2 * (below + inside + above) as usize;
         axes.push((0..=intervals).map(|i| lo + 0.5 * h * i as f64).collect::<Vec<f64>>());
     }
     let y_lines = axes.pop().unwrap_or_default();

@@ -21,7 +21,8 @@ use crate::vec3::{cross, dot, norm, sub};
 
 mod mesh;
 
-pub use mesh::{Footprint, FootprintLines, LATTICE_REFINEMENT, NoLattice, SurfaceMesh, lattice_mesh, surface_mesh};
+pub use mesh::{Footprint, FootprintLines, LATTICE_REFINEMENT, NoLattice, SurfaceMesh, lattice_mesh, lattice_mesh_covering, surface_mesh,
+};
 
 /// Largest Gauss-Legendre rule provided (points per direction).
 pub const MAX_GAUSS_POINTS: usize = 16;

@@ -34,7 +34,7 @@
 //! the edge. [`window`] is that time per receiver (the shortest path from the load's elements to
 //! the reflection of the receiver's nodes in each edge line, over C_p); a run must end within it.
 
-use super::element::{Footprint, SurfaceMesh, gauss_legendre, lattice_mesh, parent_coordinates, shape9, surface_mesh};
+use super::element::{Footprint, SurfaceMesh, gauss_legendre, lattice_mesh_covering, parent_coordinates, shape9, surface_mesh};
 use super::element::{NoLattice, surface_point};
 use super::kernels::Medium;
 use super::lags::Storage;
@@ -134,7 +134,8 @@ impl SurfaceLoad {
 
 /// The surface mesh of a half-space problem: one grid over the loads and the receivers, grown by
 /// `extent` (m) of free surface on every side, every load's edges (and a point load's lines) on
-/// element sides; fitted (`Storage::Pairs`) or a uniform lattice.
+/// element sides; fitted (`Storage::Pairs`: the receivers' box's edges are element sides too)
+/// or a uniform lattice (its spacing set by the loads alone).
 pub fn ground_mesh(
     loads: &[SurfaceLoad],
     receivers: &[[f64; 2]],
@@ -143,6 +144,9 @@ pub fn ground_mesh(
     storage: Storage,
 ) -> Result<SurfaceMesh, NoLattice> {
     let mut footprints: Vec<Footprint> = loads.iter().map(SurfaceLoad::footprint).collect();
+    if storage == Storage::Lattice {
+        return lattice_mesh_covering(0.0, &footprints, receivers, extent, element_size);
+    }
     // The receivers' box, so the grid covers them; its edges are element sides like the rest.
     if !receivers.is_empty() {
         let bounds = |axis: usize| {
@@ -154,10 +158,7 @@ pub fn ground_mesh(
         };
         footprints.push((bounds(0), bounds(1)));
     }
-    match storage {
-        Storage::Pairs => Ok(surface_mesh(0.0, &footprints, &[], extent, element_size)),
-        Storage::Lattice => lattice_mesh(0.0, &footprints, extent, element_size),
-    }
+    Ok(surface_mesh(0.0, &footprints, &[], extent, element_size))
 }
 
 /// A load as nodal tractions per unit force and the elements that carry them.

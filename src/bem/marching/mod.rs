@@ -219,8 +219,29 @@ impl Marching {
         self.history_p[slot * dofs..(slot + 1) * dofs].copy_from_slice(p_next);
         let rhs = self.rhs.col_as_slice_mut(0);
         let history = [self.history_u.as_slice(), self.history_p.as_slice()];
-        self.lags
-            .history_into(&mut self.kept, &self.damping, history, n, 0, rhs);
+        match &self.lags {
+            Lags::Pairs(_) => self
+                .lags
+                .history_into(&mut self.kept, &self.damping, history, n, 0, rhs),
+            Lags::Lattice(..) => {
+                // The FFT transforms a step's fields once for all its lags, so only complete
+                // steps (q ≥ 1) go through it; the current step's G⁰pⁿ comes from lag 0's table.
+                self.lags
+                    .history_into(&mut self.kept, &self.damping, history, n, 1, rhs);
+                let p = &self.history_p[slot * dofs..(slot + 1) * dofs];
+                for a in 0..self.nodes {
+                    self.lags.visit_row(0, a, &mut |b, g, _| {
+                        if let Some(g) = g {
+                            for k in 0..3 {
+                                for i in 0..3 {
+                                    rhs[3 * a + k] += g[3 * k + i] * p[3 * b + i];
+                                }
+                            }
+                        }
+                    });
+                }
+            }
+        }
         crate::fem::seq::lu_solve_in_place(&self.lu, self.rhs.as_mut());
         let u = &mut self.history_u[slot * dofs..(slot + 1) * dofs];
         for (d, value) in u.iter_mut().enumerate() {

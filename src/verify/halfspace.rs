@@ -1,0 +1,254 @@
+//! The half-space as a problem of its own (issue 20, item 3), checked against Lamb's problem for
+//! several media: `bem::ground` (the machinery of a `ground` case: its mesh covering the
+//! receivers, its loads carried by their own elements, its receivers interpolated, its window)
+//! under a vertical step load on a 1 m × 1 m patch, the vertical displacement at 1, 2 and 3 m
+//! from the patch's centre against Kausel's closed form convolved over the same uniform patch
+//! (`verify::lamb::patch_vertical`, itself checked against Pekeris 1955), for ν = 0.2, 0.25, 1/3
+//! and 0.4.
+//!
+//! Each history is compared over its window (until the mesh's edge is felt, `bem::ground::window`),
+//! which the extent is chosen to make long enough for the Rayleigh wave from the patch's far
+//! edge to have passed the farthest receiver at ν = 0.4 (the slowest Rayleigh wave relative to
+//! C_p). Two norms per receiver: the relative L2 error of the history, and its RMS error over the
+//! static (Boussinesq) value there.
+
+use super::lamb::{patch_vertical, uniform_square_settlement_at};
+use super::{Check, Measure, NotRun, Settings, Step, check, group};
+use crate::bem::ground::{self, Ground, LoadShape, SurfaceLoad, TimeFunction};
+use crate::bem::kernels::Medium;
+use crate::bem::lags::Storage;
+use crate::output::svg::{Plot, Series, Style};
+
+/// The media: ν and its id text.
+const MEDIA: [(f64, &str); 4] = [(0.2, "0.2"), (0.25, "0.25"), (1.0 / 3.0, "1/3"), (0.4, "0.4")];
+
+/// The receivers' distances from the patch's centre along x, m.
+const RADII: [f64; 3] = [1.0, 2.0, 3.0];
+
+/// Free surface beyond the patch and the receivers, m: at ν = 0.4 the window at 3 m (by the edges
+/// y = ±(0.5 + extent)) is √(2.5² + (0.5 + 2·extent)²) ≈ 9.8 m of P-wave travel, past the Rayleigh
+/// wave from the patch's far edge, 3.5 m·C_p/C_R = 9.1 m.
+const EXTENT: f64 = 4.5;
+
+/// The shear-wave speed of every medium (the paper's soil), m/s, and its density, kg/m³.
+const CS: f64 = 400.0;
+const RHO: f64 = 1900.0;
+
+fn medium(nu: f64) -> Medium {
+    Medium {
+        cs: CS,
+        cp: CS * (2.0 * (1.0 - nu) / (1.0 - 2.0 * nu)).sqrt(),
+        rho: RHO,
+    }
+}
+
+fn ids(nu_text: &str) -> Vec<String> {
+    let tag = nu_text.replace('/', "_");
+    RADII
+        .iter()
+        .flat_map(|r| ["l2", "rms"].map(|n| format!("halfspace.lamb_nu_{tag}_r{r}_{n}")))
+        .collect()
+}
+
+/// The family: per medium, one marching of the patch and its three receivers.
+pub fn checks(settings: Settings) -> Vec<Check> {
+    let mut out = Vec::new();
+    for (nu, text) in MEDIA {
+        group(&mut out, &ids(text), |out| lamb_family(out, settings, nu, text));
+    }
+    out
+}
+
+/// One medium's run: the displacement histories and their references over each window.
+pub(crate) struct LambRun {
+    pub dt: f64,
+    pub nodes: usize,
+    /// Per receiver: steps in its window, computed and reference downward displacement (m) from
+    /// step 0, and the static value there (m).
+    pub receivers: Vec<(usize, Vec<f64>, Vec<f64>, f64)>,
+}
+
+/// Marches the 1 m patch's step load (1 kN, downward) on `medium` with elements of `size` (m) in
+/// `storage` and reads the three receivers over their windows.
+pub(crate) fn lamb_run(medium: Medium, size: f64, storage: Storage) -> Result<LambRun, NotRun> {
+    let force = 1e3;
+    let load = SurfaceLoad {
+        shape: LoadShape::Patch {
+            x: [-0.5, 0.5],
+            y: [-0.5, 0.5],
+        },
+        component: 2,
+        force: -force,
+        time: TimeFunction::Step,
+    };
+    let points: Vec<[f64; 2]> = RADII.iter().map(|&r| [r, 0.0]).collect();
+    let mesh = ground::ground_mesh(std::slice::from_ref(&load), &points, EXTENT, size, storage)
+        .ok()
+        .step("meshing the half-space")?;
+    let problem = Ground::new(mesh, vec![load], &points)
+        .ok()
+        .step("putting the load and the receivers on the mesh")?;
+    let dt = 0.5 * size / medium.cp;
+    let windows: Vec<usize> = problem
+        .receivers
+        .iter()
+        .map(|at| (ground::window(&problem.mesh, &problem.patterns, at, medium.cp) / dt + 1e-9).floor() as usize)
+        .collect();
+    let steps = windows.iter().copied().max().unwrap_or(0);
+    let mut marching = ground::marching(&problem, medium, dt, 0.0, storage).step("assembling the boundary elements")?;
+    let histories = problem.march(&mut marching, steps, &mut |_| {});
+    let (g, nu) = (medium.shear_modulus(), medium.poisson());
+    let receivers = points
+        .iter()
+        .zip(&windows)
+        .zip(&histories.displacement)
+        .map(|((&x, &window), history)| {
+            let computed: Vec<f64> = history.iter().take(window + 1).map(|u| -u[2]).collect();
+            let reference: Vec<f64> = (0..=window)
+                .map(|n| patch_vertical(force, 1.0, g, nu, medium.cs, x, n as f64 * dt))
+                .collect();
+            let stat = uniform_square_settlement_at(force, 1.0, g, nu, x);
+            (window, computed, reference, stat)
+        })
+        .collect();
+    Ok(LambRun {
+        dt,
+        nodes: problem.mesh.nodes.len(),
+        receivers,
+    })
+}
+
+/// The relative L2 error of a history and its RMS error over `scale`, steps 1..=window.
+pub(crate) fn norms(computed: &[f64], reference: &[f64], scale: f64) -> (f64, f64) {
+    let (mut error, mut norm) = (0.0, 0.0);
+    let count = computed.len().saturating_sub(1).max(1) as f64;
+    for (u, r) in computed.iter().zip(reference).skip(1) {
+        error += (u - r).powi(2);
+        norm += r * r;
+    }
+    ((error / norm).sqrt(), (error / count).sqrt() / scale.abs())
+}
+
+fn lamb_family(out: &mut Vec<Check>, settings: Settings, nu: f64, text: &str) -> Result<(), NotRun> {
+    let size = if settings.quick { 1.0 } else { 0.5 };
+    let soil = medium(nu);
+    let run = lamb_run(soil, size, Storage::Lattice)?;
+    let tag = text.replace('/', "_");
+    for (r, (window, computed, reference, stat)) in RADII.iter().zip(&run.receivers) {
+        let (l2, rms) = norms(computed, reference, *stat);
+        let what = |norm: &str| {
+            format!(
+                "{norm} of the vertical displacement history at {r} m from the centre of a 1 m × 1 m patch step \
+                 load, ν = {text}, first {window} steps (until the mesh edge is felt), lattice of {size} m elements \
+                 ({} nodes), β = 0.5",
+                run.nodes
+            )
+        };
+        let reference_text = "Lamb's problem: Kausel's closed form (verify::lamb, checked against Pekeris 1955) \
+                              convolved exactly over the uniform patch";
+        let ms: Vec<f64> = (0..=*window).map(|n| n as f64 * run.dt * 1e3).collect();
+        let mut plot = Plot::new(
+            format!("Lamb's problem, ν = {text}, 1 kN step on a 1 m patch: u_z at {r} m"),
+            "time (ms)",
+            "vertical displacement, downwards (nm)",
+        );
+        let nm = |v: &[f64]| v.iter().map(|u| u * 1e9).collect::<Vec<f64>>();
+        plot.series.push(Series::line(
+            format!("ground case ({size} m elements)"),
+            ms.clone(),
+            nm(computed),
+        ));
+        plot.series.push(Series {
+            label: "Lamb's problem (Kausel's closed form over the patch)".into(),
+            x: ms,
+            y: nm(reference),
+            style: Style::Dashed,
+        });
+        out.push(
+            check(
+                &format!("halfspace.lamb_nu_{tag}_r{r}_l2"),
+                &what("relative L2 error"),
+                reference_text,
+                l2,
+                0.0,
+                "",
+                Measure::Absolute,
+                L2_TOLERANCE,
+                L2_WHY,
+            )
+            .with_plot(plot),
+        );
+        out.push(check(
+            &format!("halfspace.lamb_nu_{tag}_r{r}_rms"),
+            &what("RMS error over the static (Boussinesq) value"),
+            reference_text,
+            rms,
+            0.0,
+            "",
+            Measure::Absolute,
+            RMS_TOLERANCE,
+            RMS_WHY,
+        ));
+    }
+    Ok(())
+}
+
+const L2_TOLERANCE: f64 = 0.1;
+const L2_WHY: &str = "placeholder";
+const RMS_TOLERANCE: f64 = 0.1;
+const RMS_WHY: &str = "placeholder";
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The errors at 1 m and 0.5 m elements and the run times, per medium (run with
+    /// `cargo test --release -- --ignored --nocapture halfspace_explore`).
+    #[test]
+    #[ignore = "a report of minutes"]
+    fn halfspace_explore() {
+        let sizes: Vec<f64> = std::env::var("SIZES")
+            .map(|s| s.split(',').map(|v| v.parse().unwrap()).collect())
+            .unwrap_or(vec![1.0, 0.5]);
+        for (nu, text) in MEDIA {
+            for &size in &sizes {
+                let start = std::time::Instant::now();
+                let run = lamb_run(medium(nu), size, Storage::Lattice).unwrap();
+                let rows: Vec<String> = run
+                    .receivers
+                    .iter()
+                    .map(|(w, c, r, s)| {
+                        let (l2, rms) = norms(c, r, *s);
+                        format!("{w} steps: L2 {l2:.4}, rms/static {rms:.4}")
+                    })
+                    .collect();
+                println!(
+                    "ν = {text}, {size} m, {} nodes, {:.1} s: {}",
+                    run.nodes,
+                    start.elapsed().as_secs_f64(),
+                    rows.join("; ")
+                );
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod print {
+    use super::*;
+
+    #[test]
+    #[ignore = "prints"]
+    fn halfspace_print() {
+        let nu: f64 = std::env::var("NU").map(|s| s.parse().unwrap()).unwrap_or(0.25);
+        let size: f64 = std::env::var("SIZE").map(|s| s.parse().unwrap()).unwrap_or(1.0);
+        let storage = if std::env::var("PAIRS").is_ok() { Storage::Pairs } else { Storage::Lattice };
+        let run = lamb_run(medium(nu), size, storage).unwrap();
+        for (k, (w, c, r, s)) in run.receivers.iter().enumerate() {
+            println!("receiver {k}: window {w}, static {s:.4e}");
+            for n in 0..=*w {
+                println!("{n:3} {:.4e} {:.4e}", c[n], r[n]);
+            }
+        }
+    }
+}
