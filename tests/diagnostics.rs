@@ -197,6 +197,15 @@ cases! {
     over_budget_soil_cp => [OverBudget];
     under_resolved_soil_element => [UnderResolved];
     under_resolved_soil_lattice => [UnderResolved];
+    // The half-space as a case (issue 20, item 3).
+    ground_duration_past_window => [UnderResolved];
+    ground_pulse_without_length => [MissingKey];
+    ground_patch_one_size => [Conflict];
+    ground_loads_touching => [UnderResolved];
+    ground_beside_bridge => [Conflict];
+    ground_with_a_train => [Conflict];
+    ground_without_receiver => [MissingKey];
+    ground_table_mismatch => [Conflict];
     // What once broke the front end (issue 18).
     /// 65 levels of parentheses: stopped before the recursive-descent grammar.
     too_deep_parentheses => [TooDeep];

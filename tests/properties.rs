@@ -368,10 +368,11 @@ proptest! {
     #[test]
     fn layout_does_not_change_the_case(choices in prop::collection::vec(any::<u8>(), 1..40)) {
         for (path, text) in bundled_cases() {
-            // The whole resolved case, deck or beam, provenance aside.
+            // The whole resolved case, of any kind, provenance aside.
             let load = |t: &str| case::load_any(t).map(|l| match l {
                 case::Loaded::Deck(r) => format!("{:?}", r.case),
                 case::Loaded::Beam(r) => format!("{:?}", r.case),
+                case::Loaded::Ground(r) => format!("{:?}", r.case),
             });
             let reference = load(&text).map_err(|_| TestCaseError::fail(format!("{} is invalid", path.display())))?;
             let relaid = perturb(&fmt(&text), &choices);
@@ -393,6 +394,7 @@ proptest! {
             let load = |t: &str| case::load_any(t).map(|l| match l {
                 case::Loaded::Deck(r) => format!("{:?}", r.case),
                 case::Loaded::Beam(r) => format!("{:?}", r.case),
+                case::Loaded::Ground(r) => format!("{:?}", r.case),
             });
             let reference = load(&text).map_err(|_| TestCaseError::fail(format!("{} is invalid", path.display())))?;
             let relaid = perturb(&fmt(&text), &choices);

@@ -116,6 +116,7 @@ fn every_family_is_tested() {
             "bridge",
             "bem",
             "lamb",
+            "halfspace",
             "soil",
             "unevenness",
             "passage",
@@ -148,6 +149,11 @@ fn bem() {
 #[test]
 fn lamb() {
     run_family("lamb");
+}
+
+#[test]
+fn halfspace() {
+    run_family("halfspace");
 }
 
 #[test]

@@ -6,6 +6,7 @@
 pub mod beam;
 mod error;
 pub mod eurocode;
+pub mod ground;
 pub mod modal;
 pub mod passage;
 mod passage_run;
@@ -54,6 +55,7 @@ pub fn run(loaded: &crate::case::Loaded, log: &mut dyn FnMut(&str)) -> Result<Ca
     match loaded {
         crate::case::Loaded::Deck(d) => run_case_with(&d.case, Some(&d.spans), log),
         crate::case::Loaded::Beam(b) => beam::run_beam_case(&b.case, log).map_err(RunError::Analysis),
+        crate::case::Loaded::Ground(g) => ground::run_ground_case(&g.case, log).map_err(RunError::Analysis),
     }
 }
 

@@ -11,7 +11,8 @@ pub mod resolve;
 pub mod schema;
 
 pub use resolve::{
-    BlockSpans, Loaded, Provenance, Resolved, ResolvedBeam, Source, Spans, load, load_any, resolve, resolve_any,
+    BlockSpans, Loaded, Provenance, Resolved, ResolvedBeam, ResolvedGround, Source, Spans, load, load_any, resolve,
+    resolve_any,
 };
 
 /// An isotropic elastic material.
@@ -51,6 +52,70 @@ pub struct BeamCase {
     /// Output points defined in the file (x only; built-in points are added when used).
     pub points: Vec<Point>,
     pub analyses: Vec<Analysis>,
+}
+
+/// A case of the half-space alone (`soil`, `load`s, `receiver`s and `analysis ground`; no
+/// bridge): Lamb's problem and its kin.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GroundCase {
+    pub title: String,
+    pub soil: Soil,
+    pub loads: Vec<GroundLoad>,
+    /// The `receiver` blocks, in order.
+    pub receivers: Vec<Receiver>,
+    pub analyses: Vec<GroundAnalysis>,
+}
+
+/// A load on the surface of the half-space.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GroundLoad {
+    pub name: String,
+    /// The point, or the patch's centre, m.
+    pub x: f64,
+    pub y: f64,
+    /// The patch's widths along x and y, m; both zero for a point load.
+    pub size: [f64; 2],
+    /// 0, 1, 2: x, y, z.
+    pub direction: usize,
+    /// N along +direction (a downward load is negative).
+    pub force: f64,
+    pub history: LoadHistory,
+}
+
+/// A load's time function, zero before t = 0.
+#[derive(Clone, Debug, PartialEq)]
+pub enum LoadHistory {
+    Step,
+    /// s
+    Pulse {
+        length: f64,
+    },
+    /// Hz
+    Harmonic {
+        frequency: f64,
+    },
+    /// s and fractions of the force.
+    Table {
+        times: Vec<f64>,
+        values: Vec<f64>,
+    },
+}
+
+/// A point on the surface of the half-space, m.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Receiver {
+    pub name: String,
+    pub x: f64,
+    pub y: f64,
+}
+
+/// `analysis ground`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GroundAnalysis {
+    pub label: String,
+    /// s; None: the shortest window of the receivers.
+    pub duration: Option<f64>,
+    pub receivers: Vec<Receiver>,
 }
 
 /// A beam of constant section on rigid supports: simply supported over one span, or continuous

@@ -288,6 +288,7 @@ pub fn show_case(loaded: &crate::case::Loaded, model: bool) -> String {
     use std::fmt::Write as _;
     match loaded {
         crate::case::Loaded::Beam(r) => show_beam(r),
+        crate::case::Loaded::Ground(r) => provenance_table(&r.case.title, &r.provenance),
         crate::case::Loaded::Deck(r) => {
             let mut text = show(r);
             if model {

@@ -193,11 +193,18 @@ fn lamb_family(out: &mut Vec<Check>, settings: Settings, nu: f64, text: &str) ->
     Ok(())
 }
 
-const L2_TOLERANCE: f64 = 0.1;
-const L2_WHY: &str = "placeholder";
+/// Relative L2 error allowed at either setting.
+const L2_TOLERANCE: f64 = 0.2;
+const L2_WHY: &str = "the S and Rayleigh arrivals of the 1 m patch span 3-5 steps at β = 0.5 with 1 m elements and arrive \
+     about one step early in the boundary elements' history; over a window that starts at rest the relative L2 norm \
+     weighs that phase error against a small signal: measured 2-3 % at 1 m, 4-8 % at 2 m, 10-16 % at 3 m from the \
+     centre (1 m elements), 2 %, 4-5 % and 8-17 % with 0.5 m; at 3 m and ν = 0.4 it does not shrink (0.161, 0.165: \
+     the arrival stays 1-1.5 steps early), an open finding of issue 20";
+/// RMS error over the static value allowed: the quick setting (1 m elements) and the full (0.5 m).
 const RMS_TOLERANCE: f64 = 0.1;
-const RMS_WHY: &str = "placeholder";
-
+const RMS_WHY: &str = "the error measured against the static value, which the history reaches within its window: with 1 m \
+     elements 2-8 %, with 0.5 m 1.4-4.4 % (first order in the element size, as the footprints' edges converge); \
+     the tolerance is the coarse mesh's error bound at 3 m, the farthest receiver";
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -228,26 +235,6 @@ mod tests {
                     start.elapsed().as_secs_f64(),
                     rows.join("; ")
                 );
-            }
-        }
-    }
-}
-
-#[cfg(test)]
-mod print {
-    use super::*;
-
-    #[test]
-    #[ignore = "prints"]
-    fn halfspace_print() {
-        let nu: f64 = std::env::var("NU").map(|s| s.parse().unwrap()).unwrap_or(0.25);
-        let size: f64 = std::env::var("SIZE").map(|s| s.parse().unwrap()).unwrap_or(1.0);
-        let storage = if std::env::var("PAIRS").is_ok() { Storage::Pairs } else { Storage::Lattice };
-        let run = lamb_run(medium(nu), size, storage).unwrap();
-        for (k, (w, c, r, s)) in run.receivers.iter().enumerate() {
-            println!("receiver {k}: window {w}, static {s:.4e}");
-            for n in 0..=*w {
-                println!("{n:3} {:.4e} {:.4e}", c[n], r[n]);
             }
         }
     }

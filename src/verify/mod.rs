@@ -190,6 +190,7 @@ const TOPIC_PREFIXES: &[(&str, &str)] = &[
     ("passage.fig9_", "train"),
     ("lamb.", "bem"),
     ("bem.", "bem"),
+    ("halfspace.", "bem"),
     ("soil.rigid_square", "bem"),
     ("soil.beta_stability", "bem"),
     ("soil.static_limit", "bem"),
@@ -530,6 +531,11 @@ pub const FAMILIES: &[Family] = &[
         name: "lamb",
         doc: "the half-space references the soil will be checked against: Rayleigh speed, Lamb's problem (Pekeris, Kausel, Cagniard-de Hoop quadrature), Boussinesq and the uniform square",
         run: lamb::checks,
+    },
+    Family {
+        name: "halfspace",
+        doc: "the half-space as a case of its own (`analysis ground`): a patch step load's surface displacement at 1, 2 and 3 m against Lamb's problem (Kausel's closed form over the patch) for ν = 0.2, 0.25, 1/3 and 0.4",
+        run: halfspace::checks,
     },
     Family {
         name: "soil",

@@ -48,6 +48,7 @@ use crate::train::Train;
 
 mod beam;
 mod deck;
+pub mod ground;
 mod soil;
 mod steps;
 
@@ -354,6 +355,7 @@ pub fn plan(loaded: &mut crate::case::Loaded, limits: &Limits) -> Plan {
     match loaded {
         crate::case::Loaded::Deck(r) => plan_deck(&mut r.case, &r.spans, limits),
         crate::case::Loaded::Beam(r) => plan_beam(&mut r.case, &r.spans, limits),
+        crate::case::Loaded::Ground(r) => ground::plan_ground(&mut r.case, &r.spans, limits),
     }
 }
 

@@ -49,6 +49,8 @@ pub enum Entry {
     BeamModes(Box<BeamModesResult>),
     /// `analysis passage` on a beam: moving forces, histories and peaks per speed.
     BeamPassage(Box<BeamPassageResult>),
+    /// `analysis ground`: the half-space under its loads.
+    Ground(Box<GroundResult>),
 }
 
 /// A finite-element mesh for pictures and VTU files: node coordinates (m), the hexahedra's and the
@@ -178,4 +180,41 @@ pub struct ReceptanceResult {
     pub fixed: Option<FixedReceptance>,
     pub soil: Option<Receptance>,
     pub ssi: Option<SsiComparison>,
+}
+
+/// `analysis ground`: the half-space's mesh and each receiver's histories.
+#[derive(Clone, Debug, Serialize)]
+pub struct GroundResult {
+    pub label: String,
+    /// `fitted` or `lattice`.
+    pub layout: String,
+    pub nodes: usize,
+    pub elements: usize,
+    /// The meshed surface's x and y ranges, m.
+    pub mesh_x_m: [f64; 2],
+    pub mesh_y_m: [f64; 2],
+    pub dt_s: f64,
+    /// Steps marched; the histories hold steps + 1 samples from t = 0.
+    pub steps: usize,
+    /// The loads' names.
+    pub loads: Vec<String>,
+    pub receivers: Vec<GroundReceiverResult>,
+}
+
+/// One receiver of `analysis ground`.
+#[derive(Clone, Debug, Serialize)]
+pub struct GroundReceiverResult {
+    pub name: String,
+    pub x_m: f64,
+    pub y_m: f64,
+    /// Until the mesh's edge is felt here, s.
+    pub window_s: f64,
+    /// Largest |u_x|, |u_y|, |u_z|, m.
+    pub peak_displacement_m: [f64; 3],
+    /// Largest |v_x|, |v_y|, |v_z|, m/s.
+    pub peak_velocity_m_s: [f64; 3],
+    /// [u_x, u_y, u_z] per sample (z up), m.
+    pub displacement_m: Vec<[f64; 3]>,
+    /// [v_x, v_y, v_z] per sample, m/s (central differences).
+    pub velocity_m_s: Vec<[f64; 3]>,
 }

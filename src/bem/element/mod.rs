@@ -21,7 +21,9 @@ use crate::vec3::{cross, dot, norm, sub};
 
 mod mesh;
 
-pub use mesh::{Footprint, FootprintLines, LATTICE_REFINEMENT, NoLattice, SurfaceMesh, lattice_mesh, lattice_mesh_covering, surface_mesh,
+pub use mesh::{
+    Footprint, FootprintLines, LATTICE_REFINEMENT, NoLattice, SurfaceMesh, lattice_mesh, lattice_mesh_covering,
+    surface_mesh,
 };
 
 /// Largest Gauss-Legendre rule provided (points per direction).

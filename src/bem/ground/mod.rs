@@ -34,7 +34,9 @@
 //! the edge. [`window`] is that time per receiver (the shortest path from the load's elements to
 //! the reflection of the receiver's nodes in each edge line, over C_p); a run must end within it.
 
-use super::element::{Footprint, SurfaceMesh, gauss_legendre, lattice_mesh_covering, parent_coordinates, shape9, surface_mesh};
+use super::element::{
+    Footprint, SurfaceMesh, gauss_legendre, lattice_mesh_covering, parent_coordinates, shape9, surface_mesh,
+};
 use super::element::{NoLattice, surface_point};
 use super::kernels::Medium;
 use super::lags::Storage;

@@ -124,6 +124,8 @@ pub(super) fn resolve_analyses(
                 options: b.passage_options(ctx),
             },
             "eurocode" => b.eurocode(ctx, label),
+            // Refused beside a bridge (`ground::refuse_ground_items`).
+            "ground" => continue,
             _ => {
                 let s = r.range(ctx, "speeds").unwrap_or_else(|| vec![f64::NAN; 3]);
                 Analysis::Sweep {
@@ -141,7 +143,7 @@ pub(super) fn resolve_analyses(
 
 /// The label of an analysis: the given one (an error if another analysis has it), or the kind's
 /// name with a number added until it is unique. The label is entered in `labels`.
-fn unique_label(ctx: &mut Ctx, r: &Reader, kind: &Ident, labels: &mut HashMap<String, Span>) -> String {
+pub(super) fn unique_label(ctx: &mut Ctx, r: &Reader, kind: &Ident, labels: &mut HashMap<String, Span>) -> String {
     let given_label = r.text(ctx, "label");
     let mut label = given_label.clone().unwrap_or_else(|| kind.name.clone());
     if let Some(first) = labels.get(&label) {

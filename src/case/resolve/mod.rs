@@ -10,6 +10,7 @@ mod analyses;
 mod beam;
 mod bridge;
 mod excitation;
+mod ground;
 mod reader;
 mod soil;
 mod track;
@@ -127,11 +128,21 @@ pub struct ResolvedBeam {
     pub spans: Spans,
 }
 
-/// A resolved case of either kind: a 3D deck (`bridge` and `track`) or a `beam`.
+/// A resolved case of the half-space alone, and the record of where each value came from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ResolvedGround {
+    pub case: GroundCase,
+    pub provenance: Vec<Provenance>,
+    pub spans: Spans,
+}
+
+/// A resolved case of any kind: a 3D deck (`bridge` and `track`), a `beam`, or the half-space
+/// alone (`soil` and `load`s).
 #[derive(Clone, Debug, PartialEq)]
 pub enum Loaded {
     Deck(Box<Resolved>),
     Beam(Box<ResolvedBeam>),
+    Ground(Box<ResolvedGround>),
 }
 
 impl Loaded {
@@ -140,6 +151,7 @@ impl Loaded {
         match self {
             Loaded::Deck(r) => r.case.analyses.len(),
             Loaded::Beam(r) => r.case.analyses.len(),
+            Loaded::Ground(r) => r.case.analyses.len(),
         }
     }
 
@@ -148,6 +160,7 @@ impl Loaded {
         match self {
             Loaded::Deck(r) => &r.case.title,
             Loaded::Beam(r) => &r.case.title,
+            Loaded::Ground(r) => &r.case.title,
         }
     }
 
@@ -156,6 +169,7 @@ impl Loaded {
         match self {
             Loaded::Deck(r) => &r.spans,
             Loaded::Beam(r) => &r.spans,
+            Loaded::Ground(r) => &r.spans,
         }
     }
 }
@@ -177,10 +191,10 @@ pub fn load_any(source: &str) -> Result<Loaded, Vec<Diagnostic>> {
 pub fn resolve(file: &File) -> Result<Resolved, Vec<Diagnostic>> {
     match resolve_any(file)? {
         Loaded::Deck(r) => Ok(*r),
-        Loaded::Beam(_) => Err(vec![
+        Loaded::Beam(_) | Loaded::Ground(_) => Err(vec![
             Diagnostic::unlocated(
                 Kind::Conflict,
-                "the case describes its bridge as a `beam`, and this needs the 3D deck",
+                "the case describes no 3D deck (its bridge is a `beam`, or it is the half-space alone), and this needs one",
             )
             .with_help("describe the bridge with `bridge { … }` and `track { … }`"),
         ]),
@@ -232,6 +246,20 @@ pub fn resolve_any(file: &File) -> Result<Loaded, Vec<Diagnostic>> {
             None => nan_material(),
         }
     };
+
+    if ground::is_ground_case(&top) {
+        let case = ground::resolve_ground_case(&mut ctx, &top, title);
+        if !ctx.diags.is_empty() {
+            ctx.diags.sort_by_key(|d| d.offset());
+            return Err(ctx.diags);
+        }
+        return Ok(Loaded::Ground(Box::new(ResolvedGround {
+            case,
+            provenance: ctx.prov,
+            spans: ctx.spans,
+        })));
+    }
+    ground::refuse_ground_items(&mut ctx, &top);
 
     if let Some(r) = top.block(&mut ctx, "beam") {
         let case = resolve_beam_case(&mut ctx, &top, &r, file, title);

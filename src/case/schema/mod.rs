@@ -10,6 +10,7 @@ mod analyses;
 mod beam;
 mod bridge;
 mod excitation;
+mod ground;
 mod soil;
 mod track;
 mod train;
@@ -18,6 +19,7 @@ pub use analyses::{EUROCODE, MODES, PASSAGE, POINT, RECEPTANCE, SWEEP, VEHICLE_M
 pub use beam::BEAM;
 pub use bridge::{ABUTMENT, BEAMS, BEARING, BRIDGE, BRIDGE_MESH, DAMPING, MATERIAL, SLAB};
 pub use excitation::{PSD_MODELS, UNEVENNESS};
+pub use ground::{GROUND, LOAD, RECEIVER};
 pub use soil::{SOIL, SOIL_MESH};
 pub use track::{BALLAST, PAD, RAIL, SLEEPER, TRACK};
 pub use train::{BOGIE, CAR, TRAIN};
@@ -76,6 +78,7 @@ pub enum RefKind {
     Point,
     Bogie,
     Car,
+    Receiver,
 }
 
 impl RefKind {
@@ -85,6 +88,7 @@ impl RefKind {
             RefKind::Point => "output point",
             RefKind::Bogie => "bogie",
             RefKind::Car => "car",
+            RefKind::Receiver => "receiver",
         }
     }
 }
@@ -237,6 +241,9 @@ pub static FILE: BlockSchema = block(
         &PASSAGE,
         &SWEEP,
         &EUROCODE,
+        &LOAD,
+        &RECEIVER,
+        &GROUND,
     ],
 );
 

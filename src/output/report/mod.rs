@@ -4,6 +4,7 @@
 
 mod beam;
 mod eurocode;
+mod ground;
 mod modes;
 mod passage;
 
@@ -44,6 +45,7 @@ pub fn render(results: &CaseResults) -> RunOutput {
             Entry::Eurocode(r) => eurocode::eurocode(r, &mut out),
             Entry::BeamModes(r) => beam::modes(r, &mut out),
             Entry::BeamPassage(r) => beam::passage(r, &mut out),
+            Entry::Ground(r) => ground::ground(r, &mut out),
         }
     }
     let summary = serde_json::Value::Object(out.summary.clone());
