@@ -411,17 +411,17 @@ pub fn marching(ground: &Ground, medium: Medium, dt: f64, alpha: f64, storage: S
     Marching::with_storage(&ground.mesh, medium, dt, alpha, storage, &|e| ground.loaded(e))
 }
 
-/// Velocities of a displacement history sampled every `dt` (s): central differences, one-sided
-/// at the two ends (second-order inside).
+/// Velocities of a displacement history sampled every `dt` (s) from the state at rest (u[0]):
+/// zero at t = 0 (at rest until then), central differences inside (second order), a backward
+/// difference at the last sample.
 pub fn velocities(u: &[[f64; 3]], dt: f64) -> Vec<[f64; 3]> {
     let n = u.len();
     (0..n)
         .map(|i| {
-            let (a, b) = match (i, n) {
-                (_, 0 | 1) => return [0.0; 3],
-                (0, _) => (0, 1),
-                (i, n) if i == n - 1 => (i - 1, i),
-                (i, _) => (i - 1, i + 1),
+            let (a, b) = match i {
+                0 => return [0.0; 3],
+                i if i == n - 1 => (i - 1, i),
+                i => (i - 1, i + 1),
             };
             let span = (b - a) as f64 * dt;
             [0, 1, 2].map(|k| (u[b][k] - u[a][k]) / span)

@@ -151,5 +151,6 @@ fn velocities_of_a_quadratic_are_exact_inside() {
     for (i, vi) in v.iter().enumerate().skip(1).take(4) {
         assert!(close(vi[0], 2.0 * i as f64 * dt, 1e-12) && vi[1] == 0.0 && close(vi[2], -10.0, 1e-12));
     }
-    assert!(close(v[0][0], 0.1, 1e-12));
+    // At rest at t = 0.
+    assert_eq!(v[0], [0.0; 3]);
 }
