@@ -34,6 +34,7 @@ const CASES: &[(&str, &str)] = &[
     ("small-soil", "tests/golden/small-soil.hst"),
     ("beam-15m", "cases/en1991-beam-15m.hst"),
     ("continuous-beam", "tests/cases/continuous-beam.hst"),
+    ("small-ground", "tests/golden/small-ground.hst"),
 ];
 
 fn root() -> &'static Path {

@@ -154,3 +154,30 @@ fn velocities_of_a_quadratic_are_exact_inside() {
     // At rest at t = 0.
     assert_eq!(v[0], [0.0; 3]);
 }
+
+/// The two storages march the same ground problem on the same (uniform) mesh to round-off: a
+/// vertical patch pulse and a horizontal harmonic point load, three receivers, 30 steps.
+#[test]
+fn both_storages_march_a_ground_problem_alike() {
+    let medium = crate::bem::kernels::PAPER_SOIL;
+    let mut two = loads();
+    two[0].time = TimeFunction::Pulse { length: 0.004 };
+    let receivers = [[1.5, 0.0], [3.0, 1.0], [2.25, -0.75]];
+    let mesh = ground_mesh(&two, &receivers, 1.0, 1.0, Storage::Lattice).unwrap();
+    let ground = Ground::new(mesh, two, &receivers).unwrap();
+    let dt = 0.5 / medium.cp;
+    let run = |storage| {
+        let mut m = marching(&ground, medium, dt, 2.0, storage).unwrap();
+        ground.march(&mut m, 30, &mut |_| {}).displacement
+    };
+    let (pairs, lattice) = (run(Storage::Pairs), run(Storage::Lattice));
+    let scale = pairs.iter().flatten().flatten().fold(0.0_f64, |m, v| m.max(v.abs()));
+    assert!(scale > 0.0);
+    let worst = pairs
+        .iter()
+        .flatten()
+        .zip(lattice.iter().flatten())
+        .flat_map(|(a, b)| (0..3).map(move |k| (a[k] - b[k]).abs()))
+        .fold(0.0_f64, f64::max);
+    assert!(worst <= 1e-11 * scale, "worst {worst:e} of {scale:e}");
+}
