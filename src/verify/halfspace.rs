@@ -4,7 +4,7 @@
 //! under a vertical step load on a 1 m × 1 m patch, the vertical displacement at 1, 2 and 3 m
 //! from the patch's centre against Kausel's closed form convolved over the same uniform patch
 //! (`verify::lamb::patch_vertical`, itself checked against Pekeris 1955), for ν = 0.2, 0.25, 1/3
-//! and 0.4.
+//! and 0.4; and the horizontal loads by reciprocity with the vertical (Betti).
 //!
 //! Each history is compared over its window (until the mesh's edge is felt, `bem::ground::window`),
 //! which the extent is chosen to make long enough for the Rayleigh wave from the patch's far
@@ -56,8 +56,110 @@ pub fn checks(settings: Settings) -> Vec<Check> {
     for (nu, text) in MEDIA {
         group(&mut out, &ids(text), |out| lamb_family(out, settings, nu, text));
     }
+    group(&mut out, &[RECIPROCITY], reciprocity);
     out
 }
+
+const RECIPROCITY: &str = "halfspace.reciprocity_horizontal_vertical";
+
+/// Betti's reciprocal theorem for the horizontal loads, which Lamb's vertical solution does not
+/// reach: two 1 m patches 2 m apart (centres (0, 0) and (2, 0)), ν = 1/4, 1 m elements (each
+/// patch one element). A unit step traction along x on the first, and along z on the second: the
+/// mean u_z over the second under the first equals the mean u_x over the first under the second,
+/// at every time (both are the same convolution of the half-space's Green's function). Collocation
+/// boundary elements are not symmetric, so the two agree only to the discretisation error; a sign
+/// or a component mixed up in a horizontal load would be of the order of the signal.
+fn reciprocity(out: &mut Vec<Check>) -> Result<(), NotRun> {
+    let soil = medium(0.25);
+    let patch = |x: f64, component: usize| SurfaceLoad {
+        shape: LoadShape::Patch {
+            x: [x - 0.5, x + 0.5],
+            y: [-0.5, 0.5],
+        },
+        component,
+        force: 1.0,
+        time: TimeFunction::Step,
+    };
+    let loads = vec![patch(0.0, 0), patch(2.0, 2)];
+    let mesh = ground::ground_mesh(&loads, &[], EXTENT, 1.0, Storage::Lattice)
+        .ok()
+        .step("meshing the half-space")?;
+    let mut problem = Ground::new(mesh, loads, &[[0.0, 0.0], [2.0, 0.0]])
+        .ok()
+        .step("putting the patches on the mesh")?;
+    // Each receiver the mean over its patch's one element: the weights ∫N_b dA / A.
+    for (at, pattern) in problem.receivers.iter_mut().zip(&problem.patterns) {
+        let e = (0..pattern.elements.len())
+            .find(|&e| pattern.elements[e])
+            .step("the patch's element")?;
+        let coords = problem.mesh.element_coords(e);
+        at.element = e;
+        at.weights = std::array::from_fn(|b| ground::shape_integral(&coords, b));
+    }
+    let dt = 0.5 / soil.cp;
+    let window = problem
+        .receivers
+        .iter()
+        .map(|at| ground::window(&problem.mesh, &problem.patterns, at, soil.cp))
+        .fold(f64::INFINITY, f64::min);
+    let steps = (window / dt + 1e-9).floor() as usize;
+    let mut run = |active: usize| -> Result<Vec<Vec<[f64; 3]>>, NotRun> {
+        for (k, load) in problem.loads.iter_mut().enumerate() {
+            load.force = if k == active { 1.0 } else { 0.0 };
+        }
+        let mut marching =
+            ground::marching(&problem, soil, dt, 0.0, Storage::Lattice).step("assembling the boundary elements")?;
+        Ok(problem.march(&mut marching, steps, &mut |_| {}).displacement)
+    };
+    let horizontal = run(0)?;
+    let vertical = run(1)?;
+    // u_z at the second patch under the first's x load; u_x at the first under the second's z load.
+    let a: Vec<f64> = horizontal[1].iter().map(|u| u[2]).collect();
+    let b: Vec<f64> = vertical[0].iter().map(|u| u[0]).collect();
+    let (l2, _) = norms(&a, &b, 1.0);
+    let ms: Vec<f64> = (0..=steps).map(|n| n as f64 * dt * 1e3).collect();
+    let mut plot = Plot::new(
+        "Reciprocity, ν = 1/4: two 1 m patches 2 m apart, unit step tractions",
+        "time (ms)",
+        "mean displacement over the patch (pm per N)",
+    );
+    let pm = |v: &[f64]| v.iter().map(|u| u * 1e12).collect::<Vec<f64>>();
+    plot.series.push(Series::line(
+        "u_z at (2, 0) under an x load at (0, 0)",
+        ms.clone(),
+        pm(&a),
+    ));
+    plot.series.push(Series {
+        label: "u_x at (0, 0) under a z load at (2, 0)".into(),
+        x: ms,
+        y: pm(&b),
+        style: Style::Dashed,
+    });
+    out.push(
+        check(
+            RECIPROCITY,
+            &format!(
+                "relative L2 difference of the two reciprocal histories over {steps} steps (until the mesh edge is \
+                 felt), lattice of 1 m elements ({} nodes), β = 0.5",
+                problem.mesh.nodes.len()
+            ),
+            "Betti's reciprocal theorem (elastodynamic, for loads applied at rest)",
+            l2,
+            0.0,
+            "",
+            Measure::Absolute,
+            RECIPROCITY_TOLERANCE,
+            RECIPROCITY_WHY,
+        )
+        .with_plot(plot),
+    );
+    Ok(())
+}
+
+const RECIPROCITY_TOLERANCE: f64 = 0.1;
+const RECIPROCITY_WHY: &str = "collocation boundary elements are not symmetric, so reciprocity holds to the discretisation \
+     error of this mesh (measured 1.1 %; the Lamb checks at 2 m on it are within 5-8 %), while a horizontal load \
+     along the wrong axis or with the wrong sign would differ by the whole signal (100-200 %)";
 
 /// One medium's run: the displacement histories and their references over each window.
 pub(crate) struct LambRun {

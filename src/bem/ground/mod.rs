@@ -222,7 +222,7 @@ pub fn load_pattern(mesh: &SurfaceMesh, load: &SurfaceLoad, index: usize) -> Res
 
 /// ∫ N_local dΓ over one element, by 4×4 Gauss (exact for an affine element, whose integrand is
 /// biquadratic; within round-off of it for the fitted mesh's off-centre mid-lines).
-fn shape_integral(coords: &[[f64; 3]; 9], local: usize) -> f64 {
+pub(crate) fn shape_integral(coords: &[[f64; 3]; 9], local: usize) -> f64 {
     let rule = gauss_legendre(4);
     let mut total = 0.0;
     for (&s, &ws) in rule.points().iter().zip(rule.weights()) {
