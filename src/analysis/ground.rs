@@ -104,6 +104,14 @@ pub fn run_ground_case(case: &GroundCase, log: &mut dyn FnMut(&str)) -> Result<C
         case.soil.beta,
         s.dt * 1e3
     )));
+    for load in case.loads.iter().filter(|l| l.size[0] <= 0.0) {
+        results.entries.push(Entry::Note(format!(
+            "load `{}` is a point load: the traction F·N_a/∫N_a round its node narrows with the elements, so the \
+             histories near its S and Rayleigh arrivals depend on element_size (a true point load's are singular \
+             there); the field after them is resolved. For a transient, use a patch",
+            load.name
+        )));
+    }
     for analysis in &case.analyses {
         results
             .entries

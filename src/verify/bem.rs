@@ -181,8 +181,20 @@ pub(crate) fn lamb_rule() -> AdaptiveRule {
 /// Lamb's problem for the interpolated load: the patch element exactly (one square), the
 /// tapering ring as `sub`×`sub` uniform squares per element at the interpolated cell average.
 pub(crate) fn lamb_reference(mesh: &SurfaceMesh, p: &[f64], sub: usize, x_obs: [f64; 2], t: f64) -> f64 {
-    let g = SOIL.shear_modulus();
-    let nu = SOIL.poisson();
+    lamb_reference_in(&SOIL, mesh, p, sub, x_obs, t)
+}
+
+/// [`lamb_reference`] on the half-space of `medium`.
+pub(crate) fn lamb_reference_in(
+    medium: &Medium,
+    mesh: &SurfaceMesh,
+    p: &[f64],
+    sub: usize,
+    x_obs: [f64; 2],
+    t: f64,
+) -> f64 {
+    let g = medium.shear_modulus();
+    let nu = medium.poisson();
     let gauss = gauss_legendre(3);
     let mut total = 0.0;
     for e in 0..mesh.elements.len() {
@@ -194,7 +206,7 @@ pub(crate) fn lamb_reference(mesh: &SurfaceMesh, p: &[f64], sub: usize, x_obs: [
         let side = coords[1][0] - coords[0][0];
         if nodal.iter().all(|&v| v == nodal[0]) {
             let c = coords[8];
-            total += patch_vertical(nodal[0], side, g, nu, SOIL.cs, [x_obs[0] - c[0], x_obs[1] - c[1]], t);
+            total += patch_vertical(nodal[0], side, g, nu, medium.cs, [x_obs[0] - c[0], x_obs[1] - c[1]], t);
             continue;
         }
         let h = 2.0 / sub as f64;
@@ -216,7 +228,7 @@ pub(crate) fn lamb_reference(mesh: &SurfaceMesh, p: &[f64], sub: usize, x_obs: [
                     side / sub as f64,
                     g,
                     nu,
-                    SOIL.cs,
+                    medium.cs,
                     [x_obs[0] - c[0], x_obs[1] - c[1]],
                     t,
                 );

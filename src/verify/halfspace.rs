@@ -12,7 +12,8 @@
 //! C_p). Two norms per receiver: the relative L2 error of the history, and its RMS error over the
 //! static (Boussinesq) value there.
 
-use super::lamb::{patch_vertical, uniform_square_settlement_at};
+use super::bem::lamb_reference_in;
+use super::lamb::{boussinesq_vertical, patch_vertical, uniform_square_settlement_at};
 use super::{Check, Measure, NotRun, Settings, Step, check, group};
 use crate::bem::ground::{self, Ground, LoadShape, SurfaceLoad, TimeFunction};
 use crate::bem::kernels::Medium;
@@ -57,7 +58,50 @@ pub fn checks(settings: Settings) -> Vec<Check> {
         group(&mut out, &ids(text), |out| lamb_family(out, settings, nu, text));
     }
     group(&mut out, &[RECIPROCITY], reciprocity);
+    group(&mut out, &POINT_TAIL, |out| point_tail(out, settings));
     out
+}
+
+const POINT_TAIL: [&str; 2] = [
+    "halfspace.point_load_nu_0.25_r1_tail",
+    "halfspace.point_load_nu_0.25_r2_tail",
+];
+
+/// The point load (F·N_a/∫N_a round the node) at ν = 1/4: its history near the S and Rayleigh
+/// arrivals is not resolved at any element size, since the load narrows with the elements and a
+/// true point load's vertical displacement is singular at the Rayleigh arrival (Pekeris 1955);
+/// measured errors of 12-45 % (L2) that do not fall from 1 m to 0.5 m. What is resolved is the
+/// field after the waves have passed: the mean of the last quarter of each window, at 1 and 2 m,
+/// against Lamb's problem convolved over the same traction (Richardson from 4 and 8 sub-squares an
+/// element), over the static value.
+fn point_tail(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
+    let size = if settings.quick { 1.0 } else { 0.5 };
+    let run = lamb_run(medium(0.25), size, Storage::Lattice, true)?;
+    for (id, (window, computed, reference, stat)) in POINT_TAIL.iter().zip(&run.receivers) {
+        let from = (3 * window).div_ceil(4);
+        let mean = |v: &[f64]| v[from..=*window].iter().sum::<f64>() / (window + 1 - from) as f64;
+        let value = (mean(computed) - mean(reference)).abs() / stat;
+        out.push(check(
+            id,
+            &format!(
+                "the mean vertical displacement over steps {from}-{window} (after the waves, before the mesh edge \
+                 is felt) under a point step load, ν = 1/4, over the static value; lattice of {size} m elements \
+                 ({} nodes)",
+                run.nodes
+            ),
+            "Lamb's problem: Kausel's closed form convolved over the point load's traction F·N_a/∫N_a, \
+             Richardson from 4 and 8 sub-squares an element",
+            value,
+            0.0,
+            "",
+            Measure::Absolute,
+            0.05,
+            "the patch checks' static level is within about 1 % (their RMS errors fall to 1.4-4 % once the \
+             waves have passed); the point load's late field is the same discretisation's, 5 % allows the \
+             residual ringing of its unresolved Rayleigh arrival in the mean",
+        ));
+    }
+    Ok(())
 }
 
 const RECIPROCITY: &str = "halfspace.reciprocity_horizontal_vertical";
@@ -170,14 +214,19 @@ pub(crate) struct LambRun {
     pub receivers: Vec<(usize, Vec<f64>, Vec<f64>, f64)>,
 }
 
-/// Marches the 1 m patch's step load (1 kN, downward) on `medium` with elements of `size` (m) in
-/// `storage` and reads the three receivers over their windows.
-pub(crate) fn lamb_run(medium: Medium, size: f64, storage: Storage) -> Result<LambRun, NotRun> {
+/// Marches a step load of 1 kN (downward: a 1 m patch, or with `point` a point load at the
+/// origin) on `medium` with elements of `size` (m) in `storage` and reads the three receivers over
+/// their windows, beside Lamb's problem for the same traction.
+pub(crate) fn lamb_run(medium: Medium, size: f64, storage: Storage, point: bool) -> Result<LambRun, NotRun> {
     let force = 1e3;
     let load = SurfaceLoad {
-        shape: LoadShape::Patch {
-            x: [-0.5, 0.5],
-            y: [-0.5, 0.5],
+        shape: if point {
+            LoadShape::Point([0.0, 0.0])
+        } else {
+            LoadShape::Patch {
+                x: [-0.5, 0.5],
+                y: [-0.5, 0.5],
+            }
         },
         component: 2,
         force: -force,
@@ -200,6 +249,8 @@ pub(crate) fn lamb_run(medium: Medium, size: f64, storage: Storage) -> Result<La
     let mut marching = ground::marching(&problem, medium, dt, 0.0, storage).step("assembling the boundary elements")?;
     let histories = problem.march(&mut marching, steps, &mut |_| {});
     let (g, nu) = (medium.shear_modulus(), medium.poisson());
+    // The point load's nodal tractions, N/m² (p_z < 0 downward), for the sub-square reference.
+    let tractions: Vec<f64> = problem.patterns[0].tractions.iter().map(|p| -force * p).collect();
     let receivers = points
         .iter()
         .zip(&windows)
@@ -207,9 +258,22 @@ pub(crate) fn lamb_run(medium: Medium, size: f64, storage: Storage) -> Result<La
         .map(|((&x, &window), history)| {
             let computed: Vec<f64> = history.iter().take(window + 1).map(|u| -u[2]).collect();
             let reference: Vec<f64> = (0..=window)
-                .map(|n| patch_vertical(force, 1.0, g, nu, medium.cs, x, n as f64 * dt))
+                .map(|n| {
+                    let t = n as f64 * dt;
+                    if point {
+                        let fine = lamb_reference_in(&medium, &problem.mesh, &tractions, 8, x, t);
+                        let coarse = lamb_reference_in(&medium, &problem.mesh, &tractions, 4, x, t);
+                        (4.0 * fine - coarse) / 3.0
+                    } else {
+                        patch_vertical(force, 1.0, g, nu, medium.cs, x, t)
+                    }
+                })
                 .collect();
-            let stat = uniform_square_settlement_at(force, 1.0, g, nu, x);
+            let stat = if point {
+                boussinesq_vertical(force, g, nu, x[0].hypot(x[1]))
+            } else {
+                uniform_square_settlement_at(force, 1.0, g, nu, x)
+            };
             (window, computed, reference, stat)
         })
         .collect();
@@ -234,7 +298,7 @@ pub(crate) fn norms(computed: &[f64], reference: &[f64], scale: f64) -> (f64, f6
 fn lamb_family(out: &mut Vec<Check>, settings: Settings, nu: f64, text: &str) -> Result<(), NotRun> {
     let size = if settings.quick { 1.0 } else { 0.5 };
     let soil = medium(nu);
-    let run = lamb_run(soil, size, Storage::Lattice)?;
+    let run = lamb_run(soil, size, Storage::Lattice, false)?;
     let tag = text.replace('/', "_");
     for (r, (window, computed, reference, stat)) in RADII.iter().zip(&run.receivers) {
         let (l2, rms) = norms(computed, reference, *stat);
@@ -319,10 +383,22 @@ mod tests {
         let sizes: Vec<f64> = std::env::var("SIZES")
             .map(|s| s.split(',').map(|v| v.parse().unwrap()).collect())
             .unwrap_or(vec![1.0, 0.5]);
-        for (nu, text) in MEDIA {
+        let only = std::env::var("NU").ok();
+        for (nu, text) in MEDIA
+            .into_iter()
+            .filter(|(_, t)| only.as_deref().is_none_or(|o| o == *t))
+        {
             for &size in &sizes {
                 let start = std::time::Instant::now();
-                let run = lamb_run(medium(nu), size, Storage::Lattice).unwrap();
+                let run = lamb_run(medium(nu), size, Storage::Lattice, std::env::var("POINT").is_ok()).unwrap();
+                if std::env::var("PRINT").is_ok() {
+                    for (w, c, r, st) in &run.receivers {
+                        println!("window {w} static {st:.4e}");
+                        for n in 0..=*w {
+                            println!("{n:3} {:.4e} {:.4e}", c[n], r[n]);
+                        }
+                    }
+                }
                 let rows: Vec<String> = run
                     .receivers
                     .iter()

@@ -10,7 +10,7 @@ pub static LOAD: BlockSchema = block(
     NameRule::Required,
     false,
     true,
-    "A load on the surface of the half-space (a case without a bridge): at a point, or uniform on a rectangle `size_x` × `size_y` centred on (x, y), its traction carried by its own boundary elements. A point load is the most concentrated load the 9-node elements carry (the traction F·N_a/∫N_a round the node at the point).",
+    "A load on the surface of the half-space (a case without a bridge): at a point, or uniform on a rectangle `size_x` × `size_y` centred on (x, y), its traction carried by its own boundary elements. A point load is the most concentrated load the 9-node elements carry (the traction F·N_a/∫N_a round the node at the point): it narrows with the elements, so its response near the S and Rayleigh arrivals depends on `element_size` (a true point load's is singular there) while the field after them does not; for a transient to compare with another program, use a patch.",
     &[
         f(
             "x",
