@@ -27,6 +27,25 @@ pub fn plan_ground(case: &mut GroundCase, spans: &Spans, limits: &Limits) -> Pla
     let s = setting(case);
     for index in 0..case.analyses.len() {
         let analysis = &case.analyses[index];
+        // Before the mesh is made: its nodes are at least those of elements of `element_size`
+        // over the region, and the step's dense system alone holds 2 (3N)² numbers.
+        let nodes = fewest_nodes(case, &analysis.receivers);
+        let dense = 16.0 * 9.0 * nodes * nodes;
+        if !(dense <= limits.max_memory) {
+            plan.refusals.push(Refusal::budget(
+                Place::Block("soil.mesh"),
+                Some("element_size"),
+                format!(
+                    "the soil's surface over the loads and receivers would have at least {nodes:.3e} nodes, whose dense \
+                     step system alone needs {}, over the limit of {}",
+                    bytes_text(dense),
+                    bytes_text(limits.max_memory)
+                ),
+                "too many nodes",
+                "use a coarser `element_size`, a smaller `extent`, or receivers nearer the loads".into(),
+            ));
+            continue;
+        }
         let (problem, windows) = match pose(case, &analysis.receivers, &s) {
             Ok(p) => p,
             Err(Posing::Lattice(e)) => {
@@ -73,6 +92,19 @@ pub fn plan_ground(case: &mut GroundCase, spans: &Spans, limits: &Limits) -> Pla
         );
         let admissible = window_steps(shortest, s.dt) as f64 * s.dt;
         let receiver = &analysis.receivers[at].name;
+        if !(admissible > 0.0) {
+            plan.refusals.push(Refusal::resolution(
+                Place::Block("soil.mesh"),
+                "extent",
+                format!(
+                    "at receiver `{receiver}` the mesh's edge is felt within the first step of {}: nothing of the half-space would be computed",
+                    seconds_text(s.dt)
+                ),
+                "too little free surface",
+                "enlarge `extent` (a few elements at least)".into(),
+            ));
+            continue;
+        }
         match analysis.duration {
             Some(d) if d > admissible * (1.0 + 1e-9) => {
                 // The window grows by about 2/C_p per metre of extent (to the edge and back).
@@ -106,6 +138,19 @@ pub fn plan_ground(case: &mut GroundCase, spans: &Spans, limits: &Limits) -> Pla
         }
         let analysis = &case.analyses[index];
         let steps = (analysis.duration.unwrap_or(admissible) / s.dt - 1e-9).ceil().max(1.0);
+        if !(steps <= MAX_PASSAGE_STEPS) {
+            plan.refusals.push(Refusal::budget(
+                Place::Block("soil"),
+                Some("beta"),
+                format!(
+                    "the analysis would take {steps:.3e} steps of {}, more than {MAX_PASSAGE_STEPS:.0e}",
+                    seconds_text(s.dt)
+                ),
+                "too many steps",
+                "write a larger `beta` (0.5 is usual) or a shorter `duration`".into(),
+            ));
+            continue;
+        }
         let memory = storage_bytes(&problem.mesh, &s.medium, s.dt, s.storage);
         plan.estimates.push(Estimate {
             label: analysis.label.clone(),
@@ -135,6 +180,30 @@ pub fn plan_ground(case: &mut GroundCase, spans: &Spans, limits: &Limits) -> Pla
     }
     let _ = spans;
     plan
+}
+
+/// The nodes of a mesh of elements of `element_size` over the loads and receivers grown by
+/// `extent`: no mesh of the case has fewer (the fitted one divides each gap into elements of at
+/// most that size, the lattice's spacing is at most that).
+fn fewest_nodes(case: &GroundCase, receivers: &[crate::case::Receiver]) -> f64 {
+    let soil = &case.soil;
+    let span = |axis: usize| {
+        let mut lo = f64::INFINITY;
+        let mut hi = f64::NEG_INFINITY;
+        for l in &case.loads {
+            let (c, w) = if axis == 0 { (l.x, l.size[0]) } else { (l.y, l.size[1]) };
+            lo = lo.min(c - 0.5 * w);
+            hi = hi.max(c + 0.5 * w);
+        }
+        for r in receivers {
+            let c = if axis == 0 { r.x } else { r.y };
+            lo = lo.min(c);
+            hi = hi.max(c);
+        }
+        hi - lo + 2.0 * soil.extent
+    };
+    let lines = |axis: usize| 2.0 * (span(axis) / soil.element_size).ceil().max(1.0) + 1.0;
+    lines(0) * lines(1)
 }
 
 /// Bytes of the lags and the dense LU of ½I + H⁰ (twice (3N)², the matrix and its factors).
