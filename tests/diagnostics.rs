@@ -206,6 +206,7 @@ cases! {
     ground_with_a_train => [Conflict];
     ground_without_receiver => [MissingKey];
     ground_table_mismatch => [Conflict];
+    ground_too_many_nodes => [OverBudget];
     // What once broke the front end (issue 18).
     /// 65 levels of parentheses: stopped before the recursive-descent grammar.
     too_deep_parentheses => [TooDeep];
