@@ -49,17 +49,7 @@ pub fn plan_ground(case: &mut GroundCase, spans: &Spans, limits: &Limits) -> Pla
         let (problem, windows) = match pose(case, &analysis.receivers, &s) {
             Ok(p) => p,
             Err(Posing::Lattice(e)) => {
-                plan.refusals.push(Refusal::resolution(
-                    Place::Block("soil.mesh"),
-                    "layout",
-                    format!("`layout = lattice` does not fit these loads: {e}"),
-                    "no uniform lattice",
-                    format!(
-                        "write `layout = fitted`, or give loads whose edges lie whole multiples of one spacing apart (the lattice may be as fine as element_size/{} = {} m)",
-                        crate::bem::element::LATTICE_REFINEMENT,
-                        soil.element_size / crate::bem::element::LATTICE_REFINEMENT
-                    ),
-                ));
+                plan.refusals.push(Refusal::no_lattice(&e, "loads", soil.element_size));
                 return plan;
             }
             Err(Posing::Ground(GroundError::Touching { first, second })) => {

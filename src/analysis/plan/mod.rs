@@ -147,6 +147,22 @@ impl Refusal {
         )
     }
 
+    /// `layout = lattice` where no lattice of at least element_size/4 (m) puts every edge of the
+    /// `what` (footings, loads) on element sides.
+    fn no_lattice(e: &crate::bem::element::NoLattice, what: &str, element_size: f64) -> Self {
+        Self::resolution(
+            Place::Block("soil.mesh"),
+            "layout",
+            format!("`layout = lattice` does not fit these {what}: {e}"),
+            "no uniform lattice",
+            format!(
+                "write `layout = fitted`, or give {what} whose edges lie whole multiples of one spacing apart (the lattice may be as fine as element_size/{} = {} m)",
+                crate::bem::element::LATTICE_REFINEMENT,
+                element_size / crate::bem::element::LATTICE_REFINEMENT
+            ),
+        )
+    }
+
     fn budget(place: Place, key: Option<&'static str>, message: String, label: &str, help: String) -> Self {
         Self {
             place,

@@ -51,17 +51,8 @@ pub(super) fn soil_rules(case: &mut Case, spans: &Spans, limits: &Limits, plan: 
     if soil.layout == crate::case::SoilLayout::Lattice {
         let footprints = crate::bridge::model::footprints(&case.bridge);
         if let Err(e) = crate::bem::element::lattice_mesh(0.0, &footprints, soil.extent, soil.element_size) {
-            plan.refusals.push(Refusal::resolution(
-                Place::Block("soil.mesh"),
-                "layout",
-                format!("`layout = lattice` does not fit these footings: {e}"),
-                "no uniform lattice",
-                format!(
-                    "write `layout = fitted`, or give footings whose edges lie whole multiples of one spacing apart (the lattice may be as fine as element_size/{} = {} m)",
-                    crate::bem::element::LATTICE_REFINEMENT,
-                    soil.element_size / crate::bem::element::LATTICE_REFINEMENT
-                ),
-            ));
+            plan.refusals
+                .push(Refusal::no_lattice(&e, "footings", soil.element_size));
             return;
         }
     }
