@@ -136,7 +136,7 @@ fn run_one(
         analysis.label,
         problem.mesh.nodes.len()
     ));
-    let mut marching = ground::marching(&problem, s.medium, s.dt, case.soil.damping, s.storage)
+    let mut marching = ground::marching(&problem, s.medium, s.dt, case.soil.damping, s.storage, steps)
         .ok_or_else(|| AnalysisError::Other("the soil's mesh is not a uniform lattice".into()))?;
     log(&format!("{}: marching {steps} steps", analysis.label));
     let histories = problem.march(&mut marching, steps, &mut |_| {});

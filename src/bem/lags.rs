@@ -5,7 +5,7 @@
 use super::element::{AdaptiveRule, SurfaceMesh};
 use super::kernels::Medium;
 use super::lattice::{LatticeLags, SpectralHistory, SpectralKernels, WeightedVisit};
-use super::marching::{Block, LagMatrix, assemble_lags, history_columns_into, history_into};
+use super::marching::{Block, LagMatrix, assemble_lags_upto, history_columns_into, history_into};
 
 /// How an [`Interface`](super::coupling::Interface) stores its lags: per node pair (any mesh) or per offset on a uniform
 /// lattice ([`super::lattice`]). Both give the same blocks; the lattice's storage grows with the
@@ -55,10 +55,23 @@ impl Lags {
         rule: &AdaptiveRule,
         loaded: &(dyn Fn(usize) -> bool + Sync),
     ) -> Option<Lags> {
+        Self::assemble_upto(storage, mesh, medium, dt, rule, loaded, usize::MAX)
+    }
+
+    /// [`Lags::assemble`] for the lags up to `max_lag` only.
+    pub fn assemble_upto(
+        storage: Storage,
+        mesh: &SurfaceMesh,
+        medium: &Medium,
+        dt: f64,
+        rule: &AdaptiveRule,
+        loaded: &(dyn Fn(usize) -> bool + Sync),
+        max_lag: usize,
+    ) -> Option<Lags> {
         Some(match storage {
-            Storage::Pairs => Lags::Pairs(assemble_lags(mesh, medium, dt, rule, loaded)),
+            Storage::Pairs => Lags::Pairs(assemble_lags_upto(mesh, medium, dt, rule, loaded, max_lag)),
             Storage::Lattice => {
-                let lattice = LatticeLags::assemble(mesh, medium, dt, rule, loaded)?;
+                let lattice = LatticeLags::assemble_upto(mesh, medium, dt, rule, loaded, max_lag)?;
                 let spectral = SpectralKernels::new(&lattice);
                 Lags::Lattice(Box::new(lattice), Box::new(spectral))
             }

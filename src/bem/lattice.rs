@@ -119,6 +119,18 @@ impl LatticeLags {
         rule: &AdaptiveRule,
         loaded: &(dyn Fn(usize) -> bool + Sync),
     ) -> Option<LatticeLags> {
+        Self::assemble_upto(mesh, medium, dt, rule, loaded, usize::MAX)
+    }
+
+    /// [`LatticeLags::assemble`] for the lags up to `max_lag` only.
+    pub fn assemble_upto(
+        mesh: &SurfaceMesh,
+        medium: &Medium,
+        dt: f64,
+        rule: &AdaptiveRule,
+        loaded: &(dyn Fn(usize) -> bool + Sync),
+        max_lag: usize,
+    ) -> Option<LatticeLags> {
         use rayon::prelude::*;
         let lattice = Lattice::of(mesh)?;
         let rule = AdaptiveRule { order: 2, ..*rule };
@@ -143,7 +155,17 @@ impl LatticeLags {
         }
         let integrals: Vec<_> = keys
             .par_iter()
-            .map(|&(_, _, a, e)| pair_integrals(medium, &mesh.element_coords(e), mesh.nodes[a], dt, &rule, log_length))
+            .map(|&(_, _, a, e)| {
+                pair_integrals(
+                    medium,
+                    &mesh.element_coords(e),
+                    mesh.nodes[a],
+                    dt,
+                    &rule,
+                    log_length,
+                    max_lag,
+                )
+            })
             .collect();
         let lag_count = integrals
             .iter()

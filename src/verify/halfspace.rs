@@ -151,8 +151,8 @@ fn reciprocity(out: &mut Vec<Check>) -> Result<(), NotRun> {
         for (k, load) in problem.loads.iter_mut().enumerate() {
             load.force = if k == active { 1.0 } else { 0.0 };
         }
-        let mut marching =
-            ground::marching(&problem, soil, dt, 0.0, Storage::Lattice).step("assembling the boundary elements")?;
+        let mut marching = ground::marching(&problem, soil, dt, 0.0, Storage::Lattice, steps)
+            .step("assembling the boundary elements")?;
         Ok(problem.march(&mut marching, steps, &mut |_| {}).displacement)
     };
     let horizontal = run(0)?;
@@ -246,7 +246,8 @@ pub(crate) fn lamb_run(medium: Medium, size: f64, storage: Storage, point: bool)
         .map(|at| (ground::window(&problem.mesh, &problem.patterns, at, medium.cp) / dt + 1e-9).floor() as usize)
         .collect();
     let steps = windows.iter().copied().max().unwrap_or(0);
-    let mut marching = ground::marching(&problem, medium, dt, 0.0, storage).step("assembling the boundary elements")?;
+    let mut marching =
+        ground::marching(&problem, medium, dt, 0.0, storage, steps).step("assembling the boundary elements")?;
     let histories = problem.march(&mut marching, steps, &mut |_| {});
     let (g, nu) = (medium.shear_modulus(), medium.poisson());
     // The point load's nodal tractions, N/m² (p_z < 0 downward), for the sub-square reference.

@@ -406,9 +406,17 @@ impl Ground {
 }
 
 /// Assembles the marching of `ground` for `medium` (time step `dt`, s; material damping α, 1/s)
-/// in `storage`; None for a lattice on a mesh that is not uniform.
-pub fn marching(ground: &Ground, medium: Medium, dt: f64, alpha: f64, storage: Storage) -> Option<Marching> {
-    Marching::with_storage(&ground.mesh, medium, dt, alpha, storage, &|e| ground.loaded(e))
+/// in `storage`, with the lags `steps` steps read (a run is short beside the mesh's reach); None
+/// for a lattice on a mesh that is not uniform.
+pub fn marching(
+    ground: &Ground,
+    medium: Medium,
+    dt: f64,
+    alpha: f64,
+    storage: Storage,
+    steps: usize,
+) -> Option<Marching> {
+    Marching::with_storage(&ground.mesh, medium, dt, alpha, storage, &|e| ground.loaded(e), steps)
 }
 
 /// Velocities of a displacement history sampled every `dt` (s) from the state at rest (u[0]):

@@ -167,10 +167,16 @@ fn both_storages_march_a_ground_problem_alike() {
     let ground = Ground::new(mesh, two, &receivers).unwrap();
     let dt = 0.5 / medium.cp;
     let run = |storage| {
-        let mut m = marching(&ground, medium, dt, 2.0, storage).unwrap();
+        let mut m = marching(&ground, medium, dt, 2.0, storage, 30).unwrap();
         ground.march(&mut m, 30, &mut |_| {}).displacement
     };
     let (pairs, lattice) = (run(Storage::Pairs), run(Storage::Lattice));
+    // Assembling only the lags 12 steps read changes nothing they read: the same numbers.
+    let mut short = marching(&ground, medium, dt, 2.0, Storage::Pairs, 12).unwrap();
+    let full = marching(&ground, medium, dt, 2.0, Storage::Pairs, usize::MAX).unwrap();
+    assert!(short.lag_count() == 12 && full.lag_count() > 12, "{}", full.lag_count());
+    let first: Vec<Vec<[f64; 3]>> = pairs.iter().map(|h| h[..13].to_vec()).collect();
+    assert_eq!(ground.march(&mut short, 12, &mut |_| {}).displacement, first);
     let scale = pairs.iter().flatten().flatten().fold(0.0_f64, |m, v| m.max(v.abs()));
     assert!(scale > 0.0);
     let worst = pairs

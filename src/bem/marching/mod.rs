@@ -155,8 +155,9 @@ impl Marching {
     /// As [`Marching::new`] with the lags in `storage` and traction carried (G integrated) only
     /// over the elements for which `loaded(e)` holds: a traction given at a node then acts on
     /// those of its elements alone, so a load on a patch of elements is uniform up to the patch's
-    /// edge instead of tapering over the ring around it. None for [`Storage::Lattice`] on a mesh
-    /// that is not uniform.
+    /// edge instead of tapering over the ring around it. Only the lags `steps` steps read are
+    /// assembled (more steps than that would miss the rest). None for [`Storage::Lattice`] on a
+    /// mesh that is not uniform.
     pub fn with_storage(
         mesh: &SurfaceMesh,
         medium: Medium,
@@ -164,8 +165,10 @@ impl Marching {
         alpha: f64,
         storage: Storage,
         loaded: &(dyn Fn(usize) -> bool + Sync),
+        steps: usize,
     ) -> Option<Self> {
-        let lags = Lags::assemble(storage, mesh, &medium, dt, &default_rule(), loaded)?;
+        let max_lag = steps.saturating_sub(1);
+        let lags = Lags::assemble_upto(storage, mesh, &medium, dt, &default_rule(), loaded, max_lag)?;
         Some(Self::on_lags(mesh.nodes.len(), lags, dt, alpha))
     }
 
@@ -335,6 +338,19 @@ pub fn assemble_lags(
     rule: &AdaptiveRule,
     loaded: &(dyn Fn(usize) -> bool + Sync),
 ) -> Vec<LagMatrix> {
+    assemble_lags_upto(mesh, medium, dt, rule, loaded, usize::MAX)
+}
+
+/// [`assemble_lags`] for the lags up to `max_lag` only: what a marching of max_lag + 1 steps
+/// reads (step n sums the lags below n).
+pub fn assemble_lags_upto(
+    mesh: &SurfaceMesh,
+    medium: &Medium,
+    dt: f64,
+    rule: &AdaptiveRule,
+    loaded: &(dyn Fn(usize) -> bool + Sync),
+    max_lag: usize,
+) -> Vec<LagMatrix> {
     use rayon::prelude::*;
     let rule = AdaptiveRule { order: 2, ..*rule };
     let nodes = mesh.nodes.len();
@@ -359,7 +375,17 @@ pub fn assemble_lags(
         .collect();
     let integrals: Vec<PairIntegrals> = unique
         .par_iter()
-        .map(|&(a, e)| pair_integrals(medium, &mesh.element_coords(e), mesh.nodes[a], dt, &rule, log_length))
+        .map(|&(a, e)| {
+            pair_integrals(
+                medium,
+                &mesh.element_coords(e),
+                mesh.nodes[a],
+                dt,
+                &rule,
+                log_length,
+                max_lag,
+            )
+        })
         .collect();
     // Rows in parallel: the blocks of collocation node a, by (lag, field node).
     let rows: Vec<Vec<(usize, usize, Block, Block)>> = (0..nodes)
@@ -570,6 +596,7 @@ pub(crate) fn pair_integrals(
     dt: f64,
     rule: &AdaptiveRule,
     log_length: f64,
+    max_lag: usize,
 ) -> PairIntegrals {
     let size = super::element::element_size(coords);
     let singular = coords.iter().position(|x| {
@@ -578,7 +605,7 @@ pub(crate) fn pair_integrals(
     });
     let (near, far) = distance_range(coords, source);
     let first = *nonzero_lags(medium, near, dt).start();
-    let last = *nonzero_lags(medium, far, dt).end();
+    let last = (*nonzero_lags(medium, far, dt).end()).min(max_lag);
     let mut out = Vec::new();
     for lag in first..=last {
         let mut radii = Vec::with_capacity(7);
