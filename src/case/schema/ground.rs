@@ -103,7 +103,7 @@ pub static RECEIVER: BlockSchema = block(
 pub static GROUND: BlockSchema = BlockSchema {
     kind: "analysis",
     variant: Some("ground"),
-    doc: "The half-space under its `load`s (a case with a `soil` and no bridge): the boundary elements march with every traction prescribed, and each receiver's displacement and velocity histories are written, for as long as the mesh is the half-space (until a P wave from a load has reached the mesh's edge and come back to the receiver).",
+    doc: "The half-space under its `load`s (a case with a `soil` and no bridge): the boundary elements march with every traction prescribed, and each receiver's displacement and velocity histories are written, for as long as the mesh is the half-space (until a P wave from a load has reached the mesh's edge and come back to the receiver). The step is Δt = `beta`·`element_size`/C_p. Writes `LABEL.csv` (`time_s`, then per receiver `NAME_ux_m`, `NAME_uy_m`, `NAME_uz_m` and `NAME_vx_m_s`, `NAME_vy_m_s`, `NAME_vz_m_s`, z up, the velocities by central differences), `LABEL_uz.svg`, `LABEL_vz.svg`, and each receiver's window and peaks in `summary.json`.",
     name: NameRule::Required,
     required: false,
     repeat: true,
@@ -134,7 +134,7 @@ pub static GROUND: BlockSchema = BlockSchema {
             QuantityList(Dim::LENGTH),
             Optional,
             Positive,
-            "More receivers, at these distances from the first load's point (or centre) along +x, named `r=<radius>`.",
+            "More receivers, at these distances from the first load's point (or centre) along +x, named `r_<radius>m` (`r_2.5m`).",
         ),
     ],
     blocks: &[],

@@ -10,7 +10,7 @@ pub static SOIL: BlockSchema = block(
     NameRule::None,
     false,
     false,
-    "A homogeneous elastic half-space under the abutments, by boundary elements (paper Eq. 1). Give `cp` or `nu`, not both.",
+    "A homogeneous elastic half-space, by boundary elements (paper Eq. 1): under the abutments, or on its own under `load`s (a case of the half-space alone, `analysis ground`). Give `cp` or `nu`, not both.",
     &[
         f(
             "cs",
@@ -57,7 +57,7 @@ pub static SOIL_MESH: BlockSchema = block(
     NameRule::None,
     false,
     false,
-    "Boundary-element mesh of the soil surface: the footprints and the free surface around them.",
+    "Boundary-element mesh of the soil surface: the footprints (or the loads and receivers of a half-space case) and the free surface around them.",
     &[
         f(
             "element_size",
@@ -71,7 +71,7 @@ pub static SOIL_MESH: BlockSchema = block(
             Quantity(Dim::LENGTH),
             Si(6.0),
             NonNegative,
-            "Width of free surface meshed around each footprint (on a `lattice`, rounded to whole elements).",
+            "Width of free surface meshed around each footprint, or beyond the loads and receivers of a half-space case (on a `lattice`, rounded to whole elements).",
         ),
         f(
             "layout",
