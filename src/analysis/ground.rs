@@ -85,11 +85,6 @@ pub(crate) fn pose(case: &GroundCase, receivers: &[Receiver], s: &Setting) -> Re
     Ok((problem, windows))
 }
 
-/// The steps of a window (s) at step `dt`: the last step it holds whole.
-pub(crate) fn window_steps(window: f64, dt: f64) -> usize {
-    (window / dt + 1e-9).floor() as usize
-}
-
 /// Runs every analysis of a ground case (the plan has set each `duration`).
 pub fn run_ground_case(case: &GroundCase, log: &mut dyn FnMut(&str)) -> Result<CaseResults, AnalysisError> {
     let mut results = CaseResults::default();
@@ -130,7 +125,7 @@ fn run_one(
         .map_err(|e| AnalysisError::Other(format!("the half-space cannot be posed: {e:?}")))?;
     let shortest = windows.iter().copied().fold(f64::INFINITY, f64::min);
     let duration = analysis.duration.unwrap_or(shortest);
-    let steps = (duration / s.dt - 1e-9).ceil().max(1.0) as usize;
+    let steps = ground::steps_for(duration, s.dt) as usize;
     log(&format!(
         "{}: assembling the boundary elements of {} nodes",
         analysis.label,

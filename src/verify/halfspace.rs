@@ -146,7 +146,7 @@ fn reciprocity(out: &mut Vec<Check>) -> Result<(), NotRun> {
         .iter()
         .map(|at| ground::window(&problem.mesh, &problem.patterns, at, soil.cp))
         .fold(f64::INFINITY, f64::min);
-    let steps = (window / dt + 1e-9).floor() as usize;
+    let steps = ground::window_steps(window, dt);
     let mut run = |active: usize| -> Result<Vec<Vec<[f64; 3]>>, NotRun> {
         for (k, load) in problem.loads.iter_mut().enumerate() {
             load.force = if k == active { 1.0 } else { 0.0 };
@@ -243,7 +243,7 @@ pub(crate) fn lamb_run(medium: Medium, size: f64, storage: Storage, point: bool)
     let windows: Vec<usize> = problem
         .receivers
         .iter()
-        .map(|at| (ground::window(&problem.mesh, &problem.patterns, at, medium.cp) / dt + 1e-9).floor() as usize)
+        .map(|at| ground::window_steps(ground::window(&problem.mesh, &problem.patterns, at, medium.cp), dt))
         .collect();
     let steps = windows.iter().copied().max().unwrap_or(0);
     let mut marching =

@@ -5,13 +5,14 @@
 //! memory limit.
 
 use super::*;
-use crate::analysis::ground::{Posing, Setting, pose, setting, window_steps};
+use crate::analysis::ground::{Posing, Setting, pose, setting};
 use crate::bem::ground::GroundError;
+use crate::bem::ground::{steps_for, window_steps};
 use crate::bem::lags::Storage;
 use crate::case::GroundCase;
 
 /// Plans a ground case, setting each analysis's `duration` left out to its window.
-pub fn plan_ground(case: &mut GroundCase, spans: &Spans, limits: &Limits) -> Plan {
+pub fn plan_ground(case: &mut GroundCase, _spans: &Spans, limits: &Limits) -> Plan {
     let mut plan = Plan::default();
     let soil = case.soil.clone();
     if !(soil.extent > 0.0) {
@@ -30,7 +31,6 @@ pub fn plan_ground(case: &mut GroundCase, spans: &Spans, limits: &Limits) -> Pla
             break;
         }
     }
-    let _ = spans;
     plan
 }
 
@@ -77,7 +77,7 @@ fn plan_analysis(case: &mut GroundCase, index: usize, s: &Setting, limits: &Limi
             ));
             return true;
         }
-        Err(Posing::Ground(GroundError::NotOnMesh { .. })) => {
+        Err(Posing::Ground(GroundError::NotOnMesh { .. } | GroundError::ReceiverOffMesh { .. })) => {
             plan.refusals.push(Refusal::resolution(
                 Place::Analysis(index),
                 "receivers",
@@ -139,7 +139,7 @@ fn plan_analysis(case: &mut GroundCase, index: usize, s: &Setting, limits: &Limi
         }
     }
     let analysis = &case.analyses[index];
-    let steps = (analysis.duration.unwrap_or(admissible) / s.dt - 1e-9).ceil().max(1.0);
+    let steps = steps_for(analysis.duration.unwrap_or(admissible), s.dt);
     if !(steps <= MAX_PASSAGE_STEPS) {
         plan.refusals.push(Refusal::budget(
             Place::Block("soil"),

@@ -178,6 +178,8 @@ pub enum GroundError {
     /// Load `load`'s point is not a node, or its patch has no element (a mesh not made by
     /// [`ground_mesh`] for it).
     NotOnMesh { load: usize },
+    /// Receiver `receiver` lies off the mesh (a mesh not made by [`ground_mesh`] for it).
+    ReceiverOffMesh { receiver: usize },
     /// Loads `first` and `second` share a node that carries a traction of one of them: it would
     /// act on the other's elements too.
     Touching { first: usize, second: usize },
@@ -330,6 +332,16 @@ pub fn window(mesh: &SurfaceMesh, patterns: &[LoadPattern], at: &Located, cp: f6
     shortest / cp
 }
 
+/// The steps of a window (s) at step `dt`: the last step it holds whole.
+pub fn window_steps(window: f64, dt: f64) -> usize {
+    (window / dt + 1e-9).floor() as usize
+}
+
+/// The steps a run of `duration` (s) takes at step `dt`, at least one (as f64, for budgets).
+pub fn steps_for(duration: f64, dt: f64) -> f64 {
+    (duration / dt - 1e-9).ceil().max(1.0)
+}
+
 /// A half-space problem ready to march: the mesh, the loads' patterns and histories, the
 /// receivers located on it.
 pub struct Ground {
@@ -352,7 +364,8 @@ impl Ground {
         let patterns = load_patterns(&mesh, &loads)?;
         let receivers = receivers
             .iter()
-            .map(|&r| locate(&mesh, r).ok_or(GroundError::NotOnMesh { load: usize::MAX }))
+            .enumerate()
+            .map(|(i, &r)| locate(&mesh, r).ok_or(GroundError::ReceiverOffMesh { receiver: i }))
             .collect::<Result<Vec<_>, _>>()?;
         Ok(Ground {
             mesh,
