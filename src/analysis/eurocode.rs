@@ -237,6 +237,7 @@ impl CheckedStructure for Deck<'_> {
             solver: check.solver,
             modal_cutoff: check.modal_cutoff,
             points: check.points.clone(),
+            receivers: Vec::new(),
         };
         log("eurocode: preparing the structure path");
         let prepared = Prepared::new(

@@ -17,8 +17,8 @@ use super::modal::{Assembled, DampingFit, ModalSolution};
 use super::passage::{Passage, Prepared, SoilModel, Solver, transmitted_load};
 use super::receptance::SoilSize;
 use super::results::{
-    ContactLaw, ErrorPart, FootingReduction, OctaveBands, PassageRecord, PassageResult, PassageSoil, PassageSpeed,
-    PeakError,
+    ContactLaw, ErrorPart, FootingReduction, GroundMotion, GroundTrace, OctaveBands, PassageRecord, PassageResult,
+    PassageSoil, PassageSpeed, PeakError,
 };
 
 /// The band of the one-third octave spectra, Hz.
@@ -65,6 +65,9 @@ struct Passages<'p, 'a> {
     offsets: Vec<f64>,
     midspan: f64,
     sleeper: f64,
+    /// The ground receivers, and the highest frequency the soil's mesh resolves (Hz).
+    receivers: &'p [crate::case::Receiver],
+    ground_resolved_hz: f64,
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -123,6 +126,11 @@ pub(super) fn passage_analysis(
         offsets: prepared.vehicle.axles.iter().map(|x| x.offset).collect(),
         midspan: a.bridge.model_x(a.bridge.span / 2.0),
         sleeper: case.track.sleeper.spacing,
+        receivers: &options.receivers,
+        ground_resolved_hz: case.soil.as_ref().map_or(f64::NAN, |soil| {
+            crate::case::derived::rayleigh_speed(soil.cs, soil.cp)
+                / (super::plan::ELEMENTS_PER_WAVELENGTH * soil.element_size)
+        }),
     };
     let mut results = Vec::new();
     // The governing speed: the largest band-limited acceleration at the first point.
@@ -194,6 +202,12 @@ fn prepare_on_soil<'a>(
     log("passage: the boundary elements of the soil (assembled once per case, shared by its analyses)");
     let mut coupling =
         crate::foundation::soil::couple_cached(cache, &a_soil.bridge, &a_soil.system.dofs, block, options.dt)?;
+    let receivers: Vec<[f64; 2]> = options
+        .receivers
+        .iter()
+        .map(|r| [a_soil.bridge.model_x(r.x), r.y])
+        .collect();
+    coupling.set_receivers(&receivers)?;
     let boundary_elements = SoilSize {
         elements: coupling.mesh.elements.len(),
         nodes: coupling.mesh.nodes.len(),
@@ -341,9 +355,58 @@ fn passage_at(s: &Passages<'_, '_>, v: f64, log: &mut dyn FnMut(&str)) -> Result
         octave: octave_bands,
         lost_contact_steps: h.lost_steps,
         first_loss_s: h.first_loss,
+        ground: soil_run
+            .as_ref()
+            .zip(s.on_soil)
+            .filter(|_| !s.receivers.is_empty())
+            .map(|(r, p)| ground_motion(r, s.receivers, p.dt, s.ground_resolved_hz)),
         soil: soil_run.as_ref().zip(s.on_soil).map(|(r, p)| record(r, p.dt)),
         soil_reduced_peaks: reduced_run.map(|r| r.peaks),
     })
+}
+
+/// The ground receivers' motion in the passage on the soil `run` (time step `dt`, s): their
+/// displacements, velocities by central differences, peaks, and the one-third octave bands of
+/// the velocity that the record resolves (a band at least 1/T wide, T the record's length) and
+/// whose upper edge the soil's mesh resolves (`resolved_hz`).
+fn ground_motion(run: &Passage, receivers: &[crate::case::Receiver], dt: f64, resolved_hz: f64) -> GroundMotion {
+    let [lo, hi] = OCTAVE_RANGE;
+    let bands = crate::signal::octave::bands(lo, hi);
+    let kept = bands.iter().take_while(|b| b.upper <= resolved_hz).count();
+    // From the first band the record resolves on: every band from it holds a DFT bin (its width
+    // 0.23·f_c is at least the record's resolution 1/T).
+    let record = run.history.ground.first().map_or(0, |h| h[0].len()) as f64 * dt;
+    let first = bands[..kept]
+        .iter()
+        .position(|b| (b.upper - b.lower) * record >= 1.0)
+        .unwrap_or(kept);
+    let traces = receivers
+        .iter()
+        .zip(&run.history.ground)
+        .map(|(r, h)| {
+            let displacement: Vec<[f64; 3]> = (0..h[0].len()).map(|n| [h[0][n], h[1][n], h[2][n]]).collect();
+            let velocity = crate::bem::ground::velocities(&displacement, dt);
+            let peak = |k: usize| velocity.iter().fold(0.0f64, |m, v| m.max(v[k].abs()));
+            let octave = |k: usize| {
+                let v: Vec<f64> = velocity.iter().map(|v| v[k]).collect();
+                third_octave(&v, dt, lo, hi).rms[first..kept].to_vec()
+            };
+            GroundTrace {
+                name: r.name.clone(),
+                x_m: r.x,
+                y_m: r.y,
+                peak_velocity_m_s: [peak(0), peak(1), peak(2)],
+                octave_velocity_m_s: [octave(0), octave(1), octave(2)],
+                displacement_m: displacement,
+                velocity_m_s: velocity,
+            }
+        })
+        .collect();
+    GroundMotion {
+        centre_hz: bands[first..kept].iter().map(|b| b.centre).collect(),
+        resolved_hz,
+        receivers: traces,
+    }
 }
 
 /// The error of a value computed at dt from the value at dt/2, for a scheme of order 2: the

@@ -521,6 +521,8 @@ pub struct PassageOptions {
     /// Hz
     pub modal_cutoff: f64,
     pub points: Vec<Point>,
+    /// Ground receivers (a passage on the soil's boundary elements; none elsewhere).
+    pub receivers: Vec<Receiver>,
 }
 
 /// One analysis to run.

@@ -20,6 +20,14 @@ pub trait Foundation: Send {
     fn advance(&mut self, u: &Col<f64>);
     /// Puts the soil at rest under the static displacements `u`, held since forever.
     fn hold(&mut self, u: &Col<f64>);
+    /// Number of points on the ground whose motion [`Foundation::ground`] gives (0 where the
+    /// foundation has no ground surface of its own, as the soil reduced to the footings).
+    fn ground_count(&self) -> usize {
+        0
+    }
+    /// The displacement (m, x y z in model axes, z up) of each ground point after the last step
+    /// (or at rest after [`Foundation::hold`]), into `out` (`ground_count` entries).
+    fn ground(&self, _out: &mut [[f64; 3]]) {}
 }
 
 /// Why a foundation could not be made.
@@ -43,6 +51,8 @@ pub enum FoundationError {
     NotSettled { steps: usize, off: f64, tolerance: f64 },
     /// `layout = lattice`, and no uniform lattice fits the footprints (why).
     NoLattice(String),
+    /// A ground receiver (x, y, m) is not on the soil's mesh.
+    OffTheMesh { x: f64, y: f64 },
 }
 
 impl fmt::Display for FoundationError {
@@ -67,6 +77,10 @@ impl fmt::Display for FoundationError {
                 f,
                 "the soil cannot be meshed as a lattice: {why}; write `layout = fitted`"
             ),
+            Self::OffTheMesh { x, y } => write!(
+                f,
+                "the ground receiver at ({x:.3}, {y:.3}) m is off the soil's mesh: enlarge the soil mesh's `extent`"
+            ),
         }
     }
 }
@@ -85,6 +99,7 @@ mod tests {
             FoundationError::FixedBases,
             FoundationError::FixedBaseNode,
             FoundationError::NodeUnderNoFooting { x: 1.0, y: -2.5 },
+            FoundationError::OffTheMesh { x: 1.0, y: 20.0 },
             FoundationError::TooFewBaseNodes,
             FoundationError::OtherDofs,
             FoundationError::NotSettled {

@@ -48,6 +48,9 @@ pub struct SoilCoupling {
     work: Vec<f64>,
     /// The marching's static limit, once asked for ([`SoilCoupling::static_stiffness`]).
     limit: Option<crate::bem::coupling::StaticLimit>,
+    /// The ground receivers: the element holding each and its interpolation weights
+    /// ([`SoilCoupling::set_receivers`]).
+    receivers: Vec<crate::bem::ground::Located>,
 }
 
 /// The coupled time step for an analysis step `dt` (s): dt divided into the fewest equal parts not
@@ -268,6 +271,7 @@ fn coupling_of(
         work: previous.clone(),
         previous,
         limit: None,
+        receivers: Vec::new(),
         beta: soil.cp * dt / soil.element_size,
         mesh,
         interface,
@@ -384,6 +388,17 @@ impl SoilCoupling {
         }
     }
 
+    /// Places ground receivers at the surface points `points` ((x, y), m, model axes), whose
+    /// displacements [`Foundation::ground`](super::Foundation::ground) then interpolates from the
+    /// BEM nodes of the element holding each. A point off the mesh is refused (its x and y).
+    pub fn set_receivers(&mut self, points: &[[f64; 2]]) -> Result<(), FoundationError> {
+        self.receivers = points
+            .iter()
+            .map(|&[x, y]| crate::bem::ground::locate(&self.mesh, [x, y]).ok_or(FoundationError::OffTheMesh { x, y }))
+            .collect::<Result<_, _>>()?;
+        Ok(())
+    }
+
     /// Memory of the stored lags, bytes.
     pub fn lag_bytes(&self) -> usize {
         8 * self.interface.stored_entries()
@@ -409,6 +424,22 @@ impl super::Foundation for SoilCoupling {
         if let Some(limit) = &self.limit {
             let force = self.interface.hold(limit, &self.work);
             self.previous.copy_from_slice(force);
+        }
+    }
+
+    fn ground_count(&self) -> usize {
+        self.receivers.len()
+    }
+
+    fn ground(&self, out: &mut [[f64; 3]]) {
+        let (u, _) = self.interface.state();
+        for (o, at) in out.iter_mut().zip(&self.receivers) {
+            *o = [0.0; 3];
+            for (&node, w) in self.mesh.elements[at.element].iter().zip(at.weights) {
+                for (i, oi) in o.iter_mut().enumerate() {
+                    *oi += w * u[3 * node + i];
+                }
+            }
         }
     }
 }

@@ -191,6 +191,10 @@ pub struct History {
     pub axle_forces: Vec<Vec<f64>>,
     /// The recorded vehicle coordinates' displacements, m (or rad).
     pub vehicle: Vec<Vec<f64>>,
+    /// Per ground receiver of the structure ([`Structure::ground`]): u_x, u_y, u_z (m, z up).
+    pub ground: Vec<[Vec<f64>; 3]>,
+    /// The receivers' displacements of the sample being recorded (scratch).
+    ground_now: Vec<[f64; 3]>,
     /// Steps in which some wheel lost contact (Hertz) or pulled on the rail (linear law).
     pub lost_steps: usize,
     /// The first time that happened, s.
@@ -487,6 +491,8 @@ pub fn run<S: Structure>(
     let scale = vehicle.axles.iter().fold(0.0f64, |m, a| m.max(a.static_load / 2.0));
 
     let mut history = History::with_capacity(structure.output_count(), axles, setup.record.len(), setup.steps + 1);
+    history.ground = vec![std::array::from_fn(|_| Vec::with_capacity(setup.steps + 1)); structure.ground_count()];
+    history.ground_now = vec![[0.0; 3]; structure.ground_count()];
     let record = |history: &mut History, state: &S::State, vstate: &VehicleState, f: &[f64], t: f64| {
         history.record(structure, state, vstate, f, t, &setup.record);
     };
@@ -612,6 +618,14 @@ impl History {
         }
         for (h, &c) in self.vehicle.iter_mut().zip(coordinates) {
             h.push(vstate.z[c]);
+        }
+        if !self.ground.is_empty() {
+            structure.ground(state, &mut self.ground_now);
+            for (h, u) in self.ground.iter_mut().zip(&self.ground_now) {
+                for (hi, &ui) in h.iter_mut().zip(u) {
+                    hi.push(ui);
+                }
+            }
         }
     }
 }

@@ -54,6 +54,12 @@ pub trait Structure: Sync {
     fn rail_displacement(&self, state: &Self::State, r: usize) -> f64;
     /// Kinetic plus strain energy, J (None where not available).
     fn energy(&self, state: &Self::State) -> Option<f64>;
+    /// Number of ground receivers (none without the soil's own surface).
+    fn ground_count(&self) -> usize {
+        0
+    }
+    /// The displacement (m, x y z, z up) of each ground receiver now, into `out`.
+    fn ground(&self, _state: &Self::State, _out: &mut [[f64; 3]]) {}
 }
 
 use crate::foundation::Foundation;
@@ -371,6 +377,18 @@ impl Structure for FullStructure<'_> {
         sparse_mul(self.k, slice(&s.u), &mut w);
         let strain: f64 = w.iter().zip(slice(&s.u)).map(|(a, b)| a * b).sum();
         Some(0.5 * (kinetic + strain))
+    }
+
+    fn ground_count(&self) -> usize {
+        self.soil
+            .as_ref()
+            .map_or(0, |side| side.foundation.lock().expect("the soil").ground_count())
+    }
+
+    fn ground(&self, _state: &FullState, out: &mut [[f64; 3]]) {
+        if let Some(side) = &self.soil {
+            side.foundation.lock().expect("the soil").ground(out);
+        }
     }
 }
 
@@ -764,34 +782,4 @@ impl Structure for ModalStructure {
 }
 
 #[cfg(test)]
-mod effective_tests {
-    use super::*;
-
-    /// The LU branch solves an unsymmetric system that needs pivoting, and the Cholesky branch a
-    /// symmetric one: residuals at round-off.
-    #[test]
-    fn effective_solves_both_kinds() {
-        let n = 7;
-        let a = Mat::<f64>::from_fn(n, n, |i, j| {
-            let x = ((i * 7 + j * 3) % 11) as f64 - 5.0;
-            if i == j { x * 0.01 } else { x }
-        });
-        let b = Mat::<f64>::from_fn(n, 2, |i, j| (i + 2 * j) as f64 - 3.0);
-        let residual = |m: &Mat<f64>, symmetric: bool| {
-            let mut scratch = vec![0.0; n];
-            let mut x = b.clone();
-            Effective::new(m.clone(), symmetric)
-                .unwrap()
-                .solve(x.as_mut(), &mut scratch);
-            let r = m * &x - &b;
-            r.col_iter()
-                .flat_map(|c| c.iter().copied())
-                .fold(0.0f64, |w, v| w.max(v.abs()))
-        };
-        let lu = residual(&a, false);
-        assert!(lu < 1e-10, "LU residual {lu}");
-        let spd = a.transpose() * &a + Mat::<f64>::identity(n, n);
-        let ch = residual(&spd, true);
-        assert!(ch < 1e-9, "Cholesky residual {ch}");
-    }
-}
+mod effective_tests;

@@ -216,3 +216,63 @@ fn soil_probe() {
         }
     }
 }
+
+/// Ground receivers in a passage on the soil's boundary elements (`SoilCoupling::set_receivers`,
+/// `Structure::ground`): on the small bridge (3 m soil elements, 1 m of free surface) with its
+/// one-car train as moving forces on the centreline, two receivers mirrored across the track
+/// axis move alike (u_z equal, u_y opposite: the bridge, the track and the loads are symmetric
+/// about it) to 1e-5 of the largest motion: the lag integrals are adaptive quadratures to a
+/// relative 1e-6 (`bem::marching::default_rule`), which mirrored node pairs meet only to that
+/// level (1e-7 is seen, not growing over the record); and a receiver off the mesh is refused.
+#[test]
+fn ground_receivers_mirrored_across_the_track_move_alike() {
+    let text = std::fs::read_to_string(format!("{}/tests/golden/small-soil.hst", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let case = crate::case::load(&format!(
+        "{text}\nanalysis passage {{ speeds = [80 m/s]  soil = on }}\n"
+    ))
+    .unwrap()
+    .case;
+    let (a, modes, fit) = modal_setup(&case).unwrap();
+    let a_soil = super::super::modal::assemble_case(
+        &case,
+        crate::bridge::model::Parts {
+            soil: true,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let train = crate::train::build(case.train.as_ref().unwrap()).unwrap();
+    let mut options = case_options(&case, false).unwrap();
+    options.free_vibration = 0.02;
+    options.model = VehicleModel::Force;
+    let soil = case.soil.as_ref().unwrap();
+    let mut coupling = crate::foundation::soil::couple(&a_soil.bridge, &a_soil.system.dofs, soil, options.dt).unwrap();
+    let x = a_soil.bridge.model_x(-1.0);
+    assert_eq!(
+        coupling.set_receivers(&[[x, 30.0]]),
+        Err(crate::foundation::FoundationError::OffTheMesh { x, y: 30.0 })
+    );
+    coupling.set_receivers(&[[x, 4.5], [x, -4.5]]).unwrap();
+    let p = Prepared::new_on_soil(
+        &a_soil,
+        &modes,
+        &fit,
+        &train,
+        &options,
+        SoilModel::BoundaryElements(coupling),
+        Solver::Full,
+    )
+    .unwrap();
+    let _ = a;
+    let run = p.run(80.0, None).unwrap();
+    let g = &run.history.ground;
+    assert_eq!(g.len(), 2);
+    assert_eq!(g[0][2].len(), run.history.time.len());
+    let largest = g[0][2].iter().fold(0.0f64, |m, u| m.max(u.abs()));
+    assert!(largest > 0.0, "the ground moves");
+    let apart =
+        |k: usize, sign: f64| (g[0][k].iter().zip(&g[1][k])).fold(0.0f64, |m, (a, b)| m.max((a - sign * b).abs()));
+    let (uz, uy) = (apart(2, 1.0), apart(1, -1.0));
+    assert!(uz <= 1e-5 * largest, "u_z mirrored: {uz:.3e} of {largest:.3e}");
+    assert!(uy <= 1e-5 * largest, "u_y mirrored: {uy:.3e} of {largest:.3e}");
+}

@@ -39,6 +39,7 @@ pub fn plan_deck(case: &mut Case, spans: &Spans, limits: &Limits) -> Plan {
     }
     let model_memory = dofs * MEMORY_PER_ESTIMATED_DOF;
     soil_rules(case, spans, limits, &mut plan);
+    ground_receivers(case, &mut plan);
     let deck = DeckSize {
         dofs,
         model_memory,

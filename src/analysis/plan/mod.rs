@@ -56,7 +56,7 @@ pub use beam::plan_beam;
 use deck::set_dt;
 pub use deck::{model_size, plan_deck, plan_deck_band};
 pub use soil::ELEMENTS_PER_WAVELENGTH;
-use soil::{soil_rules, soil_storage};
+use soil::{ground_receivers, soil_rules, soil_storage};
 use steps::{Model, resolve_stepping, stepping};
 
 /// Steps a period of the band's upper frequency.

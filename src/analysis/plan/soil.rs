@@ -91,6 +91,79 @@ pub(super) fn soil_rules(case: &mut Case, spans: &Spans, limits: &Limits, plan: 
     }
 }
 
+/// The ground receivers of the passages: the boundary elements march the ground, so a passage
+/// with receivers needs them (`soil` on or both, the full path; the modal path's soil is reduced
+/// to the footings' rigid motions and has no ground), and each receiver must lie on the soil's
+/// mesh, the footprints' box grown by the mesh's `extent`. A receiver beyond it is refused with
+/// the extent that would hold it (the mesh is not grown: its storage grows like the fifth power
+/// of its size).
+pub(super) fn ground_receivers(case: &Case, plan: &mut Plan) {
+    let footprints = crate::bridge::model::footprints(&case.bridge);
+    let lo = |k: usize| {
+        footprints
+            .iter()
+            .map(|f| [f.0, f.1][k][0])
+            .fold(f64::INFINITY, f64::min)
+    };
+    let hi = |k: usize| {
+        footprints
+            .iter()
+            .map(|f| [f.0, f.1][k][1])
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    for (index, analysis) in case.analyses.iter().enumerate() {
+        let Analysis::Passage { options, .. } = analysis else {
+            continue;
+        };
+        if options.receivers.is_empty() {
+            continue;
+        }
+        let mut refuse = |message: String, label: &str, help: String| {
+            plan.refusals.push(Refusal::resolution(
+                Place::Analysis(index),
+                "receivers",
+                message,
+                label,
+                help,
+            ));
+        };
+        if options.soil == crate::case::SoilSetting::Off {
+            refuse(
+                "ground receivers need the soil, and this passage stands on the fixed base".into(),
+                "no ground here",
+                "write `soil = on` (or `both`), with a `soil` block".into(),
+            );
+            continue;
+        }
+        if options.solver == SolverChoice::Modal {
+            refuse(
+                "ground receivers need the soil's boundary elements, and the modal path runs on the soil reduced to the footings' rigid motions".into(),
+                "no ground on the modal path",
+                "write `solver = full` (the boundary elements march with the structure)".into(),
+            );
+            continue;
+        }
+        let Some(soil) = &case.soil else { continue };
+        for rec in &options.receivers {
+            let x = rec.x + case.bridge.overhang;
+            let beyond = (lo(0) - x).max(x - hi(0)).max(lo(1) - rec.y).max(rec.y - hi(1));
+            if beyond > soil.extent + 1e-9 {
+                refuse(
+                    format!(
+                        "receiver `{}` (x = {} m, y = {} m) is {:.2} m beyond the footings' footprints, off the soil's mesh, which reaches {} m beyond them (`extent`)",
+                        rec.name, rec.x, rec.y, beyond, soil.extent
+                    ),
+                    "off the soil's mesh",
+                    format!(
+                        "write `extent = {} m` or more in `soil.mesh` (the soil's storage grows with it), or move the receiver closer",
+                        (beyond * 2.0).ceil() / 2.0
+                    ),
+                );
+            }
+        }
+    }
+}
+
 /// Peak memory of a run on the soil beyond the model, over its lag matrices' bytes: while they
 /// are assembled each collocation row is built and copied once (`bem::marching::assemble_lags`).
 /// BENCHMARKS.md measured peaks of 1.8 to 3.3 times the lag matrices with the model (1.4 GB)

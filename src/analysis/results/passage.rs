@@ -122,6 +122,40 @@ pub struct PassageSpeed {
     /// Per point, the peaks of the check on the soil by the reduced path (the full path on the
     /// boundary elements runs it beside).
     pub soil_reduced_peaks: Option<Vec<Peaks>>,
+    /// The ground receivers' motion in the passage on the soil (none without receivers).
+    pub ground: Option<GroundMotion>,
+}
+
+/// The ground receivers of a passage on the soil's boundary elements, at the soil run's samples
+/// (`PassageSpeed::soil`'s `time_s`).
+#[derive(Clone, Debug, Serialize)]
+pub struct GroundMotion {
+    /// The one-third octave bands' centres, Hz: those at least as wide as the record's frequency
+    /// resolution 1/T, whose upper edge the soil's elements resolve (`resolved_hz`).
+    pub centre_hz: Vec<f64>,
+    /// The highest frequency the soil's mesh resolves, Hz: its Rayleigh wave spans
+    /// `plan::ELEMENTS_PER_WAVELENGTH` elements there.
+    pub resolved_hz: f64,
+    pub receivers: Vec<GroundTrace>,
+}
+
+/// One ground receiver's motion.
+#[derive(Clone, Debug, Serialize)]
+pub struct GroundTrace {
+    pub name: String,
+    /// Along the track from the first bearing line and across from the centreline, m.
+    pub x_m: f64,
+    pub y_m: f64,
+    /// [u_x, u_y, u_z] per sample, m (z up), the static settlement under the bridge and the
+    /// standing train included.
+    pub displacement_m: Vec<[f64; 3]>,
+    /// [v_x, v_y, v_z] per sample, m/s (central differences; zero at rest at t = 0).
+    pub velocity_m_s: Vec<[f64; 3]>,
+    /// Largest |v_x|, |v_y|, |v_z|, m/s.
+    pub peak_velocity_m_s: [f64; 3],
+    /// One-third octave band RMS (over the record) of v_x, v_y, v_z, m/s, per band of
+    /// `GroundMotion::centre_hz`.
+    pub octave_velocity_m_s: [Vec<f64>; 3],
 }
 
 /// How the soil of a passage was reduced to the footings' rigid motions.
@@ -381,6 +415,7 @@ mod tests {
                 first_loss_s: None,
                 soil: Some(record(0.8)),
                 soil_reduced_peaks: Some(vec![peaks(0.81)]),
+                ground: None,
             }],
             governing_error: Some(PeakError {
                 speed_m_s: 80.0,

@@ -56,6 +56,7 @@ struct Block<'r, 'a> {
     r: &'r Reader<'a>,
     kind: &'r Ident,
     points: &'r Defined<Point>,
+    receivers: &'r Defined<Receiver>,
     g: Geometry,
     has: Has,
     have_train: bool,
@@ -67,6 +68,7 @@ pub(super) fn resolve_analyses(
     ctx: &mut Ctx,
     top: &Reader,
     points: &Defined<Point>,
+    receivers: &Defined<Receiver>,
     g: Geometry,
     train: Option<&TrainSpec>,
     has: Has,
@@ -81,6 +83,7 @@ pub(super) fn resolve_analyses(
             r: &r,
             kind: &kind,
             points,
+            receivers,
             g,
             has,
             have_train,
@@ -118,11 +121,15 @@ pub(super) fn resolve_analyses(
                 soil: b.soil(ctx),
                 points: b.point_list(ctx),
             },
-            "passage" => Analysis::Passage {
-                label,
-                speeds: r.quantity_list(ctx, "speeds").unwrap_or_default(),
-                options: b.passage_options(ctx),
-            },
+            "passage" => {
+                let mut options = b.passage_options(ctx);
+                options.receivers = b.receiver_list(ctx);
+                Analysis::Passage {
+                    label,
+                    speeds: r.quantity_list(ctx, "speeds").unwrap_or_default(),
+                    options,
+                }
+            }
             "eurocode" => b.eurocode(ctx, label),
             // Refused beside a bridge (`ground::refuse_ground_items`).
             "ground" => continue,
@@ -368,7 +375,26 @@ impl Block<'_, '_> {
             },
             modal_cutoff: r.quantity(ctx, "modal_cutoff"),
             points: self.point_list(ctx),
+            receivers: Vec::new(),
         }
+    }
+
+    /// A passage's ground receivers (`receivers`, by name): none unless listed.
+    fn receiver_list(&self, ctx: &mut Ctx) -> Vec<Receiver> {
+        let Some(refs) = self.r.ref_list(ctx, "receivers") else {
+            return Vec::new();
+        };
+        refs.iter()
+            .filter_map(|(name, span)| {
+                self.receivers.get(
+                    ctx,
+                    RefKind::Receiver,
+                    name,
+                    span,
+                    &format!("define it with `receiver {name} {{ x = …  y = … }}`: a point on the soil"),
+                )
+            })
+            .collect()
     }
 
     /// An `analysis eurocode` (EN 1990 A2 and EN 1991-2 dynamic check) named `label`.

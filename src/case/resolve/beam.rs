@@ -86,7 +86,7 @@ pub(super) fn resolve_beam_case(ctx: &mut Ctx, top: &Reader, r: &Reader, file: &
         unevenness: false,
         beam: true,
     };
-    let analyses = resolve_analyses(ctx, top, &points, geometry, train.as_ref(), has);
+    let analyses = resolve_analyses(ctx, top, &points, &Defined::new(), geometry, train.as_ref(), has);
     BeamCase {
         title,
         beam,

@@ -21,11 +21,25 @@ pub(super) fn is_ground_case(top: &Reader) -> bool {
     (has("load") || ground_analysis) && !has("bridge") && !has("beam")
 }
 
-/// In a case with a bridge or a beam: refuses its `load`s, `receiver`s and `analysis ground`.
+/// In a case with a bridge or a beam: refuses its `load`s and `analysis ground`, and on a beam
+/// (which has no soil) its `receiver`s; a bridge's passages write its receivers' ground motion.
 pub(super) fn refuse_ground_items(ctx: &mut Ctx, top: &Reader) {
+    let beam = top.blocks.iter().any(|b| b.kind.name == "beam");
     for b in &top.blocks {
         let ground_analysis = b.kind.name == "analysis" && b.name.as_ref().is_some_and(|n| n.name == "ground");
-        if b.kind.name == "load" || b.kind.name == "receiver" || ground_analysis {
+        if b.kind.name == "receiver" && beam {
+            ctx.error(
+                Diagnostic::new(
+                    Kind::Conflict,
+                    "a `receiver` is a point on the soil, and a `beam` stands on rigid supports",
+                    b.kind.span.clone(),
+                    "no ground under a beam",
+                )
+                .with_help(
+                    "describe the bridge with `bridge { … }` and a `soil` block for ground receivers, or remove it",
+                ),
+            );
+        } else if b.kind.name == "load" || ground_analysis {
             let what = if ground_analysis {
                 "analysis ground".to_string()
             } else {
@@ -42,6 +56,22 @@ pub(super) fn refuse_ground_items(ctx: &mut Ctx, top: &Reader) {
             );
         }
     }
+}
+
+/// The `receiver` blocks of a case, in order and by name.
+pub(super) fn receivers(ctx: &mut Ctx, top: &Reader) -> (Vec<Receiver>, Defined<Receiver>) {
+    let mut defined = Defined::new();
+    let mut receivers = Vec::new();
+    for (name, r) in top.named_blocks(ctx, "receiver") {
+        let receiver = Receiver {
+            name: name.name.clone(),
+            x: r.quantity(ctx, "x"),
+            y: r.quantity(ctx, "y"),
+        };
+        receivers.push(receiver.clone());
+        defined.insert(name.name.clone(), receiver, name.span.clone());
+    }
+    (receivers, defined)
 }
 
 pub(super) fn resolve_ground_case(ctx: &mut Ctx, top: &Reader, title: String) -> GroundCase {
@@ -94,17 +124,7 @@ pub(super) fn resolve_ground_case(ctx: &mut Ctx, top: &Reader, title: String) ->
         .into_iter()
         .map(|(name, r)| resolve_load(ctx, &r, name.name.clone()))
         .collect();
-    let mut defined = Defined::new();
-    let mut receivers = Vec::new();
-    for (name, r) in top.named_blocks(ctx, "receiver") {
-        let receiver = Receiver {
-            name: name.name.clone(),
-            x: r.quantity(ctx, "x"),
-            y: r.quantity(ctx, "y"),
-        };
-        receivers.push(receiver.clone());
-        defined.insert(name.name.clone(), receiver, name.span.clone());
-    }
+    let (receivers, defined) = receivers(ctx, top);
     let mut analyses = Vec::new();
     let mut labels: HashMap<String, _> = HashMap::new();
     for (kind, r) in top.named_blocks(ctx, "analysis") {

@@ -308,10 +308,13 @@ pub fn resolve_any(file: &File) -> Result<Loaded, Vec<Diagnostic>> {
         span: bridge.span,
         rail_spacing: track.rail_spacing(),
     };
+    // Ground receivers, for the passages on the soil.
+    let (_, receivers) = ground::receivers(&mut ctx, &top);
     let analyses = resolve_analyses(
         &mut ctx,
         &top,
         &points,
+        &receivers,
         geometry,
         train.as_ref(),
         Has {

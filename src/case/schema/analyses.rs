@@ -219,6 +219,13 @@ pub static PASSAGE: BlockSchema = analysis(
         SOLVER_FULL,
         MODAL_CUTOFF,
         POINTS,
+        f(
+            "receivers",
+            RefList(RefKind::Receiver),
+            Derived("none"),
+            Any,
+            "Ground receivers (`receiver` blocks, x along the track from the first bearing line, y across from the centreline): points on the soil's surface whose displacement and velocity histories and one-third octave velocity spectra the passage on the soil writes (`LABEL_<speed>_ground.csv`, `LABEL_<speed>_ground_octave.csv`, `LABEL_<speed>_ground_vz.svg`). They need `soil = on` or `both` and `solver = full` (the boundary elements march the ground), and must lie on the soil's mesh: the footprints' box grown by the mesh's `extent`.",
+        ),
     ],
 );
 

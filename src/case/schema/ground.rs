@@ -92,7 +92,7 @@ pub static RECEIVER: BlockSchema = block(
     NameRule::Required,
     false,
     true,
-    "A point on the surface of the half-space whose displacement and velocity `analysis ground` writes; the soil's mesh is grown to cover it.",
+    "A point on the surface of the half-space. In a half-space case, `analysis ground` writes its displacement and velocity, and the soil's mesh is grown to cover it. In a bridge's case, a `passage` on the soil lists it in `receivers` and writes its ground motion; x is along the track from the first bearing line, y across from the centreline, and the point must lie on the soil's mesh (the footprints' box grown by `extent`).",
     &[
         f("x", Quantity(Dim::LENGTH), Required, Any, "Position along x."),
         f("y", Quantity(Dim::LENGTH), Si(0.0), Any, "Position along y."),

@@ -114,3 +114,113 @@ pub(super) fn ground(r: &GroundResult, out: &mut RunOutput) {
         }),
     );
 }
+
+/// A passage's ground receivers on the soil (`PassageSpeed::ground`): their histories (CSV), the
+/// one-third octave bands of their velocity (CSV, RMS in m/s and levels in dB re 1 nm/s, ISO
+/// 1683), the vertical velocities and their bands plotted, and the printed peaks. Returns the
+/// summary entry.
+pub(super) fn passage_ground(
+    g: &crate::analysis::results::GroundMotion,
+    time: &[f64],
+    speed: f64,
+    tag: &str,
+    out: &mut RunOutput,
+) -> serde_json::Value {
+    use crate::signal::octave::{VELOCITY_REFERENCE, level_db};
+    let mut headers = vec!["time_s".to_string()];
+    let mut columns: Vec<Vec<f64>> = vec![time.to_vec()];
+    let mut band_headers = vec!["centre_hz".to_string()];
+    let mut band_columns: Vec<Vec<f64>> = vec![g.centre_hz.clone()];
+    let mut vz = Plot::new(
+        format!("Vertical ground velocity at the receivers, {speed} m/s"),
+        "time (s)",
+        "v_z, up (m/s)",
+    );
+    let mut levels = Plot::new(
+        format!("One-third octave bands of the vertical ground velocity, {speed} m/s"),
+        "frequency (Hz)",
+        "L_v (dB re 1 nm/s)",
+    );
+    levels.x_log = true;
+    let mut entries = serde_json::Map::new();
+    let bands = match (g.centre_hz.first(), g.centre_hz.last()) {
+        (Some(lo), Some(hi)) => format!(
+            "one-third octave bands of {lo:.1} to {hi:.0} Hz (from the first the {:.2} s record resolves, up to {:.0} Hz, where the soil's elements hold {} a Rayleigh wavelength)",
+            time.last().copied().unwrap_or(0.0),
+            g.resolved_hz,
+            crate::analysis::plan::ELEMENTS_PER_WAVELENGTH
+        ),
+        _ => format!(
+            "no one-third octave band: none both resolved by the {:.2} s record and below the soil's {:.0} Hz",
+            time.last().copied().unwrap_or(0.0),
+            g.resolved_hz
+        ),
+    };
+    let _ = writeln!(out.text, "    ground (velocities by central differences; {bands}):");
+    for rec in &g.receivers {
+        for (k, axis) in ["x", "y", "z"].iter().enumerate() {
+            headers.push(format!("{}_u{axis}_m", rec.name));
+            columns.push(rec.displacement_m.iter().map(|u| u[k]).collect());
+        }
+        for (k, axis) in ["x", "y", "z"].iter().enumerate() {
+            headers.push(format!("{}_v{axis}_m_s", rec.name));
+            columns.push(rec.velocity_m_s.iter().map(|v| v[k]).collect());
+        }
+        for (k, axis) in ["x", "y", "z"].iter().enumerate() {
+            band_headers.push(format!("{}_v{axis}_rms_m_s", rec.name));
+            band_columns.push(rec.octave_velocity_m_s[k].clone());
+        }
+        let db: Vec<f64> = rec.octave_velocity_m_s[2]
+            .iter()
+            .map(|&v| level_db(v, VELOCITY_REFERENCE))
+            .collect();
+        band_headers.push(format!("{}_vz_db", rec.name));
+        band_columns.push(db.clone());
+        vz.series.push(Series::line(
+            rec.name.clone(),
+            time.to_vec(),
+            rec.velocity_m_s.iter().map(|v| v[2]).collect(),
+        ));
+        levels
+            .series
+            .push(Series::line(rec.name.clone(), g.centre_hz.clone(), db.clone()));
+        let loudest =
+            (g.centre_hz.iter().zip(&db)).fold(
+                (f64::NAN, f64::NEG_INFINITY),
+                |m, (&f, &l)| if l > m.1 { (f, l) } else { m },
+            );
+        let [px, py, pz] = rec.peak_velocity_m_s;
+        let band = if db.is_empty() {
+            String::new()
+        } else {
+            format!(
+                "; loudest band of v_z {:.1} Hz, {:.1} dB re 1 nm/s",
+                loudest.0, loudest.1
+            )
+        };
+        let _ = writeln!(
+            out.text,
+            "      {:<12} x {} m, y {} m: max |v| x {px:.3e}, y {py:.3e}, z {pz:.3e} m/s{band}",
+            rec.name, rec.x_m, rec.y_m
+        );
+        entries.insert(
+            rec.name.clone(),
+            json!({
+                "x_m": rec.x_m,
+                "y_m": rec.y_m,
+                "peak_velocity_m_s": rec.peak_velocity_m_s,
+                "loudest_band_hz": loudest.0,
+                "loudest_band_db": loudest.1,
+            }),
+        );
+    }
+    let h: Vec<&str> = headers.iter().map(String::as_str).collect();
+    let c: Vec<&[f64]> = columns.iter().map(Vec::as_slice).collect();
+    out.file(format!("{tag}-ground.csv"), csv::table(&h, &c));
+    let h: Vec<&str> = band_headers.iter().map(String::as_str).collect();
+    let c: Vec<&[f64]> = band_columns.iter().map(Vec::as_slice).collect();
+    out.file(format!("{tag}-ground-octave.csv"), csv::table(&h, &c));
+    out.file(format!("{tag}-ground-vz.svg"), svg::render(&vz));
+    out.file(format!("{tag}-ground-octave.svg"), svg::render(&levels));
+    json!({ "resolved_hz": g.resolved_hz, "receivers": entries })
+}

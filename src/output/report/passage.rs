@@ -36,7 +36,11 @@ pub(super) fn passage(r: &PassageResult, out: &mut RunOutput) {
         plots(r, s, &tag, out);
         soil_files(r, s, &tag, out);
         speed_text(r, s, out);
-        speeds.push(speed_summary(r, s));
+        let mut summary = speed_summary(r, s);
+        if let (Some(g), Some(soil)) = (&s.ground, &s.soil) {
+            summary["ground"] = super::ground::passage_ground(g, &soil.time_s, s.speed_m_s, &tag, out);
+        }
+        speeds.push(summary);
     }
     if let Some(e) = &r.governing_error {
         let _ = writeln!(
