@@ -207,6 +207,11 @@ cases! {
     ground_without_receiver => [MissingKey];
     ground_table_mismatch => [Conflict];
     ground_too_many_nodes => [OverBudget];
+    // Ground receivers in a passage on the soil (issue 20, item 4).
+    ground_receiver_off_the_soil_mesh => [UnderResolved];
+    ground_receivers_without_boundary_elements => [Conflict, Conflict];
+    ground_receiver_on_a_beam => [Conflict];
+    ground_receiver_undefined => [UnresolvedReference];
     // What once broke the front end (issue 18).
     /// 65 levels of parentheses: stopped before the recursive-descent grammar.
     too_deep_parentheses => [TooDeep];

@@ -65,9 +65,11 @@ struct Passages<'p, 'a> {
     offsets: Vec<f64>,
     midspan: f64,
     sleeper: f64,
-    /// The ground receivers, and the highest frequency the soil's mesh resolves (Hz).
+    /// The ground receivers, the highest frequency the soil's mesh resolves (Hz), and the mesh's
+    /// x and y ranges in the receivers' axes (m).
     receivers: &'p [crate::case::Receiver],
     ground_resolved_hz: f64,
+    ground_mesh: [[f64; 2]; 2],
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -127,6 +129,7 @@ pub(super) fn passage_analysis(
         midspan: a.bridge.model_x(a.bridge.span / 2.0),
         sleeper: case.track.sleeper.spacing,
         receivers: &options.receivers,
+        ground_mesh: on_soil.as_ref().map_or([[0.0; 2]; 2], |s| s.3),
         ground_resolved_hz: case.soil.as_ref().map_or(f64::NAN, |soil| {
             crate::case::derived::rayleigh_speed(soil.cs, soil.cp)
                 / (super::plan::ELEMENTS_PER_WAVELENGTH * soil.element_size)
@@ -178,11 +181,15 @@ pub(super) fn passage_analysis(
         static_axle_load_max_n: static_loads.fold(0.0, f64::max),
         acceleration_band_hz: prepared.cutoff,
         first_axle_start_m: prepared.start - a.bridge.overhang,
-        soil: on_soil.map(|s| s.2),
+        soil: on_soil.as_ref().map(|s| s.2.clone()),
         speeds: results,
         governing_error,
     })
 }
+
+/// The paths on the soil (`prepare_on_soil`): the full or modal one, the reduced check, the
+/// soil's sizes, and the mesh's x and y ranges in the receivers' axes (m).
+type SoilPaths<'a> = (Prepared<'a>, Option<Prepared<'a>>, PassageSoil, [[f64; 2]; 2]);
 
 /// The passage's paths on the soil: the full path marches the boundary elements; the modal path
 /// runs on the soil reduced to the footings. The full path also runs the reduced one beside it,
@@ -198,7 +205,7 @@ fn prepare_on_soil<'a>(
     options: &PassageOptions,
     cache: &mut crate::foundation::soil::SoilCache,
     log: &mut dyn FnMut(&str),
-) -> Result<(Prepared<'a>, Option<Prepared<'a>>, PassageSoil), AnalysisError> {
+) -> Result<SoilPaths<'a>, AnalysisError> {
     log("passage: the boundary elements of the soil (assembled once per case, shared by its analyses)");
     let mut coupling =
         crate::foundation::soil::couple_cached(cache, &a_soil.bridge, &a_soil.system.dofs, block, options.dt)?;
@@ -208,6 +215,10 @@ fn prepare_on_soil<'a>(
         .map(|r| [a_soil.bridge.model_x(r.x), r.y])
         .collect();
     coupling.set_receivers(&receivers)?;
+    let lines = |l: &[f64]| [l[0], l[l.len() - 1]];
+    let overhang = a_soil.bridge.model_x(0.0);
+    let [x0, x1] = lines(&coupling.mesh.x_lines);
+    let mesh_box = [[x0 - overhang, x1 - overhang], lines(&coupling.mesh.y_lines)];
     let boundary_elements = SoilSize {
         elements: coupling.mesh.elements.len(),
         nodes: coupling.mesh.nodes.len(),
@@ -256,7 +267,7 @@ fn prepare_on_soil<'a>(
         reduction,
         check_solver: reduced_on_soil.as_ref().map(|p| p.solver_name()),
     };
-    Ok((on_soil, reduced_on_soil, info))
+    Ok((on_soil, reduced_on_soil, info, mesh_box))
 }
 
 /// A passage's record at its points, `dt` its time step (s).
@@ -359,7 +370,7 @@ fn passage_at(s: &Passages<'_, '_>, v: f64, log: &mut dyn FnMut(&str)) -> Result
             .as_ref()
             .zip(s.on_soil)
             .filter(|_| !s.receivers.is_empty())
-            .map(|(r, p)| ground_motion(r, s.receivers, p.dt, s.ground_resolved_hz)),
+            .map(|(r, p)| ground_motion(r, s.receivers, p.dt, s.ground_resolved_hz, s.ground_mesh)),
         soil: soil_run.as_ref().zip(s.on_soil).map(|(r, p)| record(r, p.dt)),
         soil_reduced_peaks: reduced_run.map(|r| r.peaks),
     })
@@ -369,7 +380,13 @@ fn passage_at(s: &Passages<'_, '_>, v: f64, log: &mut dyn FnMut(&str)) -> Result
 /// displacements, velocities by central differences, peaks, and the one-third octave bands of
 /// the velocity that the record resolves (a band at least 1/T wide, T the record's length) and
 /// whose upper edge the soil's mesh resolves (`resolved_hz`).
-fn ground_motion(run: &Passage, receivers: &[crate::case::Receiver], dt: f64, resolved_hz: f64) -> GroundMotion {
+fn ground_motion(
+    run: &Passage,
+    receivers: &[crate::case::Receiver],
+    dt: f64,
+    resolved_hz: f64,
+    mesh: [[f64; 2]; 2],
+) -> GroundMotion {
     let [lo, hi] = OCTAVE_RANGE;
     let bands = crate::signal::octave::bands(lo, hi);
     let kept = bands.iter().take_while(|b| b.upper <= resolved_hz).count();
@@ -396,6 +413,10 @@ fn ground_motion(run: &Passage, receivers: &[crate::case::Receiver], dt: f64, re
                 x_m: r.x,
                 y_m: r.y,
                 peak_velocity_m_s: [peak(0), peak(1), peak(2)],
+                edge_margin_m: (r.x - mesh[0][0])
+                    .min(mesh[0][1] - r.x)
+                    .min(r.y - mesh[1][0])
+                    .min(mesh[1][1] - r.y),
                 octave_velocity_m_s: [octave(0), octave(1), octave(2)],
                 displacement_m: displacement,
                 velocity_m_s: velocity,

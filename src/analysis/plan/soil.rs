@@ -91,10 +91,8 @@ pub(super) fn soil_rules(case: &mut Case, spans: &Spans, limits: &Limits, plan: 
     }
 }
 
-/// The ground receivers of the passages: the boundary elements march the ground, so a passage
-/// with receivers needs them (`soil` on or both, the full path; the modal path's soil is reduced
-/// to the footings' rigid motions and has no ground), and each receiver must lie on the soil's
-/// mesh, the footprints' box grown by the mesh's `extent`. A receiver beyond it is refused with
+/// The ground receivers of the passages on the soil's boundary elements: each must lie on the
+/// soil's mesh, the footprints' box grown by the mesh's `extent`. A receiver beyond it is refused with
 /// the extent that would hold it (the mesh is not grown: its storage grows like the fifth power
 /// of its size).
 pub(super) fn ground_receivers(case: &Case, plan: &mut Plan) {
@@ -115,7 +113,9 @@ pub(super) fn ground_receivers(case: &Case, plan: &mut Plan) {
         let Analysis::Passage { options, .. } = analysis else {
             continue;
         };
-        if options.receivers.is_empty() {
+        // Without the soil or on the modal path the receivers are refused where the case is read.
+        let on_ground = options.soil != crate::case::SoilSetting::Off && options.solver == SolverChoice::Full;
+        if options.receivers.is_empty() || !on_ground {
             continue;
         }
         let mut refuse = |message: String, label: &str, help: String| {
@@ -127,22 +127,6 @@ pub(super) fn ground_receivers(case: &Case, plan: &mut Plan) {
                 help,
             ));
         };
-        if options.soil == crate::case::SoilSetting::Off {
-            refuse(
-                "ground receivers need the soil, and this passage stands on the fixed base".into(),
-                "no ground here",
-                "write `soil = on` (or `both`), with a `soil` block".into(),
-            );
-            continue;
-        }
-        if options.solver == SolverChoice::Modal {
-            refuse(
-                "ground receivers need the soil's boundary elements, and the modal path runs on the soil reduced to the footings' rigid motions".into(),
-                "no ground on the modal path",
-                "write `solver = full` (the boundary elements march with the structure)".into(),
-            );
-            continue;
-        }
         let Some(soil) = &case.soil else { continue };
         for rec in &options.receivers {
             let x = rec.x + case.bridge.overhang;

@@ -153,6 +153,10 @@ pub struct GroundTrace {
     pub velocity_m_s: Vec<[f64; 3]>,
     /// Largest |v_x|, |v_y|, |v_z|, m/s.
     pub peak_velocity_m_s: [f64; 3],
+    /// The distance from the receiver to the nearest edge of the soil's mesh, m: the truncation
+    /// of the free surface there is felt at the receiver (README, "Ground vibration beside the
+    /// bridge", measures how much).
+    pub edge_margin_m: f64,
     /// One-third octave band RMS (over the record) of v_x, v_y, v_z, m/s, per band of
     /// `GroundMotion::centre_hz`.
     pub octave_velocity_m_s: [Vec<f64>; 3],

@@ -187,3 +187,89 @@ fn both_storages_march_a_ground_problem_alike() {
         .fold(0.0_f64, f64::max);
     assert!(worst <= 1e-11 * scale, "worst {worst:e} of {scale:e}");
 }
+
+/// A study, not a check (ignored: it prints a table for a person to read): how much a ground
+/// receiver's motion depends on how far the truncated mesh reaches beyond it, for a footing-sized
+/// patch (3 m × 7.95 m, the paper's abutment footing) under a vertical harmonic force on the
+/// paper's soil, 2 m elements on a lattice, receivers 5, 10 and 20 m from the patch's centre
+/// across, marched `HST_SECONDS` (0.6 s) at β = 0.5. Per margin of free surface beyond the
+/// farthest receiver (`HST_MARGINS`, m), the RMS of v_z over the last half of the record at each
+/// receiver and its difference from the widest margin's.
+#[test]
+#[ignore = "a study: prints the ground receivers' dependence on the mesh's reach"]
+fn ground_receivers_against_the_meshs_reach() {
+    let env = |k: &str, d: &str| std::env::var(k).unwrap_or(d.into());
+    let medium = crate::bem::kernels::PAPER_SOIL;
+    let seconds: f64 = env("HST_SECONDS", "0.6").parse().unwrap();
+    let margins: Vec<f64> = env("HST_MARGINS", "1,3,6,10")
+        .split(',')
+        .map(|x| x.trim().parse().unwrap())
+        .collect();
+    let size: f64 = env("HST_SIZE", "2").parse().unwrap();
+    for frequency in env("HST_FREQUENCIES", "5,10,20")
+        .split(',')
+        .map(|f| f.trim().parse::<f64>().unwrap())
+    {
+        let load = SurfaceLoad {
+            shape: LoadShape::Patch {
+                x: [-1.5, 1.5],
+                y: [-3.975, 3.975],
+            },
+            component: 2,
+            force: -100e3,
+            time: TimeFunction::Harmonic { frequency },
+        };
+        let receivers = [[0.0, 5.0], [0.0, 10.0], [0.0, 20.0]];
+        let mut rows: Vec<(f64, Vec<f64>, Vec<Vec<f64>>)> = Vec::new();
+        for &margin in &margins {
+            let mesh = ground_mesh(std::slice::from_ref(&load), &receivers, margin, size, Storage::Lattice).unwrap();
+            let nodes = mesh.nodes.len();
+            let ground = Ground::new(mesh, vec![load.clone()], &receivers).unwrap();
+            let dt = 0.5 * size / medium.cp;
+            let steps = (seconds / dt).ceil() as usize;
+            let t = std::time::Instant::now();
+            let mut m = marching(&ground, medium, dt, 0.0, Storage::Lattice, steps).unwrap();
+            let h = ground.march(&mut m, steps, &mut |_| {});
+            let vz: Vec<Vec<f64>> = h
+                .displacement
+                .iter()
+                .map(|u| velocities(u, dt).iter().map(|v| v[2]).collect())
+                .collect();
+            let rms: Vec<f64> = vz
+                .iter()
+                .map(|v| {
+                    let tail = &v[v.len() / 2..];
+                    (tail.iter().map(|x| x * x).sum::<f64>() / tail.len() as f64).sqrt()
+                })
+                .collect();
+            println!(
+                "{frequency} Hz, margin {margin} m: {nodes} nodes, {steps} steps, {:.1} s; RMS v_z at 5/10/20 m: {:.4e} {:.4e} {:.4e}",
+                t.elapsed().as_secs_f64(),
+                rms[0],
+                rms[1],
+                rms[2]
+            );
+            rows.push((margin, rms, vz));
+        }
+        let (_, widest, wide) = rows.last().unwrap().clone();
+        for (margin, rms, vz) in &rows {
+            let differences: Vec<String> = (0..3)
+                .map(|k| {
+                    let n = vz[k].len().min(wide[k].len());
+                    let tail = n / 2..n;
+                    let diff =
+                        (tail.clone().map(|i| (vz[k][i] - wide[k][i]).powi(2)).sum::<f64>() / tail.len() as f64).sqrt();
+                    format!(
+                        "{:+.1} % (RMS difference {:.1} %)",
+                        100.0 * (rms[k] / widest[k] - 1.0),
+                        100.0 * diff / widest[k]
+                    )
+                })
+                .collect();
+            println!(
+                "  {frequency} Hz, margin {margin} m against the widest: {}",
+                differences.join("; ")
+            );
+        }
+    }
+}

@@ -123,7 +123,7 @@ pub(super) fn resolve_analyses(
             },
             "passage" => {
                 let mut options = b.passage_options(ctx);
-                options.receivers = b.receiver_list(ctx);
+                options.receivers = b.receiver_list(ctx, &options);
                 Analysis::Passage {
                     label,
                     speeds: r.quantity_list(ctx, "speeds").unwrap_or_default(),
@@ -379,11 +379,35 @@ impl Block<'_, '_> {
         }
     }
 
-    /// A passage's ground receivers (`receivers`, by name): none unless listed.
-    fn receiver_list(&self, ctx: &mut Ctx) -> Vec<Receiver> {
+    /// A passage's ground receivers (`receivers`, by name): none unless listed. They need the
+    /// soil's boundary elements: `soil` on or both, and the full path (the modal path's soil is
+    /// reduced to the footings' rigid motions and has no ground).
+    fn receiver_list(&self, ctx: &mut Ctx, options: &PassageOptions) -> Vec<Receiver> {
         let Some(refs) = self.r.ref_list(ctx, "receivers") else {
             return Vec::new();
         };
+        let span = self
+            .r
+            .value("receivers")
+            .map_or(self.r.anchor.clone(), |v| v.span.clone());
+        let conflict = |ctx: &mut Ctx, message: &str, label: &str, help: &str| {
+            ctx.error(Diagnostic::new(Kind::Conflict, message, span.clone(), label).with_help(help));
+        };
+        if options.soil == SoilSetting::Off {
+            conflict(
+                ctx,
+                "ground receivers need the soil, and this passage stands on the fixed base",
+                "no ground on the fixed base",
+                "write `soil = on` (or `both`), with a `soil` block",
+            );
+        } else if options.solver == SolverChoice::Modal {
+            conflict(
+                ctx,
+                "ground receivers need the soil's boundary elements, and the modal path runs on the soil reduced to the footings' rigid motions",
+                "no ground on the modal path",
+                "write `solver = full` (the boundary elements march with the structure), or remove `receivers`",
+            );
+        }
         refs.iter()
             .filter_map(|(name, span)| {
                 self.receivers.get(

@@ -200,8 +200,8 @@ pub(super) fn passage_ground(
         };
         let _ = writeln!(
             out.text,
-            "      {:<12} x {} m, y {} m: max |v| x {px:.3e}, y {py:.3e}, z {pz:.3e} m/s{band}",
-            rec.name, rec.x_m, rec.y_m
+            "      {:<12} x {} m, y {} m ({:.1} m from the mesh's edge): max |v| x {px:.3e}, y {py:.3e}, z {pz:.3e} m/s{band}",
+            rec.name, rec.x_m, rec.y_m, rec.edge_margin_m
         );
         entries.insert(
             rec.name.clone(),
@@ -209,11 +209,18 @@ pub(super) fn passage_ground(
                 "x_m": rec.x_m,
                 "y_m": rec.y_m,
                 "peak_velocity_m_s": rec.peak_velocity_m_s,
+                "edge_margin_m": rec.edge_margin_m,
                 "loudest_band_hz": loudest.0,
                 "loudest_band_db": loudest.1,
             }),
         );
     }
+    let _ = writeln!(
+        out.text,
+        "      not estimated by this run: the error of the truncated mesh, which the receivers feel from its edge (README, \
+         \"Ground vibration beside the bridge\": a few per cent 5 m from a footing, tens of per cent 20 m from it above \
+         10 Hz, with 1-10 m of mesh beyond the receiver)"
+    );
     let h: Vec<&str> = headers.iter().map(String::as_str).collect();
     let c: Vec<&[f64]> = columns.iter().map(Vec::as_slice).collect();
     out.file(format!("{tag}-ground.csv"), csv::table(&h, &c));
@@ -222,5 +229,5 @@ pub(super) fn passage_ground(
     out.file(format!("{tag}-ground-octave.csv"), csv::table(&h, &c));
     out.file(format!("{tag}-ground-vz.svg"), svg::render(&vz));
     out.file(format!("{tag}-ground-octave.svg"), svg::render(&levels));
-    json!({ "resolved_hz": g.resolved_hz, "receivers": entries })
+    json!({ "resolved_hz": g.resolved_hz, "truncation_error": "not estimated", "receivers": entries })
 }
