@@ -419,7 +419,20 @@ mod tests {
                 first_loss_s: None,
                 soil: Some(record(0.8)),
                 soil_reduced_peaks: Some(vec![peaks(0.81)]),
-                ground: None,
+                ground: Some(GroundMotion {
+                    centre_hz: vec![10.0],
+                    resolved_hz: 46.6,
+                    receivers: vec![GroundTrace {
+                        name: "g5".into(),
+                        x_m: 0.0,
+                        y_m: 5.0,
+                        displacement_m: vec![[0.0; 3]; 3],
+                        velocity_m_s: vec![[0.0; 3]; 3],
+                        peak_velocity_m_s: [0.0; 3],
+                        edge_margin_m: 1.0,
+                        octave_velocity_m_s: [vec![0.0], vec![0.0], vec![1e-6]],
+                    }],
+                }),
             }],
             governing_error: Some(PeakError {
                 speed_m_s: 80.0,
@@ -466,6 +479,8 @@ mod tests {
         assert_eq!(speed["quasi_static"]["peaks"][0]["acceleration_filtered"], 0.5);
         assert_eq!(speed["octave"]["centre_hz"][1], 1.26);
         assert_eq!(speed["soil_reduced_peaks"][0]["acceleration_filtered"], 0.81);
+        assert_eq!(speed["ground"]["receivers"][0]["octave_velocity_m_s"][2][0], 1e-6);
+        assert_eq!(speed["ground"]["receivers"][0]["edge_margin_m"], 1.0);
         assert_eq!(v["contact"], "hertz");
         assert_eq!(v["soil"]["reduction"]["ready"]["steps"], 40);
         assert_eq!(v["soil"]["boundary_elements"]["lags"], 40);

@@ -231,3 +231,59 @@ pub(super) fn passage_ground(
     out.file(format!("{tag}-ground-octave.svg"), svg::render(&levels));
     json!({ "resolved_hz": g.resolved_hz, "truncation_error": "not estimated", "receivers": entries })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::results::{GroundMotion, GroundTrace};
+
+    /// A passage's ground receivers write their four files, the columns a script reads by name
+    /// (u and v along x, y, z; the bands' RMS and the vertical level in dB re 1 nm/s), and a
+    /// summary entry with the peaks, the distance from the mesh's edge and the unestimated
+    /// truncation.
+    #[test]
+    fn a_passages_ground_receivers_write_their_histories_and_bands() {
+        let g = GroundMotion {
+            centre_hz: vec![10.0, 12.589],
+            resolved_hz: 46.6,
+            receivers: vec![GroundTrace {
+                name: "g5".into(),
+                x_m: 0.0,
+                y_m: 5.0,
+                displacement_m: vec![[0.0; 3], [1e-6, 0.0, -2e-6], [2e-6, 0.0, -1e-6]],
+                velocity_m_s: vec![[0.0; 3], [1e-3, 0.0, 0.5e-3], [1e-3, 0.0, 1e-3]],
+                peak_velocity_m_s: [1e-3, 0.0, 1e-3],
+                edge_margin_m: 1.0,
+                octave_velocity_m_s: [vec![1e-4, 2e-4], vec![0.0, 0.0], vec![1e-6, 3e-6]],
+            }],
+        };
+        let mut out = RunOutput::default();
+        let entry = passage_ground(&g, &[0.0, 1e-3, 2e-3], 80.0, "passage-80ms", &mut out);
+        let names: Vec<&str> = out.files.iter().map(|(n, _)| n.as_str()).collect();
+        assert_eq!(
+            names,
+            [
+                "passage-80ms-ground.csv",
+                "passage-80ms-ground-octave.csv",
+                "passage-80ms-ground-vz.svg",
+                "passage-80ms-ground-octave.svg"
+            ]
+        );
+        let text = |i: usize| String::from_utf8(out.files[i].1.clone()).unwrap();
+        let header = |i: usize| text(i).lines().next().unwrap().to_string();
+        assert_eq!(
+            header(0),
+            "time_s,g5_ux_m,g5_uy_m,g5_uz_m,g5_vx_m_s,g5_vy_m_s,g5_vz_m_s"
+        );
+        assert_eq!(
+            header(1),
+            "centre_hz,g5_vx_rms_m_s,g5_vy_rms_m_s,g5_vz_rms_m_s,g5_vz_db"
+        );
+        // 3e-6 m/s is 20·log10(3000) = 69.54 dB re 1 nm/s, the loudest band.
+        assert!((entry["receivers"]["g5"]["loudest_band_db"].as_f64().unwrap() - 69.542).abs() < 1e-3);
+        assert_eq!(entry["receivers"]["g5"]["loudest_band_hz"], 12.589);
+        assert_eq!(entry["receivers"]["g5"]["edge_margin_m"], 1.0);
+        assert_eq!(entry["truncation_error"], "not estimated");
+        assert!(out.text.contains("1.0 m from the mesh's edge"), "{}", out.text);
+    }
+}
