@@ -408,7 +408,8 @@ impl Block<'_, '_> {
                 "write `solver = full` (the boundary elements march with the structure), or remove `receivers`",
             );
         }
-        refs.iter()
+        let out = refs
+            .iter()
             .filter_map(|(name, span)| {
                 self.receivers.get(
                     ctx,
@@ -418,7 +419,13 @@ impl Block<'_, '_> {
                     &format!("define it with `receiver {name} {{ x = …  y = … }}`: a point on the soil"),
                 )
             })
-            .collect()
+            .collect::<Vec<Receiver>>();
+        let names = format!(
+            "[{}]",
+            out.iter().map(|r| r.name.as_str()).collect::<Vec<_>>().join(", ")
+        );
+        ctx.record(self.r.child_path("receivers"), names.clone(), Source::Given(names));
+        out
     }
 
     /// An `analysis eurocode` (EN 1990 A2 and EN 1991-2 dynamic check) named `label`.
