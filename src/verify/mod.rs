@@ -15,6 +15,7 @@ pub mod bridge;
 pub mod eurocode;
 pub mod fem;
 pub mod halfspace;
+mod impedance;
 pub mod lamb;
 pub mod passage;
 pub mod reference;

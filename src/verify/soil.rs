@@ -7,6 +7,8 @@
 //! * the marching's static limit S_∞ (the state a passage on the soil starts from): its late
 //!   time, and the square's rocking stiffness (against the collocation, rotated) and sliding
 //!   stiffness (against Gazetas' formula) from it;
+//! * the square's dynamic impedances, vertical, sliding and rocking, against Gazetas' charts and
+//!   Pais & Kausel's formulas ([`super::impedance`]);
 //! * the marching's stability over the β range around the default (no late-time drift);
 //! * Barkan's attenuation (Eq. 1) against the identity it implies for damped kernels;
 //! * the lattice's storage (lags per offset, history sums by FFT) against the per-pair storage
@@ -27,6 +29,7 @@ use crate::fem::newmark::NewmarkParams;
 use crate::fem::sparse::{SparseNewmark, assemble_sparse};
 use crate::foundation::soil::couple_foundations;
 
+use super::impedance::{Impedance, rigid_motion};
 use super::rigid_footing::rigid_rectangle_vertical_extrapolated;
 use super::{Check, Measure, NotRun, Settings, Step, check, group, nan_max, timed};
 
@@ -83,17 +86,11 @@ fn rigid_square(h: f64, extent: f64, beta: f64) -> RigidSquare {
         .collect();
     let limit = soil.static_limit();
     let positions: Vec<[f64; 3]> = soil.footprint_nodes().iter().map(|&a| mesh.nodes[a]).collect();
-    // Motion m at a point x: a unit slide, or a unit rotation e_k × x (the footprint at z = 0).
     let shapes: Vec<Vec<f64>> = (0..6)
         .map(|m| {
             positions
                 .iter()
-                .flat_map(|&[x, y, _]| match m {
-                    0..=2 => std::array::from_fn::<f64, 3, _>(|i| if i == m { 1.0 } else { 0.0 }),
-                    3 => [0.0, 0.0, y],
-                    4 => [0.0, 0.0, -x],
-                    _ => [-y, x, 0.0],
-                })
+                .flat_map(|&[x, y, _]| rigid_motion(m, [x, y]))
                 .collect()
         })
         .collect();
@@ -115,6 +112,9 @@ pub fn checks(settings: Settings) -> Vec<Check> {
     let (frictionless, _) = rigid_rectangle_vertical_extrapolated(shear_modulus(), nu(), 2.0, 2.0);
     let reference = frictionless * no_slip_factor(nu()) / unit;
     timed(&mut out, |out| rigid_square_checks(out, settings, unit, reference));
+    group(&mut out, &super::impedance::IDS, |out| {
+        super::impedance::checks(out, settings)
+    });
     timed(&mut out, |out| beta_stability(out, settings, unit));
     timed(&mut out, barkan_attenuation);
     group(&mut out, &["soil.lattice_storage"], lattice_storage);
@@ -539,66 +539,6 @@ fn block_static(push: Push) -> Result<f64, NotRun> {
     let tail = &motion[steps - steps / 10..];
     let w = tail.iter().sum::<f64>() / tail.len() as f64;
     Ok(load / w)
-}
-
-/// The vertical impedance of the rigid footprint [−1, 1]² on the BEM alone (1 m elements, 1 m of
-/// free surface, β = 0.5): the records of a Hann displacement pulse of 10 ms, from which
-/// [`Impedance::at`] takes S(ω) = F(ω)/W(ω) with the forces read at mid-step (module docs of
-/// `foundation::soil`).
-struct Impedance {
-    dt: f64,
-    w: Vec<f64>,
-    f: Vec<f64>,
-}
-
-impl Impedance {
-    fn rigid_square() -> Self {
-        let mesh = surface_mesh(0.0, &[([-1.0, 1.0], [-1.0, 1.0])], &[], 1.0, 1.0);
-        let dt = 0.5 / MEDIUM.cp;
-        let mut soil = Interface::new(&mesh, MEDIUM, dt, 0.0);
-        let nf = soil.footprint_nodes().len();
-        let pulse = 0.01;
-        let steps = (0.1 / dt) as usize;
-        let mut u = vec![0.0; 3 * nf];
-        let mut w = Vec::with_capacity(steps);
-        let mut f = Vec::with_capacity(steps);
-        for n in 1..=steps {
-            let t = n as f64 * dt;
-            let wt = if t < pulse {
-                -1e-3 * 0.5 * (1.0 - (2.0 * std::f64::consts::PI * t / pulse).cos())
-            } else {
-                0.0
-            };
-            for k in 0..nf {
-                u[3 * k + 2] = wt;
-            }
-            let force = soil.advance(&u);
-            w.push(wt);
-            f.push(-(0..nf).map(|k| force[3 * k + 2]).sum::<f64>());
-        }
-        Impedance { dt, w, f }
-    }
-
-    /// S(ω), N/m.
-    fn at(&self, omega: f64) -> rustfft::num_complex::Complex64 {
-        use rustfft::num_complex::Complex64;
-        let dft = |x: &[f64], shift: f64| -> Complex64 {
-            x.iter()
-                .enumerate()
-                .map(|(n, v)| v * Complex64::from_polar(1.0, -omega * ((n + 1) as f64 * self.dt - shift)))
-                .sum()
-        };
-        dft(&self.f, 0.5 * self.dt) / dft(&self.w, 0.0)
-    }
-
-    /// The damped SDOF of mass m (kg) on this impedance: ω = √(Re S(ω)/m) by fixed point from
-    /// `omega`, and ζ = Im S(ω)/(2mω²) (exact to O(ζ²) for a slowly varying S).
-    fn sdof(&self, m: f64, mut omega: f64) -> (f64, f64) {
-        for _ in 0..20 {
-            omega = (self.at(omega).re / m).sqrt();
-        }
-        (omega, self.at(omega).im / (2.0 * m * omega * omega))
-    }
 }
 
 /// The lattice's storage (`soil.mesh.layout = lattice`: the lags per offset, the history sums by
