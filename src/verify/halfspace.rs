@@ -4,13 +4,16 @@
 //! under a vertical step load on a 1 m × 1 m patch, the vertical displacement at 1, 2 and 3 m
 //! from the patch's centre against Kausel's closed form convolved over the same uniform patch
 //! (`verify::lamb::patch_vertical`, itself checked against Pekeris 1955), for ν = 0.2, 0.25, 1/3
-//! and 0.4; and the horizontal loads by reciprocity with the vertical (Betti).
+//! and 0.4; at ν = 1/3 with Barkan's material damping (Eq. 1, α = 5 Hz) against the same closed
+//! form damped (`barkan`); and the horizontal loads by reciprocity with the vertical (Betti).
 //!
 //! Each history is compared over its window (until the mesh's edge is felt, `bem::ground::window`),
 //! which the extent is chosen to make long enough for the Rayleigh wave from the patch's far
 //! edge to have passed the farthest receiver at ν = 0.4 (the slowest Rayleigh wave relative to
 //! C_p). Two norms per receiver: the relative L2 error of the history, and its RMS error over the
 //! static (Boussinesq) value there.
+
+mod barkan;
 
 use super::bem::lamb_reference_in;
 use super::lamb::{boussinesq_vertical, patch_vertical, uniform_square_settlement_at};
@@ -22,6 +25,9 @@ use crate::output::svg::{Plot, Series, Style};
 
 /// The media: ν and its id text.
 const MEDIA: [(f64, &str); 4] = [(0.2, "0.2"), (0.25, "0.25"), (1.0 / 3.0, "1/3"), (0.4, "0.4")];
+
+/// The medium of the damped check (`barkan`): the paper's soil's ν.
+const BARKAN_NU: f64 = 1.0 / 3.0;
 
 /// The receivers' distances from the patch's centre along x, m.
 const RADII: [f64; 3] = [1.0, 2.0, 3.0];
@@ -54,9 +60,19 @@ fn ids(nu_text: &str) -> Vec<String> {
 /// The family: per medium, one marching of the patch and its three receivers.
 pub fn checks(settings: Settings) -> Vec<Check> {
     let mut out = Vec::new();
+    let mut paper_soil = None;
     for (nu, text) in MEDIA {
-        group(&mut out, &ids(text), |out| lamb_family(out, settings, nu, text));
+        group(&mut out, &ids(text), |out| {
+            let run = lamb_family(out, settings, nu, text)?;
+            if nu == BARKAN_NU {
+                paper_soil = Some(run);
+            }
+            Ok(())
+        });
     }
+    group(&mut out, &barkan::ids(), |out| {
+        barkan::checks(out, settings, paper_soil)
+    });
     group(&mut out, &[RECIPROCITY], reciprocity);
     group(&mut out, &POINT_TAIL, |out| point_tail(out, settings));
     out
@@ -76,7 +92,7 @@ const POINT_TAIL: [&str; 2] = [
 /// element), over the static value.
 fn point_tail(out: &mut Vec<Check>, settings: Settings) -> Result<(), NotRun> {
     let size = if settings.quick { 1.0 } else { 0.5 };
-    let run = lamb_run(medium(0.25), size, Storage::Lattice, true)?;
+    let run = lamb_run(medium(0.25), size, Storage::Lattice, true, 0.0)?;
     for (id, (window, computed, reference, stat)) in POINT_TAIL.iter().zip(&run.receivers) {
         let from = (3 * window).div_ceil(4);
         let mean = |v: &[f64]| v[from..=*window].iter().sum::<f64>() / (window + 1 - from) as f64;
@@ -216,8 +232,15 @@ pub(crate) struct LambRun {
 
 /// Marches a step load of 1 kN (downward: a 1 m patch, or with `point` a point load at the
 /// origin) on `medium` with elements of `size` (m) in `storage` and reads the three receivers over
-/// their windows, beside Lamb's problem for the same traction.
-pub(crate) fn lamb_run(medium: Medium, size: f64, storage: Storage, point: bool) -> Result<LambRun, NotRun> {
+/// their windows, beside Lamb's problem for the same traction. `alpha` is the material damping of
+/// the marching (Eq. 1, 1/s); the reference is the undamped one.
+pub(crate) fn lamb_run(
+    medium: Medium,
+    size: f64,
+    storage: Storage,
+    point: bool,
+    alpha: f64,
+) -> Result<LambRun, NotRun> {
     let force = 1e3;
     let load = SurfaceLoad {
         shape: if point {
@@ -247,7 +270,7 @@ pub(crate) fn lamb_run(medium: Medium, size: f64, storage: Storage, point: bool)
         .collect();
     let steps = windows.iter().copied().max().unwrap_or(0);
     let mut marching =
-        ground::marching(&problem, medium, dt, 0.0, storage, steps).step("assembling the boundary elements")?;
+        ground::marching(&problem, medium, dt, alpha, storage, steps).step("assembling the boundary elements")?;
     let histories = problem.march(&mut marching, steps, &mut |_| {});
     let (g, nu) = (medium.shear_modulus(), medium.poisson());
     // The point load's nodal tractions, N/m² (p_z < 0 downward), for the sub-square reference.
@@ -296,10 +319,10 @@ pub(crate) fn norms(computed: &[f64], reference: &[f64], scale: f64) -> (f64, f6
     ((error / norm).sqrt(), (error / count).sqrt() / scale.abs())
 }
 
-fn lamb_family(out: &mut Vec<Check>, settings: Settings, nu: f64, text: &str) -> Result<(), NotRun> {
+fn lamb_family(out: &mut Vec<Check>, settings: Settings, nu: f64, text: &str) -> Result<LambRun, NotRun> {
     let size = if settings.quick { 1.0 } else { 0.5 };
     let soil = medium(nu);
-    let run = lamb_run(soil, size, Storage::Lattice, false)?;
+    let run = lamb_run(soil, size, Storage::Lattice, false, 0.0)?;
     let tag = text.replace('/', "_");
     for (r, (window, computed, reference, stat)) in RADII.iter().zip(&run.receivers) {
         let (l2, rms) = norms(computed, reference, *stat);
@@ -357,7 +380,7 @@ fn lamb_family(out: &mut Vec<Check>, settings: Settings, nu: f64, text: &str) ->
             RMS_WHY,
         ));
     }
-    Ok(())
+    Ok(run)
 }
 
 /// Relative L2 error allowed at either setting.
@@ -391,7 +414,7 @@ mod tests {
         {
             for &size in &sizes {
                 let start = std::time::Instant::now();
-                let run = lamb_run(medium(nu), size, Storage::Lattice, std::env::var("POINT").is_ok()).unwrap();
+                let run = lamb_run(medium(nu), size, Storage::Lattice, std::env::var("POINT").is_ok(), 0.0).unwrap();
                 if std::env::var("PRINT").is_ok() {
                     for (w, c, r, st) in &run.receivers {
                         println!("window {w} static {st:.4e}");

@@ -535,12 +535,12 @@ pub const FAMILIES: &[Family] = &[
     },
     Family {
         name: "halfspace",
-        doc: "the half-space as a case of its own (`analysis ground`): a patch step load's surface displacement at 1, 2 and 3 m against Lamb's problem (Kausel's closed form over the patch) for ν = 0.2, 0.25, 1/3 and 0.4",
+        doc: "the half-space as a case of its own (`analysis ground`): a patch step load's surface displacement at 1, 2 and 3 m against Lamb's problem (Kausel's closed form over the patch) for ν = 0.2, 0.25, 1/3 and 0.4, and with Barkan's damping against the damped closed form",
         run: halfspace::checks,
     },
     Family {
         name: "soil",
-        doc: "the boundary-element soil under prescribed footprints and coupled to finite elements (paper Eq. 1, §2): rigid footing stiffness, stability over β, an FE block on the soil",
+        doc: "the boundary-element soil under prescribed footprints and coupled to finite elements (paper Eq. 1, §2): rigid footing stiffness and impedances, stability over β, an FE block on the soil",
         run: soil::checks,
     },
     Family {
