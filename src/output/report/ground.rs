@@ -10,6 +10,22 @@ use crate::analysis::results::GroundResult;
 use crate::output::csv;
 use crate::output::svg::{self, Plot, Series};
 
+/// A receiver's columns: `NAME_ux_m`, `NAME_uy_m`, `NAME_uz_m`, then `NAME_vx_m_s` … .
+fn motion_columns(
+    name: &str,
+    displacement: &[[f64; 3]],
+    velocity: &[[f64; 3]],
+    headers: &mut Vec<String>,
+    columns: &mut Vec<Vec<f64>>,
+) {
+    for (quantity, unit, values) in [("u", "m", displacement), ("v", "m_s", velocity)] {
+        for (k, axis) in ["x", "y", "z"].iter().enumerate() {
+            headers.push(format!("{name}_{quantity}{axis}_{unit}"));
+            columns.push(values.iter().map(|u| u[k]).collect());
+        }
+    }
+}
+
 pub(super) fn ground(r: &GroundResult, out: &mut RunOutput) {
     let label = &r.label;
     let duration = r.steps as f64 * r.dt_s;
@@ -62,14 +78,13 @@ pub(super) fn ground(r: &GroundResult, out: &mut RunOutput) {
             pv[0],
             pv[2]
         );
-        for (k, axis) in ["x", "y", "z"].iter().enumerate() {
-            headers.push(format!("{}_u{axis}_m", rec.name));
-            columns.push(rec.displacement_m.iter().map(|u| u[k]).collect());
-        }
-        for (k, axis) in ["x", "y", "z"].iter().enumerate() {
-            headers.push(format!("{}_v{axis}_m_s", rec.name));
-            columns.push(rec.velocity_m_s.iter().map(|v| v[k]).collect());
-        }
+        motion_columns(
+            &rec.name,
+            &rec.displacement_m,
+            &rec.velocity_m_s,
+            &mut headers,
+            &mut columns,
+        );
         uz.series.push(Series::line(
             rec.name.clone(),
             ms.clone(),
@@ -158,14 +173,13 @@ pub(super) fn passage_ground(
     };
     let _ = writeln!(out.text, "    ground (velocities by central differences; {bands}):");
     for rec in &g.receivers {
-        for (k, axis) in ["x", "y", "z"].iter().enumerate() {
-            headers.push(format!("{}_u{axis}_m", rec.name));
-            columns.push(rec.displacement_m.iter().map(|u| u[k]).collect());
-        }
-        for (k, axis) in ["x", "y", "z"].iter().enumerate() {
-            headers.push(format!("{}_v{axis}_m_s", rec.name));
-            columns.push(rec.velocity_m_s.iter().map(|v| v[k]).collect());
-        }
+        motion_columns(
+            &rec.name,
+            &rec.displacement_m,
+            &rec.velocity_m_s,
+            &mut headers,
+            &mut columns,
+        );
         for (k, axis) in ["x", "y", "z"].iter().enumerate() {
             band_headers.push(format!("{}_v{axis}_rms_m_s", rec.name));
             band_columns.push(rec.octave_velocity_m_s[k].clone());
