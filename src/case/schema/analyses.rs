@@ -224,7 +224,7 @@ pub static PASSAGE: BlockSchema = analysis(
             RefList(RefKind::Receiver),
             Derived("none"),
             Any,
-            "Ground receivers (`receiver` blocks, x along the track from the first bearing line, y across from the centreline): points on the soil's surface whose displacement and velocity histories and one-third octave velocity spectra the passage on the soil writes (`LABEL-<speed>-ground.csv`, `LABEL-<speed>-ground-octave.csv` with RMS in m/s and levels in dB re 1 nm/s, `LABEL-<speed>-ground-vz.svg`, `LABEL-<speed>-ground-octave.svg`; `<speed>` as `80ms`). They need `soil = on` or `both` and `solver = full` (the boundary elements march the ground), and must lie on the soil's mesh: the footprints' box grown by the mesh's `extent`.",
+            "Ground receivers (`receiver` blocks, x along the track from the first bearing line, y across from the centreline): points on the soil's surface whose displacement and velocity histories and one-third octave velocity spectra the passage on the soil writes (`LABEL-<speed>-ground.csv`, `LABEL-<speed>-ground-octave.csv` with RMS in m/s and levels in dB re 1 nm/s, `LABEL-<speed>-ground-vz.svg`, `LABEL-<speed>-ground-octave.svg`; `<speed>` as `80ms`). They need `soil = on` or `both` and `solver = full` (the boundary elements march the ground), and must lie on the soil's mesh: the footprints' box grown by the mesh's `extent`. The run prints each receiver's distance from the mesh's edge: the truncated mesh's error at a receiver is not estimated by the run (the README measures it: a few per cent 5 m from a footing, tens of per cent 20 m from it above 10 Hz); try a second `extent`.",
         ),
     ],
 );
