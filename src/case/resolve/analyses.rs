@@ -122,13 +122,11 @@ pub(super) fn resolve_analyses(
                 points: b.point_list(ctx),
             },
             "passage" => {
+                // In the order of the keys in `hst show`: the speeds, the options, the receivers.
+                let speeds = r.quantity_list(ctx, "speeds").unwrap_or_default();
                 let mut options = b.passage_options(ctx);
                 options.receivers = b.receiver_list(ctx, &options);
-                Analysis::Passage {
-                    label,
-                    speeds: r.quantity_list(ctx, "speeds").unwrap_or_default(),
-                    options,
-                }
+                Analysis::Passage { label, speeds, options }
             }
             "eurocode" => b.eurocode(ctx, label),
             // Refused beside a bridge (`ground::refuse_ground_items`).
