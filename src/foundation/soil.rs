@@ -434,12 +434,7 @@ impl super::Foundation for SoilCoupling {
     fn ground(&self, out: &mut [[f64; 3]]) {
         let (u, _) = self.interface.state();
         for (o, at) in out.iter_mut().zip(&self.receivers) {
-            *o = [0.0; 3];
-            for (&node, w) in self.mesh.elements[at.element].iter().zip(at.weights) {
-                for (i, oi) in o.iter_mut().enumerate() {
-                    *oi += w * u[3 * node + i];
-                }
-            }
+            *o = at.displacement(&self.mesh, u);
         }
     }
 }

@@ -490,9 +490,15 @@ pub fn run<S: Structure>(
     let mut axle_f = vec![0.0; axles];
     let scale = vehicle.axles.iter().fold(0.0f64, |m, a| m.max(a.static_load / 2.0));
 
-    let mut history = History::with_capacity(structure.output_count(), axles, setup.record.len(), setup.steps + 1);
-    history.ground = vec![std::array::from_fn(|_| Vec::with_capacity(setup.steps + 1)); structure.ground_count()];
-    history.ground_now = vec![[0.0; 3]; structure.ground_count()];
+    let mut history = History::with_capacity(
+        [
+            structure.output_count(),
+            axles,
+            setup.record.len(),
+            structure.ground_count(),
+        ],
+        setup.steps + 1,
+    );
     let record = |history: &mut History, state: &S::State, vstate: &VehicleState, f: &[f64], t: f64| {
         history.record(structure, state, vstate, f, t, &setup.record);
     };
@@ -582,15 +588,23 @@ pub fn run<S: Structure>(
 
 impl History {
     /// An empty history with room for `samples` samples of `outputs` output points, `axles`
-    /// axle forces and `vehicle` vehicle coordinates.
-    fn with_capacity(outputs: usize, axles: usize, vehicle: usize, samples: usize) -> History {
+    /// axle forces, `vehicle` vehicle coordinates and `ground` ground receivers. (Each history
+    /// is made with its capacity: `vec![v; n]` clones `v`, and a clone keeps only its length, so
+    /// the samples would reallocate as the passage marches.)
+    fn with_capacity([outputs, axles, vehicle, ground]: [usize; 4], samples: usize) -> History {
+        let histories = |n: usize| (0..n).map(|_| Vec::with_capacity(samples)).collect();
+        let triples = |n: usize| {
+            (0..n)
+                .map(|_| std::array::from_fn(|_| Vec::with_capacity(samples)))
+                .collect()
+        };
         History {
             time: Vec::with_capacity(samples),
-            outputs: (0..outputs)
-                .map(|_| std::array::from_fn(|_| Vec::with_capacity(samples)))
-                .collect(),
-            axle_forces: vec![Vec::with_capacity(samples); axles],
-            vehicle: vec![Vec::with_capacity(samples); vehicle],
+            outputs: triples(outputs),
+            axle_forces: histories(axles),
+            vehicle: histories(vehicle),
+            ground: triples(ground),
+            ground_now: vec![[0.0; 3]; ground],
             ..History::default()
         }
     }

@@ -274,6 +274,19 @@ pub struct Located {
     pub weights: [f64; 9],
 }
 
+impl Located {
+    /// The displacement here (m, x y z) from the nodal displacements `u` of `mesh` (3 per node).
+    pub fn displacement(&self, mesh: &SurfaceMesh, u: &[f64]) -> [f64; 3] {
+        let mut value = [0.0; 3];
+        for (&node, w) in mesh.elements[self.element].iter().zip(self.weights) {
+            for (k, v) in value.iter_mut().enumerate() {
+                *v += w * u[3 * node + k];
+            }
+        }
+        value
+    }
+}
+
 /// The element of `mesh` holding (x, y) and the interpolation weights there; None off the mesh.
 pub fn locate(mesh: &SurfaceMesh, point: [f64; 2]) -> Option<Located> {
     let span = |lines: &[f64], v: f64| -> Option<usize> {
@@ -404,13 +417,7 @@ impl Ground {
             self.tractions(n, dt, &mut p);
             let u = marching.step(&p);
             for (history, at) in displacement.iter_mut().zip(&self.receivers) {
-                let mut value = [0.0; 3];
-                for (&node, w) in self.mesh.elements[at.element].iter().zip(at.weights) {
-                    for k in 0..3 {
-                        value[k] += w * u[3 * node + k];
-                    }
-                }
-                history.push(value);
+                history.push(at.displacement(&self.mesh, u));
             }
             progress(n);
         }
